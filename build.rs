@@ -1,0 +1,19 @@
+//! Build script: restrict the symbols exported by the FMU shared library to the FMI 2.0 API.
+//!
+//! A Rust cdylib exports every `#[no_mangle]` function of every linked crate; the `fmi` crate
+//! links `fmi-sys`, whose logger helpers would otherwise leak into the FMU. The version script
+//! keeps exactly the `fmi2*` functions global.
+
+use std::io::Write;
+
+fn main() {
+    println!("cargo:rerun-if-changed=build.rs");
+    let out = std::path::PathBuf::from(std::env::var("OUT_DIR").unwrap());
+    let target_os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
+    if target_os == "linux" {
+        let script = out.join("fmi2_exports.map");
+        let mut f = std::fs::File::create(&script).unwrap();
+        writeln!(f, "{{\n  global: fmi2*;\n  local: *;\n}};").unwrap();
+        println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={}", script.display());
+    }
+}

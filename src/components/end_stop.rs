@@ -1,0 +1,22 @@
+//! Unilateral end stop (penalty spring-damper): force only while in contact and only pushing
+//! back, `F = max(0, k·δ + c·δ')` for penetration δ > 0, else 0.
+
+#[derive(Clone, Copy, Debug)]
+pub struct EndStop {
+    /// Contact stiffness [N/m] (or [N·m/rad] for an angular stop).
+    pub stiffness: f64,
+    /// Contact damping [N·s/m] (or [N·m·s/rad]).
+    pub damping: f64,
+}
+
+impl EndStop {
+    /// Restoring force (≥ 0) for penetration `depth` and penetration rate `rate`.
+    #[inline]
+    pub fn force(&self, depth: f64, rate: f64) -> f64 {
+        if depth <= 0.0 {
+            0.0
+        } else {
+            (self.stiffness * depth + self.damping * rate).max(0.0)
+        }
+    }
+}

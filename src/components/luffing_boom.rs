@@ -1,0 +1,122 @@
+//! Rigid boom pivoting at joint A, luffed by a cylinder between C (platform) and P (boom)
+//! (seed 003, Fig. 1 and 4, eq. 3–6 and 11; geometry of Table 1).
+//!
+//! Frame: A = (0, 0), x horizontal towards the boom tip, y up. B lies under A (AB = r4), C is
+//! r1 from B towards the tip: C = (r1, −r4). P is on the boom axis: P = r3·(cos θ, sin θ).
+//! The centre of gravity G sits at (x_G, y_G) in the boom frame.
+
+use nalgebra::Vector2;
+
+#[derive(Clone, Copy, Debug)]
+pub struct LuffingGeometry {
+    /// BC: horizontal distance from B (under A) to the cylinder base C [m].
+    pub r1: f64,
+    /// AP: distance from the boom pivot A to the cylinder eye P [m].
+    pub r3: f64,
+    /// AB: vertical distance from A down to B [m].
+    pub r4: f64,
+}
+
+/// Cylinder kinematics at one boom angle.
+#[derive(Clone, Copy, Debug)]
+pub struct CylinderKinematics {
+    /// Pin-to-pin length l = |CP| [m].
+    pub length: f64,
+    /// Unit vector from C to P.
+    pub axis: Vector2<f64>,
+    /// Lever arm h = dl/dθ [m]: the moment of a cylinder force F about A is F·h (eq. 11 by
+    /// virtual work, l' = h·θ').
+    pub lever_arm: f64,
+}
+
+impl LuffingGeometry {
+    pub fn base_c(&self) -> Vector2<f64> {
+        Vector2::new(self.r1, -self.r4)
+    }
+    pub fn eye_p(&self, theta: f64) -> Vector2<f64> {
+        Vector2::new(self.r3 * theta.cos(), self.r3 * theta.sin())
+    }
+    pub fn cylinder(&self, theta: f64) -> CylinderKinematics {
+        let p = self.eye_p(theta);
+        let d = p - self.base_c();
+        let length = d.norm();
+        let axis = d / length;
+        // Moment arm: z-component of P × axis.
+        let lever_arm = p.x * axis.y - p.y * axis.x;
+        CylinderKinematics { length, axis, lever_arm }
+    }
+    /// Boom angle at which the cylinder has length `l` (inverse kinematics, law of cosines).
+    pub fn angle_for_length(&self, l: f64) -> f64 {
+        let ac2 = self.r1 * self.r1 + self.r4 * self.r4;
+        let ac = ac2.sqrt();
+        let phi0 = self.r4.atan2(self.r1);
+        let c = ((self.r3 * self.r3 + ac2 - l * l) / (2.0 * self.r3 * ac)).clamp(-1.0, 1.0);
+        c.acos() - phi0
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct RigidBoom {
+    pub mass: f64,
+    /// Moment of inertia about the centre of gravity [kg·m²].
+    pub inertia_cg: f64,
+    /// Centre of gravity in the boom frame [m].
+    pub cg: Vector2<f64>,
+    pub gravity: f64,
+}
+
+impl RigidBoom {
+    /// Moment of inertia about A [kg·m²] (parallel axes).
+    pub fn inertia_a(&self) -> f64 {
+        self.inertia_cg + self.mass * self.cg.norm_squared()
+    }
+    /// Position of G in the inertial frame (eq. 3).
+    pub fn cg_world(&self, theta: f64) -> Vector2<f64> {
+        let (s, c) = theta.sin_cos();
+        Vector2::new(c * self.cg.x - s * self.cg.y, s * self.cg.x + c * self.cg.y)
+    }
+    /// Gravity moment about A [N·m] (positive raises the boom).
+    pub fn gravity_moment(&self, theta: f64) -> f64 {
+        -self.mass * self.gravity * self.cg_world(theta).x
+    }
+    /// Force of joint A on the boom [N] from Newton's law for the centre of gravity (eq. 6):
+    /// m·a_G = R_A + F_P + m·g.
+    pub fn joint_force(&self, theta: f64, omega: f64, alpha: f64, force_at_p: Vector2<f64>) -> Vector2<f64> {
+        let r = self.cg_world(theta);
+        let a_g = Vector2::new(-alpha * r.y, alpha * r.x) - r * (omega * omega);
+        self.mass * a_g - force_at_p - Vector2::new(0.0, -self.mass * self.gravity)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seed003() -> LuffingGeometry {
+        LuffingGeometry { r1: 1.05, r3: 3.7, r4: 1.4 }
+    }
+
+    #[test]
+    fn table1_geometry_reproduces_r2_and_stroke() {
+        let g = seed003();
+        // seed 003, Table 1: r2 = CP = 2.997 m with the boom horizontal
+        assert!((g.cylinder(0.0).length - 2.997).abs() < 5e-4);
+        // 0 -> 90 deg needs 2.210 m of stroke; h(0) = 1.728 m
+        let l90 = g.cylinder(std::f64::consts::FRAC_PI_2).length;
+        assert!((l90 - g.cylinder(0.0).length - 2.210).abs() < 1e-3);
+        assert!((g.cylinder(0.0).lever_arm - 1.728).abs() < 1e-3);
+    }
+
+    #[test]
+    fn lever_arm_is_derivative_of_length_and_inverse_kinematics_holds() {
+        let g = seed003();
+        for k in 0..=18 {
+            let th = k as f64 * 5f64.to_radians();
+            let e = 1e-6;
+            let fd = (g.cylinder(th + e).length - g.cylinder(th - e).length) / (2.0 * e);
+            assert!((fd - g.cylinder(th).lever_arm).abs() < 1e-6);
+            let back = g.angle_for_length(g.cylinder(th).length);
+            assert!((back - th).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,23 @@
+//! Sharp-edged (turbulent) orifice: `Q = Cd·A·sqrt(2|Δp|/ρ)·sign(Δp)`.
+//!
+//! Regularised near Δp = 0 by `Q = K·Δp/(Δp² + p_lam²)^¼`, which equals the turbulent law for
+//! |Δp| ≫ p_lam and is laminar (linear) below it, so the flow stays differentiable.
+
+#[derive(Clone, Copy, Debug)]
+pub struct Orifice {
+    /// Discharge coefficient Cd [-].
+    pub discharge_coefficient: f64,
+    /// Oil density ρ [kg/m³].
+    pub density: f64,
+    /// Transition pressure to laminar flow p_lam [Pa].
+    pub laminar_pressure: f64,
+}
+
+impl Orifice {
+    /// Flow [m³/s] from port 1 to port 2 through an opening of `area` [m²].
+    #[inline]
+    pub fn flow(&self, area: f64, dp: f64) -> f64 {
+        let k = self.discharge_coefficient * area * (2.0 / self.density).sqrt();
+        k * dp / (dp * dp + self.laminar_pressure * self.laminar_pressure).sqrt().sqrt()
+    }
+}

@@ -1,0 +1,30 @@
+//! Hydraulic volume (pipe, hose or cylinder chamber) by continuity (seed 003, eq. 16–23,
+//! `P = K·V_stored` with `K = β/V`): `dp/dt = β_eff/V·(ΣQ_in − dV/dt)`.
+//!
+//! Cavitation limit: the effective bulk modulus falls to a small fraction of β as the pressure
+//! approaches `cavitation_pressure` (absolute zero, −1 bar gauge), so the pressure saturates
+//! there instead of becoming arbitrarily negative.
+
+#[derive(Clone, Copy, Debug)]
+pub struct Volume {
+    /// Bulk modulus β [Pa].
+    pub bulk_modulus: f64,
+    /// Gauge pressure at which the oil column breaks [Pa].
+    pub cavitation_pressure: f64,
+}
+
+impl Volume {
+    /// Effective bulk modulus at gauge pressure `p` [Pa].
+    #[inline]
+    pub fn effective_bulk_modulus(&self, p: f64) -> f64 {
+        let band = 1e5;
+        let s = ((p - self.cavitation_pressure) / band).clamp(1e-3, 1.0);
+        self.bulk_modulus * s
+    }
+    /// Pressure rate [Pa/s] of a volume `v` [m³] with net inflow `q_net` [m³/s] and
+    /// volume rate `dv_dt` [m³/s].
+    #[inline]
+    pub fn pressure_rate(&self, p: f64, v: f64, q_net: f64, dv_dt: f64) -> f64 {
+        self.effective_bulk_modulus(p) / v * (q_net - dv_dt)
+    }
+}

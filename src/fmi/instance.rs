@@ -1,0 +1,747 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine, value access with range checks,
+//! logging, and FMU-state save/restore. Safe Rust; the C API in `capi.rs` is a thin wrapper.
+//!
+//! Modelled on the Reference FMUs (`fmi2Functions.c`): every function has a mask of the states
+//! in which it may be called; a call outside it is answered `fmi2Error` with "illegal call
+//! sequence". Any `fmi2Error` moves the instance to the *error* state, from which only
+//! diagnostics (get), `fmi2SetFMUstate`, `fmi2Reset` and `fmi2FreeInstance` lead on
+//! (FMI 2.0, section 4.2.4). A rejected call changes no value ("nothing lost").
+
+use super::model::{Fnv128, ModelInfo, Model, StepOutcome, Values};
+use super::vars::{Causality, Kind, Var, Variability};
+use std::ffi::CString;
+
+/// FMI status codes (same numbers as `fmi2Status`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(u32)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// States of the FMI 2.0 co-simulation state machine (without the asynchronous ones).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Mode {
+    Instantiated = 0,
+    InitializationMode = 1,
+    StepComplete = 2,
+    StepFailed = 3,
+    Terminated = 4,
+    Error = 5,
+    Fatal = 6,
+}
+
+impl Mode {
+    fn bit(self) -> u8 {
+        1 << (self as u8)
+    }
+    fn from_u8(x: u8) -> Option<Mode> {
+        Some(match x {
+            0 => Mode::Instantiated,
+            1 => Mode::InitializationMode,
+            2 => Mode::StepComplete,
+            3 => Mode::StepFailed,
+            4 => Mode::Terminated,
+            5 => Mode::Error,
+            6 => Mode::Fatal,
+            _ => return None,
+        })
+    }
+}
+
+/// Masks of the states each function may be called in (FMI 2.0 CS state machine).
+pub mod mask {
+    const I: u8 = 1 << 0; // instantiated
+    const N: u8 = 1 << 1; // initialization mode
+    const C: u8 = 1 << 2; // step complete
+    const F: u8 = 1 << 3; // step failed
+    const T: u8 = 1 << 4; // terminated
+    const E: u8 = 1 << 5; // error
+    pub const SET_DEBUG_LOGGING: u8 = I | N | C | F | T | E;
+    pub const SETUP_EXPERIMENT: u8 = I;
+    pub const ENTER_INIT: u8 = I;
+    pub const EXIT_INIT: u8 = N;
+    pub const TERMINATE: u8 = C | F;
+    pub const RESET: u8 = I | N | C | F | T | E;
+    pub const GET: u8 = N | C | F | T | E;
+    pub const SET: u8 = I | N | C;
+    pub const FMU_STATE: u8 = I | N | C | F | T | E;
+    pub const DIRECTIONAL: u8 = N | C | F | T | E;
+    pub const SET_INPUT_DERIVATIVES: u8 = I | N | C;
+    pub const GET_OUTPUT_DERIVATIVES: u8 = C | F | T | E;
+    pub const DO_STEP: u8 = C;
+    pub const CANCEL_STEP: u8 = 0; // only after fmi2Pending, which these FMUs never return
+    pub const GET_STATUS: u8 = C | F | T;
+}
+
+/// Log categories declared in every `modelDescription.xml`.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logEvents", "Discrete events: valve latches, end stops, parameter changes"),
+    ("logStatusWarning", "Calls answered fmi2Warning"),
+    ("logStatusDiscard", "Calls answered fmi2Discard"),
+    ("logStatusError", "Calls answered fmi2Error"),
+    ("logStatusFatal", "Calls answered fmi2Fatal"),
+    ("logAll", "Everything, including every FMI call"),
+];
+const CAT_EVENTS: usize = 0;
+const CAT_ALL: usize = 5;
+
+/// Where log messages go: the host's C callback or, for Rust tests, a closure.
+pub enum Logger {
+    C(Box<dyn Fn(Status, &str, &str) + Send>),
+    Rust(Box<dyn Fn(Status, &str, &str) + Send>),
+}
+
+impl Logger {
+    fn call(&self, status: Status, category: &str, message: &str) {
+        match self {
+            Logger::C(f) | Logger::Rust(f) => f(status, category, message),
+        }
+    }
+}
+
+const STATE_MAGIC: &[u8; 8] = b"CRANEST1";
+
+/// A saved FMU state: the self-contained serialized bytes (no pointers).
+pub struct SavedState {
+    pub bytes: Vec<u8>,
+}
+
+pub struct Instance {
+    pub info: &'static ModelInfo,
+    pub name: String,
+    guid: String,
+    logger: Logger,
+    /// Debug categories switched on by `fmi2SetDebugLogging` (status categories are always on).
+    debug: [bool; 6],
+    mode: Mode,
+    values: Values,
+    model: Option<Box<dyn Model>>,
+    /// Initial outputs must be recomputed (a parameter or input changed during initialisation).
+    init_dirty: bool,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    last_successful_time: f64,
+    /// Keeps the strings handed out by `fmi2GetString` alive until the next call.
+    pub string_cache: Vec<CString>,
+}
+
+impl Instance {
+    pub fn new(info: &'static ModelInfo, name: &str, logger: Logger, logging_on: bool) -> Result<Instance, String> {
+        info.check_table()?;
+        let values = Values::from_table(info.variables);
+        Ok(Instance {
+            info,
+            name: name.to_string(),
+            guid: info.guid(),
+            logger,
+            debug: [logging_on; 6],
+            mode: Mode::Instantiated,
+            values,
+            model: None,
+            init_dirty: true,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            string_cache: Vec::new(),
+        })
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn values(&self) -> &Values {
+        &self.values
+    }
+
+    // ---------------------------------------------------------------- logging
+
+    /// Log a message; status messages always, debug messages only when their category is on.
+    pub fn log(&self, status: Status, category: usize, message: &str) {
+        let always = status >= Status::Warning;
+        if always || self.debug[category] || self.debug[CAT_ALL] {
+            let cat = match status {
+                Status::Ok => LOG_CATEGORIES[category].0,
+                Status::Warning => "logStatusWarning",
+                Status::Discard => "logStatusDiscard",
+                Status::Error => "logStatusError",
+                Status::Fatal => "logStatusFatal",
+            };
+            self.logger.call(status, cat, message);
+        }
+    }
+
+    /// Log an error for `function` and move to the error state.
+    pub fn fail(&mut self, function: &str, message: &str) -> Status {
+        self.log(Status::Error, 0, &format!("{}: {}", function, message));
+        if self.mode != Mode::Fatal {
+            self.mode = Mode::Error;
+        }
+        Status::Error
+    }
+
+    /// Mark the instance as irreparably broken (a panic was caught).
+    pub fn fatal(&mut self, function: &str, message: &str) -> Status {
+        self.mode = Mode::Fatal;
+        self.log(Status::Fatal, 0, &format!("{}: internal failure: {}", function, message));
+        Status::Fatal
+    }
+
+    fn check(&mut self, function: &str, mask: u8) -> Result<(), Status> {
+        if self.debug[CAT_ALL] {
+            self.log(Status::Ok, CAT_ALL, &format!("{} called in state {:?}", function, self.mode));
+        }
+        if self.mode == Mode::Fatal {
+            return Err(Status::Error);
+        }
+        if mask & self.mode.bit() == 0 {
+            let msg = format!("illegal call sequence: not allowed in state {:?}", self.mode);
+            return Err(self.fail(function, &msg));
+        }
+        Ok(())
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        if let Err(s) = self.check("fmi2SetDebugLogging", mask::SET_DEBUG_LOGGING) {
+            return s;
+        }
+        if categories.is_empty() {
+            self.debug = [on; 6];
+            return Status::Ok;
+        }
+        let mut idx = Vec::new();
+        for c in categories {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
+                Some(i) => idx.push(i),
+                None => {
+                    let names: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    return self.fail("fmi2SetDebugLogging", &format!("unknown log category \"{}\" (known: {})", c, names.join(", ")));
+                }
+            }
+        }
+        for i in idx {
+            self.debug[i] = on;
+        }
+        Status::Ok
+    }
+
+    // ---------------------------------------------------------------- life cycle
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        if let Err(s) = self.check("fmi2SetupExperiment", mask::SETUP_EXPERIMENT) {
+            return s;
+        }
+        if !start.is_finite() {
+            return self.fail("fmi2SetupExperiment", &format!("startTime = {} is not finite", start));
+        }
+        if let Some(stop) = stop {
+            if !stop.is_finite() || stop < start {
+                return self.fail("fmi2SetupExperiment", &format!("stopTime = {} must be finite and >= startTime = {}", stop, start));
+            }
+        }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return self.fail("fmi2SetupExperiment", &format!("tolerance = {} must be > 0", tol));
+            }
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        self.last_successful_time = start;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.check("fmi2EnterInitializationMode", mask::ENTER_INIT) {
+            return s;
+        }
+        self.mode = Mode::InitializationMode;
+        self.init_dirty = true;
+        Status::Ok
+    }
+
+    /// Build the model from the current values and compute its initial outputs.
+    fn initialize_model(&mut self, function: &str) -> Status {
+        let model = (self.info.create)(&self.values).and_then(|mut m| {
+            m.initialize(self.time, &mut self.values)?;
+            Ok(m)
+        });
+        match model {
+            Ok(m) => {
+                self.model = Some(m);
+                self.init_dirty = false;
+                if let Some(v) = self.first_nonfinite_output() {
+                    return self.fail(function, &format!("initial value of {} is not finite", v.name));
+                }
+                Status::Ok
+            }
+            Err(e) => {
+                self.model = None;
+                self.fail(function, &e)
+            }
+        }
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.check("fmi2ExitInitializationMode", mask::EXIT_INIT) {
+            return s;
+        }
+        let s = self.initialize_model("fmi2ExitInitializationMode");
+        if s == Status::Ok {
+            self.mode = Mode::StepComplete;
+            self.last_successful_time = self.time;
+        }
+        s
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.check("fmi2Terminate", mask::TERMINATE) {
+            return s;
+        }
+        self.mode = Mode::Terminated;
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        if let Err(s) = self.check("fmi2Reset", mask::RESET) {
+            return s;
+        }
+        self.values = Values::from_table(self.info.variables);
+        self.model = None;
+        self.init_dirty = true;
+        self.mode = Mode::Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.time = 0.0;
+        self.last_successful_time = 0.0;
+        Status::Ok
+    }
+
+    // ---------------------------------------------------------------- values
+
+    fn lookup(&self, vr: u32, kind: Kind) -> Result<&'static Var, String> {
+        match self.info.variables.get(vr as usize) {
+            Some(v) if v.kind == kind => Ok(v),
+            Some(v) => Err(format!("value reference {} is {} ({:?}), not a {:?} variable", vr, v.name, v.kind, kind)),
+            None => Err(format!("unknown value reference {} (this FMU has {} variables)", vr, self.info.variables.len())),
+        }
+    }
+
+    /// Bring outputs up to date during initialisation (FMI 2.0: getting an output in
+    /// initialization mode computes it from the values set so far).
+    fn refresh_for_get(&mut self, function: &str) -> Result<(), Status> {
+        if self.mode == Mode::InitializationMode && self.init_dirty {
+            let s = self.initialize_model(function);
+            if s != Status::Ok {
+                return Err(s);
+            }
+        }
+        Ok(())
+    }
+
+    fn get_common(&mut self, function: &str, vrs: &[u32], kind: Kind) -> Result<(), Status> {
+        self.check(function, mask::GET)?;
+        for &vr in vrs {
+            if let Err(e) = self.lookup(vr, kind) {
+                return Err(self.fail(function, &e));
+            }
+        }
+        self.refresh_for_get(function)
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(s) = self.get_common("fmi2GetReal", vrs, Kind::Real) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = if vr == 0 && self.info.variables[0].causality == Causality::Independent { self.time } else { self.values.real(vr) };
+        }
+        Status::Ok
+    }
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        if let Err(s) = self.get_common("fmi2GetInteger", vrs, Kind::Integer) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values.ints[vr as usize];
+        }
+        Status::Ok
+    }
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
+        if let Err(s) = self.get_common("fmi2GetBoolean", vrs, Kind::Boolean) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values.bools[vr as usize];
+        }
+        Status::Ok
+    }
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, Status> {
+        self.get_common("fmi2GetString", vrs, Kind::String)?;
+        Ok(vrs.iter().map(|&vr| self.values.strings[vr as usize].clone()).collect())
+    }
+
+    /// Can `var` be set in the current state?
+    fn settable(&self, var: &Var) -> Result<(), String> {
+        let ok = match (var.causality, var.variability) {
+            (_, Variability::Constant) => false,
+            (Causality::Input, _) => true,
+            (Causality::Parameter, Variability::Tunable) => true,
+            (Causality::Parameter, _) => matches!(self.mode, Mode::Instantiated | Mode::InitializationMode),
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else if matches!(var.causality, Causality::Parameter) {
+            Err(format!("{} is a fixed parameter and can only be set before fmi2ExitInitializationMode", var.name))
+        } else {
+            Err(format!("{} has causality {:?} and cannot be set", var.name, var.causality))
+        }
+    }
+
+    /// Validate all values first; apply only if all are valid.
+    fn set_common<T: Copy>(&mut self, function: &str, vrs: &[u32], vals: &[T], kind: Kind, check: impl Fn(&Var, T) -> Result<(T, bool), String>, mut apply: impl FnMut(&mut Values, u32, T)) -> Status {
+        if let Err(s) = self.check(function, mask::SET) {
+            return s;
+        }
+        let mut checked = Vec::with_capacity(vrs.len());
+        let mut warnings = Vec::new();
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let var = match self.lookup(vr, kind) {
+                Ok(v) => v,
+                Err(e) => return self.fail(function, &e),
+            };
+            if let Err(e) = self.settable(var) {
+                return self.fail(function, &e);
+            }
+            match check(var, x) {
+                Ok((y, saturated)) => {
+                    if saturated {
+                        warnings.push(format!("{} outside its range [{}, {}]: saturated", var.name, var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY)));
+                    }
+                    checked.push((vr, y, var));
+                }
+                Err(e) => return self.fail(function, &e),
+            }
+        }
+        let mut tunable_changed = false;
+        for (vr, y, var) in checked {
+            apply(&mut self.values, vr, y);
+            if var.causality == Causality::Parameter {
+                tunable_changed = true;
+            }
+        }
+        if self.mode == Mode::InitializationMode || self.mode == Mode::Instantiated {
+            self.init_dirty = true;
+        } else if tunable_changed {
+            if let Some(m) = self.model.as_mut() {
+                if let Err(e) = m.parameters_changed(&self.values) {
+                    return self.fail(function, &e);
+                }
+            }
+            self.log(Status::Ok, CAT_EVENTS, "tunable parameter changed");
+        }
+        if warnings.is_empty() {
+            Status::Ok
+        } else {
+            for w in &warnings {
+                self.log(Status::Warning, 0, &format!("{}: {}", function, w));
+            }
+            Status::Warning
+        }
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
+        self.set_common("fmi2SetReal", vrs, vals, Kind::Real, |var, x| var.check_value(x), |v, vr, x| v.reals[vr as usize] = x)
+    }
+    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+        self.set_common(
+            "fmi2SetInteger",
+            vrs,
+            vals,
+            Kind::Integer,
+            |var, x| var.check_value(x as f64).map(|_| (x, false)),
+            |v, vr, x| v.ints[vr as usize] = x,
+        )
+    }
+    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Status {
+        self.set_common("fmi2SetBoolean", vrs, vals, Kind::Boolean, |_, x| Ok((x, false)), |v, vr, x| v.bools[vr as usize] = x)
+    }
+    pub fn set_string(&mut self, vrs: &[u32], vals: &[&str]) -> Status {
+        let owned: Vec<usize> = (0..vals.len()).collect();
+        self.set_common("fmi2SetString", vrs, &owned, Kind::String, |_, i| Ok((i, false)), |v, vr, i| v.strings[vr as usize] = vals[i].to_string())
+    }
+
+    fn first_nonfinite_output(&self) -> Option<&'static Var> {
+        self.info
+            .variables
+            .iter()
+            .find(|v| v.kind == Kind::Real && matches!(v.causality, Causality::Output | Causality::CalculatedParameter) && !self.values.real(v.vr).is_finite())
+    }
+
+    // ---------------------------------------------------------------- stepping
+
+    /// Tolerance for matching `currentCommunicationPoint` with the internal time (float drift
+    /// of a master that adds up its steps).
+    fn time_tolerance(t: f64) -> f64 {
+        1e-9 * t.abs().max(1.0)
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        const F: &str = "fmi2DoStep";
+        if let Err(s) = self.check(F, mask::DO_STEP) {
+            return s;
+        }
+        if !t.is_finite() {
+            return self.fail(F, &format!("currentCommunicationPoint = {} is not finite", t));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(F, &format!("communicationStepSize = {} must be finite and > 0", h));
+        }
+        if (t - self.time).abs() > Self::time_tolerance(self.time) {
+            return self.fail(F, &format!("currentCommunicationPoint = {} does not match the FMU's time {} (the previous step ended there)", t, self.time));
+        }
+        if let Some(stop) = self.stop_time {
+            if self.time + h > stop + Self::time_tolerance(stop) {
+                return self.fail(F, &format!("step to {} would pass stopTime = {}", self.time + h, stop));
+            }
+        }
+        let model = match self.model.as_mut() {
+            Some(m) => m,
+            None => return self.fail(F, "model not initialised"),
+        };
+        let t0 = self.time;
+        match model.do_step(t0, h, &mut self.values) {
+            StepOutcome::Ok => {
+                self.time = t0 + h;
+                self.last_successful_time = self.time;
+                if let Some(v) = self.first_nonfinite_output() {
+                    let msg = format!("output {} became non-finite at t = {}", v.name, self.time);
+                    return self.fail(F, &msg);
+                }
+                Status::Ok
+            }
+            StepOutcome::Discard { message, last_successful_time } => {
+                self.time = last_successful_time;
+                self.last_successful_time = last_successful_time;
+                self.mode = Mode::StepFailed;
+                self.log(Status::Discard, 0, &format!("{}: {} (last successful time {})", F, message, last_successful_time));
+                Status::Discard
+            }
+            StepOutcome::Error(e) => self.fail(F, &e),
+        }
+    }
+
+    pub fn last_successful_time(&mut self) -> Result<f64, Status> {
+        self.check("fmi2GetRealStatus", mask::GET_STATUS)?;
+        Ok(self.last_successful_time)
+    }
+
+    pub fn check_status_call(&mut self, function: &str) -> Result<(), Status> {
+        self.check(function, mask::GET_STATUS)
+    }
+
+    /// Gate for functions whose capability flag is false: check the state, then refuse.
+    pub fn unsupported(&mut self, function: &str, m: u8, why: &str) -> Status {
+        if let Err(s) = self.check(function, m) {
+            return s;
+        }
+        self.fail(function, why)
+    }
+
+    // ---------------------------------------------------------------- FMU state
+
+    pub fn serialize(&mut self, function: &str) -> Result<Vec<u8>, Status> {
+        self.check(function, mask::FMU_STATE)?;
+        let mut b = Vec::with_capacity(256 + 16 * self.values.reals.len());
+        b.extend_from_slice(STATE_MAGIC);
+        put_bytes(&mut b, self.guid.as_bytes());
+        b.push(self.mode as u8);
+        b.push(self.init_dirty as u8);
+        for x in [self.time, self.last_successful_time, self.start_time, self.stop_time.unwrap_or(f64::NAN)] {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        b.push(self.stop_time.is_some() as u8);
+        b.extend_from_slice(&(self.values.reals.len() as u32).to_le_bytes());
+        for x in &self.values.reals {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        for x in &self.values.ints {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        for x in &self.values.bools {
+            b.push(*x as u8);
+        }
+        for s in &self.values.strings {
+            put_bytes(&mut b, s.as_bytes());
+        }
+        match &self.model {
+            Some(m) => {
+                b.push(1);
+                let mut st = Vec::new();
+                m.save_state(&mut st);
+                b.extend_from_slice(&(st.len() as u32).to_le_bytes());
+                for x in st {
+                    b.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            None => b.push(0),
+        }
+        let mut h = Fnv128::new();
+        h.write(&b);
+        b.extend_from_slice(&h.finish().to_le_bytes());
+        Ok(b)
+    }
+
+    pub fn deserialize(&mut self, function: &str, bytes: &[u8]) -> Status {
+        if let Err(s) = self.check(function, mask::FMU_STATE) {
+            return s;
+        }
+        match self.restore_bytes(bytes) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.fail(function, &e),
+        }
+    }
+
+    /// Check a serialized state without applying it.
+    pub fn validate_state(&self, bytes: &[u8]) -> Result<(), String> {
+        self.parse_state(bytes).map(|_| ())
+    }
+
+    fn parse_state(&self, bytes: &[u8]) -> Result<ParsedState, String> {
+        if bytes.len() < STATE_MAGIC.len() + 16 || &bytes[..8] != STATE_MAGIC {
+            return Err(format!("not a state of this FMU family ({} bytes, bad header)", bytes.len()));
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 16);
+        let mut h = Fnv128::new();
+        h.write(body);
+        if h.finish().to_le_bytes() != sum {
+            return Err(format!("state is truncated or corrupted ({} bytes, checksum mismatch)", bytes.len()));
+        }
+        let mut r = Reader { b: body, p: 8 };
+        let guid = r.bytes()?;
+        if guid != self.guid.as_bytes() {
+            return Err(format!(
+                "state was saved by another FMU (GUID {}), this is {} (GUID {})",
+                String::from_utf8_lossy(guid),
+                self.info.model_name,
+                self.guid
+            ));
+        }
+        let mode = Mode::from_u8(r.u8()?).ok_or("bad mode in state")?;
+        let init_dirty = r.u8()? != 0;
+        let time = r.f64()?;
+        let last = r.f64()?;
+        let start = r.f64()?;
+        let stop = r.f64()?;
+        let has_stop = r.u8()? != 0;
+        let n = r.u32()? as usize;
+        if n != self.values.reals.len() {
+            return Err("state has a different number of variables".into());
+        }
+        let mut values = Values::from_table(self.info.variables);
+        for i in 0..n {
+            values.reals[i] = r.f64()?;
+        }
+        for i in 0..n {
+            values.ints[i] = r.i32()?;
+        }
+        for i in 0..n {
+            values.bools[i] = r.u8()? != 0;
+        }
+        for i in 0..n {
+            values.strings[i] = String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "bad string in state")?;
+        }
+        let model = if r.u8()? == 1 {
+            let m = r.u32()? as usize;
+            let mut st = Vec::with_capacity(m.min(1 << 20));
+            for _ in 0..m {
+                st.push(r.f64()?);
+            }
+            Some(st)
+        } else {
+            None
+        };
+        if r.p != body.len() {
+            return Err("state has trailing bytes".into());
+        }
+        Ok(ParsedState { mode, init_dirty, time, last, start, stop: if has_stop { Some(stop) } else { None }, values, model })
+    }
+
+    fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let s = self.parse_state(bytes)?;
+        let model = match &s.model {
+            Some(st) => {
+                let mut m = (self.info.create)(&s.values)?;
+                m.restore_state(st)?;
+                Some(m)
+            }
+            None => None,
+        };
+        self.model = model;
+        self.values = s.values;
+        self.mode = s.mode;
+        self.init_dirty = s.init_dirty;
+        self.time = s.time;
+        self.last_successful_time = s.last;
+        self.start_time = s.start;
+        self.stop_time = s.stop;
+        Ok(())
+    }
+}
+
+struct ParsedState {
+    mode: Mode,
+    init_dirty: bool,
+    time: f64,
+    last: f64,
+    start: f64,
+    stop: Option<f64>,
+    values: Values,
+    model: Option<Vec<f64>>,
+}
+
+fn put_bytes(b: &mut Vec<u8>, s: &[u8]) {
+    b.extend_from_slice(&(s.len() as u32).to_le_bytes());
+    b.extend_from_slice(s);
+}
+
+struct Reader<'a> {
+    b: &'a [u8],
+    p: usize,
+}
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if self.p + n > self.b.len() {
+            return Err("state is truncated".into());
+        }
+        let s = &self.b[self.p..self.p + n];
+        self.p += n;
+        Ok(s)
+    }
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
+    }
+    fn i32(&mut self) -> Result<i32, String> {
+        Ok(i32::from_le_bytes(self.take(4)?.try_into().unwrap()))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn bytes(&mut self) -> Result<&'a [u8], String> {
+        let n = self.u32()? as usize;
+        self.take(n)
+    }
+}

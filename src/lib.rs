@@ -1,0 +1,9 @@
+//! Crane-dynamics FMUs: FMI 2.0 co-simulation units of hydraulically driven cranes, with the
+//! mechanics and the hydraulic drive as separate FMUs coupled by cylinder force and piston
+//! velocity. See README.md.
+
+pub mod components;
+pub mod fmi;
+pub mod models;
+pub mod package;
+pub mod solver;

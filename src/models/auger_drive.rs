@@ -1,0 +1,387 @@
+//! Seed 003 hydraulic-drive FMU: the luffing circuit of Fig. 8–9 (eq. 16–23).
+//!
+//! Fixed pump (with leakage) → pipe 1 (unloading valve to tank) → 4/3 DCV P→A (meter-in) →
+//! pipe 2 → check valve → pipe 3 + cap chamber; rod chamber + pipe 4 → counterbalance valve
+//! (piloted from the cap line) → pipe 5 → DCV B→T (meter-out) → pipe 6 → filter → tank.
+//! States: the six pipe pressures p1..p6 [Pa, gauge]. Inputs: piston velocity and position
+//! from the mechanics FMU (the position is extrapolated with the velocity inside the step),
+//! boom angle (the DCV closes at the target angle) and valve command.
+
+use crate::components::check_valve::CheckValve;
+use crate::components::counterbalance_valve::CounterbalanceValve;
+use crate::components::cylinder::Cylinder;
+use crate::components::directional_valve::DirectionalValve43;
+use crate::components::orifice::Orifice;
+use crate::components::pump::FixedPump;
+use crate::components::relief_valve::ReliefValve;
+use crate::components::volume::Volume;
+use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::{Rosenbrock23, Tolerances};
+use nalgebra::SVector;
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const VELOCITY: u32 = 1;
+    pub const POSITION: u32 = 2;
+    pub const ANGLE: u32 = 3;
+    pub const COMMAND: u32 = 4;
+    pub const FORCE: u32 = 5;
+    pub const P1: u32 = 6;
+    pub const P2: u32 = 7;
+    pub const P3: u32 = 8;
+    pub const P4: u32 = 9;
+    pub const P5: u32 = 10;
+    pub const P6: u32 = 11;
+    pub const Q_PUMP: u32 = 12;
+    pub const Q_LEAK: u32 = 13;
+    pub const Q_RELIEF: u32 = 14;
+    pub const Q_INLET: u32 = 15;
+    pub const Q_CHECK: u32 = 16;
+    pub const Q_CBV: u32 = 17;
+    pub const Q_OUTLET: u32 = 18;
+    pub const Q_FILTER: u32 = 19;
+    pub const OPENING: u32 = 20;
+    pub const CLOSED: u32 = 21;
+    pub const PUMP_SPEED: u32 = 22;
+    pub const PUMP_DISP: u32 = 23;
+    pub const PUMP_RLK: u32 = 24;
+    pub const PSET: u32 = 25;
+    pub const RRL: u32 = 26;
+    pub const BETA: u32 = 27;
+    pub const RHO: u32 = 28;
+    pub const CD: u32 = 29;
+    pub const A_IN: u32 = 30;
+    pub const A_OUT: u32 = 31;
+    pub const CLOSE_ANGLE: u32 = 32;
+    pub const CLOSE_TIME: u32 = 33;
+    pub const AUTO_CLOSE: u32 = 34;
+    pub const CV_CRACK: u32 = 35;
+    pub const CV_R: u32 = 36;
+    pub const CBV_CRACK: u32 = 37;
+    pub const CBV_RATIO: u32 = 38;
+    pub const CBV_BAND: u32 = 39;
+    pub const CBV_R: u32 = 40;
+    pub const R_FILTER: u32 = 41;
+    pub const V1: u32 = 42;
+    pub const V2: u32 = 43;
+    pub const V5: u32 = 44;
+    pub const V6: u32 = 45;
+    pub const V_CAP: u32 = 46;
+    pub const V_ROD: u32 = 47;
+    pub const D_PIS: u32 = 48;
+    pub const D_ROD: u32 = 49;
+    pub const STROKE: u32 = 50;
+    pub const FRICTION: u32 = 51;
+    pub const P_INIT: u32 = 52;
+    pub const RTOL: u32 = 53;
+    pub const Q_CAP: u32 = 54;
+}
+
+const P: &[u32] = &[vr::VELOCITY];
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::VELOCITY, "cylinder.velocity", 0.0, "m/s", "Piston velocity, positive extending; from the mechanics FMU").display("mm/s"),
+    Var::input(vr::POSITION, "cylinder.position", 0.0, "m", "Piston stroke position, 0 = boom horizontal; from the mechanics FMU").display("mm"),
+    Var::input(vr::ANGLE, "boom.angle", 0.0, "rad", "Boom angle; the directional valve closes when it reaches valve.close_angle").display("deg"),
+    Var::input(vr::COMMAND, "valve.command", 1.0, "", "Directional valve command: +1 raise (P-A, B-T open), 0 closed, -1 P-B, A-T").range(-1.0, 1.0).saturating(),
+    Var::output(vr::FORCE, "cylinder.force", "N", "Force of the cylinder on its eyes, positive pushing: p3*A_cap - p4*A_ann - r_f*v (seed 003, eq. 19)").display("kN").depends(P),
+    Var::output(vr::P1, "pump.pressure", "Pa", "Pressure in pipe 1 (pump outlet)").display("MPa"),
+    Var::output(vr::P2, "pipe2.pressure", "Pa", "Pressure in pipe 2 (between directional and check valve; pilot of the counterbalance valve)").display("MPa"),
+    Var::output(vr::P3, "cylinder.cap_pressure", "Pa", "Pressure in pipe 3 and the piston (cap) chamber").display("MPa"),
+    Var::output(vr::P4, "cylinder.rod_pressure", "Pa", "Pressure in pipe 4 and the rod chamber").display("MPa"),
+    Var::output(vr::P5, "pipe5.pressure", "Pa", "Pressure in pipe 5 (between counterbalance and directional valve)").display("MPa"),
+    Var::output(vr::P6, "pipe6.pressure", "Pa", "Pressure in pipe 6 (before the filter)").display("MPa"),
+    Var::output(vr::Q_PUMP, "pump.flow", "m3/s", "Geometric pump flow omega*Dp").display("L/min"),
+    Var::output(vr::Q_LEAK, "pump.leakage_flow", "m3/s", "Pump leakage p1/R_lk").display("L/min"),
+    Var::output(vr::Q_RELIEF, "unloading_valve.flow", "m3/s", "Flow over the unloading valve to tank").display("L/min"),
+    Var::output(vr::Q_INLET, "valve.inlet_flow", "m3/s", "Flow through the directional valve P-A (meter-in)").display("L/min"),
+    Var::output(vr::Q_CHECK, "check_valve.flow", "m3/s", "Flow through the check valve into pipe 3").display("L/min"),
+    Var::output(vr::Q_CBV, "counterbalance_valve.flow", "m3/s", "Flow from the rod side through the counterbalance valve").display("L/min"),
+    Var::output(vr::Q_OUTLET, "valve.outlet_flow", "m3/s", "Flow through the directional valve B-T (meter-out)").display("L/min"),
+    Var::output(vr::Q_FILTER, "filter.flow", "m3/s", "Flow through the return filter to tank").display("L/min"),
+    Var::output(vr::OPENING, "valve.opening", "", "Effective directional valve opening (command times closing ramp)"),
+    Var::bool_output(vr::CLOSED, "valve.closed", "True once the boom reached valve.close_angle and the valve closed"),
+    Var::param(vr::PUMP_SPEED, "pump.speed", 151.843_644_923_506_8, "rad/s", "Pump shaft speed (seed 003, Table 1: 1450 rpm)").display("rpm").positive(),
+    Var::param(vr::PUMP_DISP, "pump.displacement", 1.702_958_8e-5, "m3/rad", "Pump displacement (seed 003, Table 1: 107 ml/rev)").display("ml/rev").positive(),
+    Var::param(vr::PUMP_RLK, "pump.leakage_resistance", 1e12, "Pa.s/m3", "Pump leakage resistance R_lk (assumption)").positive(),
+    Var::param(vr::PSET, "unloading_valve.set_pressure", 2.5e7, "Pa", "Setting of the unloading valve (seed 003, Table 1: 25 MPa)").display("MPa").positive(),
+    Var::param(vr::RRL, "unloading_valve.resistance", 1e8, "Pa.s/m3", "Resistance of the unloading valve above its setting R_rl (assumption)").positive(),
+    Var::param(vr::BETA, "oil.bulk_modulus", 7e8, "Pa", "Bulk modulus of the oil (seed 003, Table 1)").display("MPa").positive(),
+    Var::param(vr::RHO, "oil.density", 870.0, "kg/m3", "Oil density (assumption)").positive(),
+    Var::param(vr::CD, "valve.discharge_coefficient", 0.7, "", "Discharge coefficient of the directional valve orifices (assumption)").positive().max(1.0),
+    Var::param(vr::A_IN, "valve.inlet_area", 1.86e-6, "m2", "Meter-in opening P-A at full command (assumption: sets the 232 s luffing time)").display("mm2").positive(),
+    Var::param(vr::A_OUT, "valve.outlet_area", 4e-6, "m2", "Meter-out opening B-T at full command (assumption)").display("mm2").positive(),
+    Var::param(vr::CLOSE_ANGLE, "valve.close_angle", std::f64::consts::FRAC_PI_2, "rad", "Boom angle at which the directional valve closes (seed 003: vertical)").display("deg"),
+    Var::param(vr::CLOSE_TIME, "valve.close_time", 0.1, "s", "Closing ramp of the directional valve (the seed closes it 'immediately')").positive(),
+    Var::bool_param(vr::AUTO_CLOSE, "valve.auto_close", true, "Close the directional valve when boom.angle reaches valve.close_angle"),
+    Var::param(vr::CV_CRACK, "check_valve.cracking_pressure", 1e5, "Pa", "Cracking pressure of the check valve (assumption)").display("MPa").min(0.0),
+    Var::param(vr::CV_R, "check_valve.resistance", 3e8, "Pa.s/m3", "Resistance of the open check valve (assumption)").positive(),
+    Var::param(vr::CBV_CRACK, "counterbalance_valve.crack_pressure", 4e6, "Pa", "Spring setting of the counterbalance valve (assumption: above the 2 MPa holding pressure)").display("MPa").positive(),
+    Var::param(vr::CBV_RATIO, "counterbalance_valve.pilot_ratio", 3.0, "", "Pilot area ratio of the counterbalance valve (assumption)").min(0.0),
+    Var::param(vr::CBV_BAND, "counterbalance_valve.opening_band", 1e6, "Pa", "Pressure rise from closed to fully open (assumption)").display("MPa").positive(),
+    Var::param(vr::CBV_R, "counterbalance_valve.resistance", 2.4e9, "Pa.s/m3", "Resistance of the open counterbalance valve (assumption: 0.3 MPa at 7.5 L/min)").positive(),
+    Var::param(vr::R_FILTER, "filter.resistance", 2e8, "Pa.s/m3", "Return filter resistance (assumption: 0.1 MPa at 30 L/min)").positive(),
+    Var::param(vr::V1, "pipe1.volume", 2e-3, "m3", "Volume of pipe 1 (assumption)").display("L").positive(),
+    Var::param(vr::V2, "pipe2.volume", 1e-3, "m3", "Volume of pipe 2 (assumption)").display("L").positive(),
+    Var::param(vr::V5, "pipe5.volume", 1e-3, "m3", "Volume of pipe 5 (assumption)").display("L").positive(),
+    Var::param(vr::V6, "pipe6.volume", 1e-3, "m3", "Volume of pipe 6 (assumption)").display("L").positive(),
+    Var::param(vr::V_CAP, "cylinder.cap_dead_volume", 0.5e-3, "m3", "Cap-side dead volume incl. pipe 3 (assumption)").display("L").positive(),
+    Var::param(vr::V_ROD, "cylinder.rod_dead_volume", 0.5e-3, "m3", "Rod-side dead volume incl. pipe 4 at full stroke (assumption)").display("L").positive(),
+    Var::param(vr::D_PIS, "cylinder.piston_diameter", 0.18, "m", "Piston diameter (seed 003, Table 1)").display("mm").positive(),
+    Var::param(vr::D_ROD, "cylinder.rod_diameter", 0.125, "m", "Rod diameter (seed 003, Table 1)").display("mm").positive(),
+    Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke (assumption; same as in the mechanics FMU)").positive(),
+    Var::param(vr::FRICTION, "cylinder.friction", 5e4, "N.s/m", "Viscous piston friction r_f (seed 003, eq. 19; value assumed)").min(0.0),
+    Var::param(vr::P_INIT, "initial_pressure", 0.0, "Pa", "Initial gauge pressure of all pipes and chambers").display("MPa").range(-1e5, 1e8),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::output(vr::Q_CAP, "cylinder.cap_flow", "m3/s", "Flow into the cap chamber (= check valve flow)").display("L/min"),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "AugerLuffingDrive",
+    identifier: "auger_luffing_drive",
+    description: "Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force",
+    source: "seed 003 (Dynamic analysis of auger driller during luffing motion by bond graph), Section 3, eq. 16-23, Table 1",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(AugerDrive::new(v)?)),
+    equations_html: "<p>States p1..p6 (gauge). p<sub>i</sub>' = &beta;<sub>eff</sub>(p<sub>i</sub>)/V<sub>i</sub> (&Sigma;Q<sub>in</sub> &minus; V<sub>i</sub>') (eq. 16&ndash;23).</p>\
+<ul><li>pipe 1: Q = &omega;D<sub>p</sub> &minus; p1/R<sub>lk</sub> &minus; max(0, p1 &minus; p<sub>set</sub>)/R<sub>rl</sub> &minus; Q<sub>vi</sub> (eq. 16)</li>\
+<li>pipe 2: Q<sub>vi</sub> &minus; Q<sub>cv</sub> (eq. 17); pipe 3 + cap chamber: Q<sub>cv</sub> &minus; A<sub>pis</sub>v (eq. 18)</li>\
+<li>F = p3 A<sub>pis</sub> &minus; p4 A<sub>ann</sub> &minus; r<sub>f</sub> v (eq. 19)</li>\
+<li>pipe 4 + rod chamber: A<sub>ann</sub>v &minus; Q<sub>bv</sub> (eq. 20); pipe 5: Q<sub>bv</sub> &minus; Q<sub>vo</sub> (eq. 21); pipe 6: Q<sub>vo</sub> &minus; p6/R<sub>fi</sub> (eq. 22)</li>\
+<li>Q<sub>vi</sub>, Q<sub>vo</sub>: turbulent orifices C<sub>d</sub>A&radic;(2&Delta;p/&rho;) of the directional valve; Q<sub>cv</sub> = max(0, &Delta;p &minus; p<sub>crack</sub>)/R<sub>cv</sub>; Q<sub>bv</sub> = x(p4 + a&middot;p2)&middot;(p4 &minus; p5)/R<sub>bv</sub></li></ul>",
+};
+
+/// Inputs held over one communication step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DriveInputs {
+    pub velocity: f64,
+    pub position: f64,
+    pub command: f64,
+}
+
+/// All flows [m³/s] at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DriveFlows {
+    pub pump: f64,
+    pub leakage: f64,
+    pub relief: f64,
+    pub inlet: f64,
+    pub check: f64,
+    pub counterbalance: f64,
+    pub outlet: f64,
+    pub filter: f64,
+    /// DCV P→B and A→T (negative command).
+    pub p_to_b: f64,
+    pub a_to_t: f64,
+    pub opening: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct AugerDrive {
+    pump: FixedPump,
+    unloading: ReliefValve,
+    valve: DirectionalValve43,
+    check: CheckValve,
+    cbv: CounterbalanceValve,
+    filter_resistance: f64,
+    oil: Volume,
+    cyl: Cylinder,
+    pipe_volumes: [f64; 4], // V1, V2, V5, V6
+    close_angle: f64,
+    close_time: f64,
+    auto_close: bool,
+    /// Time at which the valve started closing (NaN: not yet).
+    close_start: f64,
+    p: SVector<f64, 6>,
+    solver: Rosenbrock23<6>,
+}
+
+impl AugerDrive {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let cyl = Cylinder {
+            piston_diameter: v.real(vr::D_PIS),
+            rod_diameter: v.real(vr::D_ROD),
+            stroke: v.real(vr::STROKE),
+            cap_dead_volume: v.real(vr::V_CAP),
+            rod_dead_volume: v.real(vr::V_ROD),
+            friction: v.real(vr::FRICTION),
+        };
+        if cyl.rod_diameter >= cyl.piston_diameter {
+            return Err(format!("cylinder.rod_diameter = {} m must be smaller than cylinder.piston_diameter = {} m", cyl.rod_diameter, cyl.piston_diameter));
+        }
+        let orifice = Orifice { discharge_coefficient: v.real(vr::CD), density: v.real(vr::RHO), laminar_pressure: 1e4 };
+        let rtol = v.real(vr::RTOL);
+        let p0 = v.real(vr::P_INIT);
+        Ok(AugerDrive {
+            pump: FixedPump { displacement: v.real(vr::PUMP_DISP), speed: v.real(vr::PUMP_SPEED), leakage_resistance: v.real(vr::PUMP_RLK) },
+            unloading: ReliefValve { set_pressure: v.real(vr::PSET), resistance: v.real(vr::RRL) },
+            valve: DirectionalValve43 { orifice, inlet_area: v.real(vr::A_IN), outlet_area: v.real(vr::A_OUT) },
+            check: CheckValve { cracking_pressure: v.real(vr::CV_CRACK), resistance: v.real(vr::CV_R) },
+            cbv: CounterbalanceValve {
+                crack_pressure: v.real(vr::CBV_CRACK),
+                pilot_ratio: v.real(vr::CBV_RATIO),
+                opening_band: v.real(vr::CBV_BAND),
+                resistance: v.real(vr::CBV_R),
+                check: CheckValve { cracking_pressure: v.real(vr::CV_CRACK), resistance: v.real(vr::CV_R) },
+            },
+            filter_resistance: v.real(vr::R_FILTER),
+            oil: Volume { bulk_modulus: v.real(vr::BETA), cavitation_pressure: -1e5 },
+            cyl,
+            pipe_volumes: [v.real(vr::V1), v.real(vr::V2), v.real(vr::V5), v.real(vr::V6)],
+            close_angle: v.real(vr::CLOSE_ANGLE),
+            close_time: v.real(vr::CLOSE_TIME),
+            auto_close: v.boolean(vr::AUTO_CLOSE),
+            close_start: f64::NAN,
+            p: SVector::<f64, 6>::repeat(p0),
+            solver: Rosenbrock23::new(Tolerances::from_nominal(rtol, [1e6; 6]), 0.05),
+        })
+    }
+
+    pub fn cylinder(&self) -> &Cylinder {
+        &self.cyl
+    }
+    pub fn pressures(&self) -> SVector<f64, 6> {
+        self.p
+    }
+    pub fn set_pressures(&mut self, p: SVector<f64, 6>) {
+        self.p = p;
+    }
+
+    /// Closing factor of the directional valve at time `t` (1 open .. 0 closed).
+    fn close_factor(&self, t: f64) -> f64 {
+        if self.close_start.is_nan() {
+            1.0
+        } else {
+            1.0 - ((t - self.close_start) / self.close_time).clamp(0.0, 1.0)
+        }
+    }
+
+    /// Latch the valve closure when the boom reaches the target angle (checked at
+    /// communication points).
+    pub fn update_latch(&mut self, t: f64, angle: f64) {
+        if self.auto_close && self.close_start.is_nan() && angle >= self.close_angle {
+            self.close_start = t;
+        }
+    }
+
+    pub fn is_closed(&self, t: f64) -> bool {
+        self.close_factor(t) == 0.0
+    }
+
+    /// Flows at time `t`, pressures `p` (seed 003, eq. 16–22).
+    pub fn flows(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs) -> DriveFlows {
+        let u = inp.command.clamp(-1.0, 1.0);
+        let opening = if u > 0.0 { u * self.close_factor(t) } else { u };
+        let dcv = self.valve.flows(opening, p[0], p[1], p[4], p[5]);
+        DriveFlows {
+            pump: self.pump.ideal_flow(),
+            leakage: self.pump.leakage(p[0]),
+            relief: self.unloading.flow(p[0], 0.0),
+            inlet: dcv.p_to_a,
+            check: self.check.flow(p[1], p[2]),
+            counterbalance: self.cbv.flow(p[3], p[4], p[1]),
+            outlet: dcv.b_to_t,
+            filter: p[5] / self.filter_resistance,
+            p_to_b: dcv.p_to_b,
+            a_to_t: dcv.a_to_t,
+            opening,
+        }
+    }
+
+    /// Pressure rates at time `t`; `x` is the piston position at `t`.
+    pub fn rhs(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> SVector<f64, 6> {
+        let q = self.flows(t, p, inp);
+        let v = inp.velocity;
+        let [v1, v2, v5, v6] = self.pipe_volumes;
+        let a_cap = self.cyl.cap_area();
+        let a_ann = self.cyl.annulus_area();
+        SVector::<f64, 6>::from([
+            self.oil.pressure_rate(p[0], v1, q.pump - q.leakage - q.relief - q.inlet - q.p_to_b, 0.0), // eq. 16
+            self.oil.pressure_rate(p[1], v2, q.inlet - q.check - q.a_to_t, 0.0),                       // eq. 17
+            self.oil.pressure_rate(p[2], self.cyl.cap_volume(x), q.check, a_cap * v),                   // eq. 18
+            self.oil.pressure_rate(p[3], self.cyl.rod_volume(x), -q.counterbalance, -a_ann * v),        // eq. 20
+            self.oil.pressure_rate(p[4], v5, q.counterbalance - q.outlet + q.p_to_b, 0.0),              // eq. 21
+            self.oil.pressure_rate(p[5], v6, q.outlet + q.a_to_t - q.filter, 0.0),                      // eq. 22
+        ])
+    }
+
+    pub fn force(&self, p: &SVector<f64, 6>, velocity: f64) -> f64 {
+        self.cyl.force(p[2], p[3], velocity) // eq. 19
+    }
+
+    fn inputs(v: &Values) -> DriveInputs {
+        DriveInputs { velocity: v.real(vr::VELOCITY), position: v.real(vr::POSITION), command: v.real(vr::COMMAND) }
+    }
+
+    fn write_outputs(&self, t: f64, v: &mut Values, inp: &DriveInputs) {
+        let q = self.flows(t, &self.p, inp);
+        v.set_real(vr::FORCE, self.force(&self.p, inp.velocity));
+        for (k, id) in [vr::P1, vr::P2, vr::P3, vr::P4, vr::P5, vr::P6].iter().enumerate() {
+            v.set_real(*id, self.p[k]);
+        }
+        v.set_real(vr::Q_PUMP, q.pump);
+        v.set_real(vr::Q_LEAK, q.leakage);
+        v.set_real(vr::Q_RELIEF, q.relief);
+        v.set_real(vr::Q_INLET, q.inlet);
+        v.set_real(vr::Q_CHECK, q.check);
+        v.set_real(vr::Q_CAP, q.check);
+        v.set_real(vr::Q_CBV, q.counterbalance);
+        v.set_real(vr::Q_OUTLET, q.outlet);
+        v.set_real(vr::Q_FILTER, q.filter);
+        v.set_real(vr::OPENING, q.opening);
+        v.set_boolean(vr::CLOSED, self.is_closed(t));
+    }
+}
+
+impl Model for AugerDrive {
+    fn initialize(&mut self, time: f64, v: &mut Values) -> Result<(), String> {
+        self.p = SVector::<f64, 6>::repeat(v.real(vr::P_INIT));
+        self.close_start = f64::NAN;
+        self.update_latch(time, v.real(vr::ANGLE));
+        let inp = Self::inputs(v);
+        self.write_outputs(time, v, &inp);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let inp = Self::inputs(v);
+        self.update_latch(time, v.real(vr::ANGLE));
+        let mut p = self.p;
+        let mut solver = self.solver.clone();
+        let this = &*self;
+        // Position follows the held velocity inside the step, so chamber volumes match the
+        // piston flow A·v (no volume drift between communication points).
+        let mut f = |t: f64, p: &SVector<f64, 6>| this.rhs(t, p, &inp, inp.position + inp.velocity * (t - time));
+        let r = solver.integrate(&mut f, time, time + step, &mut p);
+        self.solver = solver;
+        self.p = p;
+        let t_end = match &r {
+            Ok(()) => time + step,
+            Err((_, t)) => *t,
+        };
+        self.write_outputs(t_end, v, &inp);
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.p.as_slice());
+        out.push(self.close_start);
+        out.push(self.solver.h_next);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        if d.len() != 8 {
+            return Err(format!("drive state has {} numbers, expected 8", d.len()));
+        }
+        self.p = SVector::<f64, 6>::from_column_slice(&d[..6]);
+        self.close_start = d[6];
+        self.solver.h_next = d[7];
+        Ok(())
+    }
+}

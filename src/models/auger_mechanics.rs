@@ -1,0 +1,272 @@
+//! Seed 003 mechanics FMU: the auger driller's rigid boom on joints A, C, P, luffed by the
+//! cylinder force from the drive FMU.
+//!
+//! States θ (boom angle, 0 = horizontal) and ω. Equation of motion about A (seed 003, eq. 6
+//! with ideal joints): `J_A·ω' = F·h(θ) + M_g(θ) + M_rest + F_stop·h(θ)`; joint forces from
+//! Newton's law for the centre of gravity. The boom starts resting on its transport rest at
+//! θ = 0 (an angular end stop) and the cylinder has a hard end stop at full stroke.
+
+use crate::components::end_stop::EndStop;
+use crate::components::luffing_boom::{LuffingGeometry, RigidBoom};
+use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::{Rosenbrock23, Tolerances};
+use nalgebra::{SVector, Vector2};
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const FORCE: u32 = 1;
+    pub const VELOCITY: u32 = 2;
+    pub const POSITION: u32 = 3;
+    pub const LENGTH: u32 = 4;
+    pub const ANGLE: u32 = 5;
+    pub const ANGULAR_VELOCITY: u32 = 6;
+    pub const LEVER_ARM: u32 = 7;
+    pub const JOINT_A_X: u32 = 8;
+    pub const JOINT_A_Y: u32 = 9;
+    pub const JOINT_A: u32 = 10;
+    pub const JOINT_C_X: u32 = 11;
+    pub const JOINT_C_Y: u32 = 12;
+    pub const JOINT_C: u32 = 13;
+    pub const GRAVITY_MOMENT: u32 = 14;
+    pub const STOP_MOMENT: u32 = 15;
+    pub const R1: u32 = 16;
+    pub const R3: u32 = 17;
+    pub const R4: u32 = 18;
+    pub const R2: u32 = 19;
+    pub const MASS: u32 = 20;
+    pub const INERTIA: u32 = 21;
+    pub const CG_X: u32 = 22;
+    pub const CG_Y: u32 = 23;
+    pub const GRAVITY: u32 = 24;
+    pub const STROKE: u32 = 25;
+    pub const STOP_K: u32 = 26;
+    pub const STOP_D: u32 = 27;
+    pub const REST_K: u32 = 28;
+    pub const REST_D: u32 = 29;
+    pub const ANGLE0: u32 = 30;
+    pub const RTOL: u32 = 31;
+    pub const ANGULAR_ACCELERATION: u32 = 32;
+}
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::FORCE, "cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
+    Var::output(vr::VELOCITY, "cylinder.velocity", "m/s", "Piston velocity = rate of the pin-to-pin length C-P, positive extending").display("mm/s"),
+    Var::output(vr::POSITION, "cylinder.position", "m", "Piston stroke position, 0 with the boom horizontal").display("mm"),
+    Var::output(vr::LENGTH, "cylinder.length", "m", "Cylinder pin-to-pin length C-P"),
+    Var::output(vr::ANGLE, "boom.angle", "rad", "Boom angle above horizontal (luffing angle)").display("deg"),
+    Var::output(vr::ANGULAR_VELOCITY, "boom.angular_velocity", "rad/s", "Boom angular velocity").display("deg/s"),
+    Var::output(vr::LEVER_ARM, "cylinder.lever_arm", "m", "Moment arm h of the cylinder force about joint A (h = dl/dtheta)"),
+    Var::output(vr::JOINT_A_X, "jointA.force_x", "N", "Force of joint A on the boom, horizontal component").display("kN"),
+    Var::output(vr::JOINT_A_Y, "jointA.force_y", "N", "Force of joint A on the boom, vertical component").display("kN"),
+    Var::output(vr::JOINT_A, "jointA.force", "N", "Magnitude of the constraint force of joint A").display("kN"),
+    Var::output(vr::JOINT_C_X, "jointC.force_x", "N", "Force of joint C on the cylinder, horizontal component").display("kN"),
+    Var::output(vr::JOINT_C_Y, "jointC.force_y", "N", "Force of joint C on the cylinder, vertical component").display("kN"),
+    Var::output(vr::JOINT_C, "jointC.force", "N", "Magnitude of the constraint force of joint C").display("kN"),
+    Var::output(vr::GRAVITY_MOMENT, "boom.gravity_moment", "N.m", "Moment of the boom weight about A (positive raising)").display("kN.m"),
+    Var::output(vr::STOP_MOMENT, "boom.stop_moment", "N.m", "Moment of the transport rest and the cylinder end stop about A").display("kN.m"),
+    Var::param(vr::R1, "geometry.r1", 1.05, "m", "Distance B-C (seed 003, Table 1; B lies under A)").positive(),
+    Var::param(vr::R3, "geometry.r3", 3.7, "m", "Distance A-P (seed 003, Table 1)").positive(),
+    Var::param(vr::R4, "geometry.r4", 1.4, "m", "Distance A-B (seed 003, Table 1)").positive(),
+    Var::calculated(vr::R2, "geometry.r2", "m", "Distance C-P with the boom horizontal (seed 003, Table 1: 2.997 m)"),
+    Var::param(vr::MASS, "boom.mass", 9.5e3, "kg", "Boom mass M_L (seed 003, Table 1)").positive(),
+    Var::param(vr::INERTIA, "boom.inertia", 2.74e4, "kg.m2", "Boom moment of inertia J_L about its centre of gravity (seed 003, Table 1)").positive(),
+    Var::param(vr::CG_X, "boom.cg_x", 5.8, "m", "Centre of gravity along A-P (assumption: calibrated to the 12.3 MPa peak cap pressure)").positive(),
+    Var::param(vr::CG_Y, "boom.cg_y", 0.21, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated to the 2 MPa rod pressure at 90 deg)"),
+    Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke from the horizontal boom to the end stop (assumption)").positive(),
+    Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stop at full stroke").positive(),
+    Var::param(vr::STOP_D, "cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stop").min(0.0),
+    Var::param(vr::REST_K, "rest.stiffness", 1e10, "N.m/rad", "Angular stiffness of the transport rest under the horizontal boom").positive(),
+    Var::param(vr::REST_D, "rest.damping", 6e7, "N.m.s/rad", "Angular damping of the transport rest").min(0.0),
+    Var::param(vr::ANGLE0, "boom.initial_angle", 0.0, "rad", "Boom angle at the start (0 = resting on the transport rest, solved for static equilibrium)").display("deg").range(0.0, 1.7),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Boom angular acceleration"),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "AugerLuffingMechanics",
+    identifier: "auger_luffing_mechanics",
+    description: "Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces",
+    source: "seed 003 (Dynamic analysis of auger driller during luffing motion by bond graph), Sections 2 and 5, Table 1",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(AugerMechanics::new(v)?)),
+    equations_html: "<p>States &theta;, &omega;. J<sub>A</sub>&omega;' = F&middot;h(&theta;) + M<sub>g</sub>(&theta;) + M<sub>rest</sub> + F<sub>stop</sub>&middot;h(&theta;), J<sub>A</sub> = J<sub>L</sub> + M<sub>L</sub>|r<sub>G</sub>|&sup2;.</p>\
+<p>Geometry (Table 1): A = (0,0), C = (r1, &minus;r4), P = r3(cos&theta;, sin&theta;); l = |CP|, h = dl/d&theta;, cylinder velocity l' = h&middot;&omega; (eq. 11).</p>\
+<p>Joint A: R<sub>A</sub> = M a<sub>G</sub> &minus; F&middot;e<sub>CP</sub> &minus; M g (eq. 6). Joint C: R<sub>C</sub> = F&middot;e<sub>CP</sub> (massless cylinder).</p>",
+};
+
+#[derive(Clone, Debug)]
+pub struct AugerMechanics {
+    geo: LuffingGeometry,
+    boom: RigidBoom,
+    inertia_a: f64,
+    rest: EndStop,
+    stop: EndStop,
+    l_min: f64,
+    l_max: f64,
+    y: SVector<f64, 2>,
+    solver: Rosenbrock23<2>,
+}
+
+/// Everything the equations give at one state.
+#[derive(Clone, Copy, Debug)]
+pub struct MechanicsState {
+    pub alpha: f64,
+    pub length: f64,
+    pub velocity: f64,
+    pub lever_arm: f64,
+    pub gravity_moment: f64,
+    pub stop_moment: f64,
+    pub joint_a: Vector2<f64>,
+    pub joint_c: Vector2<f64>,
+}
+
+impl AugerMechanics {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let geo = LuffingGeometry { r1: v.real(vr::R1), r3: v.real(vr::R3), r4: v.real(vr::R4) };
+        let boom = RigidBoom { mass: v.real(vr::MASS), inertia_cg: v.real(vr::INERTIA), cg: Vector2::new(v.real(vr::CG_X), v.real(vr::CG_Y)), gravity: v.real(vr::GRAVITY) };
+        let l_min = geo.cylinder(0.0).length;
+        let l_max = l_min + v.real(vr::STROKE);
+        // The end of stroke must be reachable: l_max below the largest possible length |AC| + r3.
+        let ac = (geo.r1 * geo.r1 + geo.r4 * geo.r4).sqrt();
+        if l_max >= ac + geo.r3 {
+            return Err(format!("cylinder.stroke = {} m is longer than the geometry allows (max {:.3} m)", v.real(vr::STROKE), ac + geo.r3 - l_min));
+        }
+        let rtol = v.real(vr::RTOL);
+        let theta0 = v.real(vr::ANGLE0);
+        if geo.cylinder(theta0).length > l_max {
+            return Err(format!("boom.initial_angle = {} rad is beyond the cylinder's full stroke", theta0));
+        }
+        Ok(AugerMechanics {
+            geo,
+            boom,
+            inertia_a: boom.inertia_a(),
+            rest: EndStop { stiffness: v.real(vr::REST_K), damping: v.real(vr::REST_D) },
+            stop: EndStop { stiffness: v.real(vr::STOP_K), damping: v.real(vr::STOP_D) },
+            l_min,
+            l_max,
+            y: SVector::<f64, 2>::new(theta0, 0.0),
+            solver: Rosenbrock23::new(Tolerances::from_nominal(rtol, [1.0, 0.01]), 0.05),
+        })
+    }
+
+    pub fn geometry(&self) -> &LuffingGeometry {
+        &self.geo
+    }
+    pub fn retracted_length(&self) -> f64 {
+        self.l_min
+    }
+
+    /// Equations at state (θ, ω) under cylinder force `force` (seed 003, eq. 6 and 11).
+    pub fn evaluate(&self, theta: f64, omega: f64, force: f64) -> MechanicsState {
+        let k = self.geo.cylinder(theta);
+        let velocity = k.lever_arm * omega;
+        let gravity_moment = self.boom.gravity_moment(theta);
+        let rest_moment = self.rest.force(-theta, -omega);
+        let stop_force = -self.stop.force(k.length - self.l_max, velocity);
+        let stop_moment = rest_moment + stop_force * k.lever_arm;
+        let cyl = force + stop_force;
+        let alpha = (cyl * k.lever_arm + gravity_moment + rest_moment) / self.inertia_a;
+        let f_p = k.axis * cyl;
+        // The rest acts as a joint-limit moment at A, so it adds no force to joint A.
+        let joint_a = self.boom.joint_force(theta, omega, alpha, f_p);
+        MechanicsState { alpha, length: k.length, velocity, lever_arm: k.lever_arm, gravity_moment, stop_moment, joint_a, joint_c: f_p }
+    }
+
+    pub fn rhs(&self, y: &SVector<f64, 2>, force: f64) -> SVector<f64, 2> {
+        SVector::<f64, 2>::new(y[1], self.evaluate(y[0], y[1], force).alpha)
+    }
+
+    pub fn state(&self) -> SVector<f64, 2> {
+        self.y
+    }
+    pub fn set_state(&mut self, y: SVector<f64, 2>) {
+        self.y = y;
+    }
+
+    /// Static equilibrium on the transport rest under `force` (Newton on the net moment).
+    fn settle_on_rest(&mut self, force: f64) {
+        let mut th = 0.0;
+        for _ in 0..20 {
+            let m = |t: f64| self.evaluate(t, 0.0, force).alpha;
+            let f0 = m(th);
+            if f0.abs() < 1e-14 {
+                break;
+            }
+            let d = 1e-9;
+            let df = (m(th + d) - f0) / d;
+            if df == 0.0 {
+                break;
+            }
+            th -= f0 / df;
+        }
+        // Only if the boom actually rests (net moment pushing it down at θ = 0).
+        if th < 0.0 {
+            self.y = SVector::<f64, 2>::new(th, 0.0);
+        }
+    }
+
+    fn write_outputs(&self, v: &mut Values, force: f64) {
+        let s = self.evaluate(self.y[0], self.y[1], force);
+        v.set_real(vr::VELOCITY, s.velocity);
+        v.set_real(vr::POSITION, s.length - self.l_min);
+        v.set_real(vr::LENGTH, s.length);
+        v.set_real(vr::ANGLE, self.y[0]);
+        v.set_real(vr::ANGULAR_VELOCITY, self.y[1]);
+        v.set_real(vr::ANGULAR_ACCELERATION, s.alpha);
+        v.set_real(vr::LEVER_ARM, s.lever_arm);
+        v.set_real(vr::JOINT_A_X, s.joint_a.x);
+        v.set_real(vr::JOINT_A_Y, s.joint_a.y);
+        v.set_real(vr::JOINT_A, s.joint_a.norm());
+        v.set_real(vr::JOINT_C_X, s.joint_c.x);
+        v.set_real(vr::JOINT_C_Y, s.joint_c.y);
+        v.set_real(vr::JOINT_C, s.joint_c.norm());
+        v.set_real(vr::GRAVITY_MOMENT, s.gravity_moment);
+        v.set_real(vr::STOP_MOMENT, s.stop_moment);
+        v.set_real(vr::R2, self.l_min);
+    }
+}
+
+impl Model for AugerMechanics {
+    fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
+        let force = v.real(vr::FORCE);
+        self.y = SVector::<f64, 2>::new(v.real(vr::ANGLE0), 0.0);
+        if self.y[0] == 0.0 {
+            self.settle_on_rest(force);
+        }
+        self.write_outputs(v, force);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let force = v.real(vr::FORCE);
+        let mut y = self.y;
+        let this = &*self;
+        let mut f = |_t: f64, y: &SVector<f64, 2>| this.rhs(y, force);
+        let mut solver = self.solver.clone();
+        let r = solver.integrate(&mut f, time, time + step, &mut y);
+        self.solver = solver;
+        self.y = y;
+        self.write_outputs(v, force);
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(&[self.y[0], self.y[1], self.solver.h_next]);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        if d.len() != 3 {
+            return Err(format!("mechanics state has {} numbers, expected 3", d.len()));
+        }
+        self.y = SVector::<f64, 2>::new(d[0], d[1]);
+        self.solver.h_next = d[2];
+        Ok(())
+    }
+}

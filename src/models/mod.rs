@@ -1,0 +1,10 @@
+//! The FMUs this crate builds. Each model is one file that declares its variable table and
+//! its equations; `ALL` lists them for the C API (selection by GUID) and the packager.
+
+pub mod auger_drive;
+pub mod auger_mechanics;
+
+use crate::fmi::model::ModelInfo;
+
+/// Every FMU in this library.
+pub static ALL: &[&ModelInfo] = &[&auger_mechanics::INFO, &auger_drive::INFO];

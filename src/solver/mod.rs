@@ -1,0 +1,12 @@
+//! Integrators used inside the FMUs.
+//!
+//! Hydraulic chambers and stiff end stops make the equations stiff (eigenvalues of −3000 1/s
+//! next to a 1–8 Hz mechanical mode), so an explicit method would need tiny steps or return
+//! garbage. [`Rosenbrock23`] is the L-stable linearly implicit Rosenbrock pair of Shampine and
+//! Reichelt (MATLAB's `ode23s`): one LU of `I − h·d·J` per step, order 2 with an order-3 error
+//! estimate and adaptive step size. Its whole state is the state vector and the next step size,
+//! so `fmi2GetFMUstate` saves it exactly and a restored instance continues bit for bit.
+//! Fixed-size `nalgebra` vectors keep the step free of heap allocation.
+
+mod rosenbrock;
+pub use rosenbrock::{Rosenbrock23, SolveError, Tolerances};
