@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{a8109d5a-673c-5fdb-3d34-e32b59af4dbf}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{f4c7b2b6-8369-191c-906d-f869b34b686a}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -191,7 +191,7 @@
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="valve.outlet_area" valueReference="31" description="Meter-out opening B-T at full command (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m2" displayUnit="mm2" min="0.0" start="4e-6"/>
+      <Real unit="m2" displayUnit="mm2" min="0.0" start="8e-6"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="valve.close_angle" valueReference="32" description="Boom angle at which the directional valve closes (seed 003: vertical)" causality="parameter" variability="fixed">
@@ -270,8 +270,8 @@
       <Real unit="m" min="0.0" start="2.25"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="cylinder.friction" valueReference="51" description="Viscous piston friction r_f (seed 003, eq. 19; value assumed)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="50000.0"/>
+    <ScalarVariable name="cylinder.friction" valueReference="51" description="Viscous piston friction r_f (seed 003, eq. 19; assumption: calibrated to the measured 30 s settling after closure)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="150000.0"/>
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="initial_pressure" valueReference="52" description="Initial gauge pressure of all pipes and chambers" causality="parameter" variability="fixed">

@@ -1,0 +1,187 @@
+"""Co-simulation master for the crane FMU pairs, on fmpy.fmi2.FMU2Slave.
+
+Couples a mechanics FMU and a drive FMU by connecting variables of the same name
+(output of one = input of the other), with Jacobi or Gauss-Seidel ordering and zero-order
+hold of the exchanged values. Used by the demo, the tests and the coupling study.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DIST = os.path.join(ROOT, "dist")
+
+
+def fmu_path(name: str) -> str:
+    return os.path.join(DIST, name + ".fmu")
+
+
+class Slave:
+    """One FMU instance with name-based access."""
+
+    def __init__(self, path: str, instance_name: str | None = None, logger=None):
+        self.path = path
+        self.md = read_model_description(path)
+        self.unzipdir = extract(path)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
+        kwargs = {}
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name or self.md.modelName,
+            **kwargs,
+        )
+        self.messages: list[tuple[int, str]] = []
+
+        def log(_env, _name, status, _cat, message):
+            self.messages.append((status, message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)))
+
+        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
+        self._logger = log
+        self.fmu.instantiate(loggingOn=False, callbacks=None)
+
+    @property
+    def inputs(self):
+        return [v.name for v in self.md.modelVariables if v.causality == "input"]
+
+    @property
+    def outputs(self):
+        return [v.name for v in self.md.modelVariables if v.causality == "output"]
+
+    def set(self, **values):
+        reals, bools, ints = {}, {}, {}
+        for k, x in values.items():
+            name = k.replace("__", ".")
+            t = self.vars[name].type
+            if t == "Boolean":
+                bools[self.vr[name]] = bool(x)
+            elif t == "Integer":
+                ints[self.vr[name]] = int(x)
+            else:
+                reals[self.vr[name]] = float(x)
+        if reals:
+            self.fmu.setReal(list(reals), list(reals.values()))
+        if bools:
+            self.fmu.setBoolean(list(bools), list(bools.values()))
+        if ints:
+            self.fmu.setInteger(list(ints), list(ints.values()))
+
+    def set_by_name(self, values: dict):
+        self.set(**{k.replace(".", "__"): v for k, v in values.items()})
+
+    def get(self, names):
+        real = [n for n in names if self.vars[n].type == "Real"]
+        out = dict(zip(real, self.fmu.getReal([self.vr[n] for n in real]))) if real else {}
+        for n in names:
+            if self.vars[n].type == "Boolean":
+                out[n] = self.fmu.getBoolean([self.vr[n]])[0]
+        return out
+
+    def free(self):
+        try:
+            self.fmu.terminate()
+        except Exception:
+            pass
+        self.fmu.freeInstance()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+@dataclass
+class Result:
+    time: np.ndarray
+    data: dict = field(default_factory=dict)
+
+    def __getitem__(self, k):
+        return self.data[k]
+
+    def to_csv(self, path):
+        names = list(self.data)
+        arr = np.column_stack([self.time] + [self.data[n] for n in names])
+        np.savetxt(path, arr, delimiter=",", header=",".join(["time"] + names), comments="")
+
+
+def connections(a: Slave, b: Slave):
+    """Name-matched connections: (src, dst, name) for outputs of one that are inputs of the other."""
+    con = []
+    for n in a.outputs:
+        if n in b.inputs:
+            con.append((a, b, n))
+    for n in b.outputs:
+        if n in a.inputs:
+            con.append((b, a, n))
+    return con
+
+
+def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme: str = "gauss-seidel",
+               mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
+               record_every: float | None = None, stop_when=None):
+    """Run the pair from 0 to stop_time with communication step `step`.
+
+    scheme: "jacobi" (both step on the values of the last communication point) or
+    "gauss-seidel" (mechanics first; the drive then sees the new piston motion).
+    """
+    con = connections(mech, drive)
+    m2d = [n for (s, d, n) in con if s is mech]
+    d2m = [n for (s, d, n) in con if s is drive]
+    for s, params in ((mech, mech_params), (drive, drive_params)):
+        s.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
+        if params:
+            s.set_by_name(params)
+    if drive_inputs:
+        drive.set_by_name(drive_inputs)
+    mech.fmu.enterInitializationMode()
+    drive.fmu.enterInitializationMode()
+    # Initial exchange (a few sweeps: the drive force depends on the piston velocity).
+    for _ in range(3):
+        mech.set_by_name(drive.get(d2m))
+        drive.set_by_name(mech.get(m2d))
+    mech.fmu.exitInitializationMode()
+    drive.fmu.exitInitializationMode()
+    mech.set_by_name(drive.get(d2m))
+    drive.set_by_name(mech.get(m2d))
+
+    rec_names_m = mech.outputs
+    rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real"]
+    n_steps = int(round(stop_time / step))
+    every = max(1, int(round((record_every or step) / step)))
+    times, rows = [], []
+
+    def record(t):
+        row = mech.get(rec_names_m)
+        row.update({("drive." + n if n in row else n): x for n, x in drive.get(rec_names_d).items()})
+        times.append(t)
+        rows.append(row)
+
+    record(0.0)
+    t = 0.0
+    for k in range(n_steps):
+        if scheme == "jacobi":
+            um = drive.get(d2m)
+            ud = mech.get(m2d)
+            mech.set_by_name(um)
+            drive.set_by_name(ud)
+            mech.fmu.doStep(t, step)
+            drive.fmu.doStep(t, step)
+        else:
+            mech.set_by_name(drive.get(d2m))
+            mech.fmu.doStep(t, step)
+            drive.set_by_name(mech.get(m2d))
+            drive.fmu.doStep(t, step)
+        t = (k + 1) * step
+        if (k + 1) % every == 0 or k == n_steps - 1:
+            record(t)
+        if stop_when is not None and stop_when(rows[-1]):
+            break
+    data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
+    return Result(np.array(times), data)
