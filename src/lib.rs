@@ -6,4 +6,5 @@ pub mod components;
 pub mod fmi;
 pub mod models;
 pub mod package;
+pub mod reference;
 pub mod solver;

@@ -14,12 +14,17 @@ pub mod pump;
 pub mod relief_valve;
 pub mod volume;
 
-/// Smooth ramp `max(0, x)` with a rounding width `w` (same units as `x`): `(x + sqrt(x² + w²))/2`.
-/// Keeps valve characteristics differentiable for the implicit integrator; the error is
-/// `w²/(4|x|)` far from the corner.
+/// Ramp `max(0, x)` rounded by a parabola within `|x| < w` (same units as `x`): continuously
+/// differentiable for the implicit integrator, and exact (no leakage) outside the band.
 #[inline]
 pub fn smooth_ramp(x: f64, w: f64) -> f64 {
-    0.5 * (x + (x * x + w * w).sqrt())
+    if x <= -w {
+        0.0
+    } else if x >= w {
+        x
+    } else {
+        (x + w) * (x + w) / (4.0 * w)
+    }
 }
 
 /// Smooth clamp of `x` to `[0, 1]` with rounding width `w`.

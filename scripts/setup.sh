@@ -1,0 +1,21 @@
+# Sourced by run-demo.sh and run-tests.sh: make sure a fresh machine has what the build and the
+# Python harness need. Debian's libclang-dev is needed at build time by fmi-sys (bindgen).
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+
+if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ls /usr/lib/x86_64-linux-gnu/libclang-*.so* >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+        echo "== installing libclang-dev (needed by bindgen in fmi-sys)"
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null
+    else
+        echo "error: libclang is missing; install it (Debian: sudo apt-get install libclang-dev)" >&2
+        exit 1
+    fi
+fi
+
+if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest" >/dev/null 2>&1; then
+    echo "== installing Python packages (requirements.txt)"
+    python3 -m pip install -q -r requirements.txt
+fi

@@ -1,0 +1,62 @@
+//! `cargo run --release --bin reference -- [--stop 300] [--dt 0.01] [--rtol 1e-9] [--out results/seed003_reference.csv]`
+//!
+//! Monolithic reference of the seed-003 luffing system (both FMUs' equations in one 8-state
+//! ODE, valve latch located in continuous time): writes the CSV (header row of names, SI
+//! units) and prints the latch time, peaks and wall time.
+
+use crane_fmu::reference::seed003_reference_default;
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn arg(args: &[String], name: &str) -> Option<String> {
+    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).cloned()
+}
+
+fn num(args: &[String], name: &str, default: f64) -> f64 {
+    match arg(args, name) {
+        None => default,
+        Some(s) => s.parse().unwrap_or_else(|_| {
+            eprintln!("error: {} needs a number, got {:?}", name, s);
+            std::process::exit(2)
+        }),
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("usage: reference [--stop 300] [--dt 0.01] [--rtol 1e-9] [--out results/seed003_reference.csv]");
+        return;
+    }
+    let stop = num(&args, "--stop", 300.0);
+    let dt = num(&args, "--dt", 0.01);
+    let rtol = num(&args, "--rtol", 1e-9);
+    let out = PathBuf::from(arg(&args, "--out").unwrap_or_else(|| "results/seed003_reference.csv".into()));
+    if !(stop > 0.0 && dt > 0.0 && rtol > 0.0) {
+        eprintln!("error: --stop, --dt and --rtol must be positive");
+        std::process::exit(2);
+    }
+    let t0 = Instant::now();
+    let r = seed003_reference_default(stop, rtol, dt);
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(d) = out.parent() {
+        if !d.as_os_str().is_empty() {
+            std::fs::create_dir_all(d).expect("create output directory");
+        }
+    }
+    let f = std::fs::File::create(&out).unwrap_or_else(|e| {
+        eprintln!("error: {}: {}", out.display(), e);
+        std::process::exit(1)
+    });
+    r.write_csv(std::io::BufWriter::new(f)).expect("write CSV");
+    match r.latch_time {
+        Some(t) => println!("latch_time {:.9} s", t),
+        None => println!("latch_time none"),
+    }
+    println!("peak_cap_pressure {:.6} MPa", r.peak_cap_pressure() / 1e6);
+    println!("peak_joint_a {:.6} kN", r.peak_joint_a() / 1e3);
+    println!("final_angle {:.6} deg", r.angle.last().unwrap().to_degrees());
+    println!("steps {} rejected {}", r.n_steps, r.n_rejected);
+    println!("rows {} -> {}", r.len(), out.display());
+    println!("wall_time {:.3} s", wall);
+}

@@ -1,0 +1,302 @@
+//! Monolithic reference of the seed-003 auger-driller luffing system.
+//!
+//! The co-simulation couples the mechanics FMU ([`AugerMechanics`]) and the drive FMU
+//! ([`AugerDrive`]) through the cylinder force and the piston motion, held constant over each
+//! communication step. This module assembles the *same* component equations into one ODE
+//! with the 8 states `y = [θ, ω, p1..p6]` and integrates it with [`Rosenbrock23`] at a tight
+//! tolerance, so the difference between a co-simulation and this reference is the coupling
+//! error (plus the FMUs' own integration error at their tolerance).
+//!
+//! Coupling inside the reference, exact at every time:
+//! * cylinder force `F = drive.force(p, v)` with piston velocity `v = h(θ)·ω` (the force has
+//!   direct feedthrough of `v` through the friction term);
+//! * piston position `x = l(θ) − l_min` from the mechanics kinematics (the drive FMU
+//!   extrapolates it linearly from the communication point);
+//! * valve command 1;
+//! * the directional-valve closing latch is located in continuous time: the crossing of
+//!   `valve.close_angle` is bisected to [`LATCH_TIME_TOLERANCE`] and the latch is set at that
+//!   time (the drive FMU only checks `boom.angle` at communication points). The start and the
+//!   end of the closing ramp are integrator breakpoints.
+
+use crate::fmi::model::{Model, Values};
+use crate::models::auger_drive::{self, AugerDrive, DriveInputs};
+use crate::models::auger_mechanics::{self, AugerMechanics};
+use crate::solver::{Rosenbrock23, SolveError, Tolerances};
+use nalgebra::{SVector, Vector2};
+use std::io::Write;
+
+/// State vector of the monolithic system: θ, ω, p1..p6.
+pub type State = SVector<f64, 8>;
+
+/// Width of the final bisection interval of the valve-closing crossing [s].
+pub const LATCH_TIME_TOLERANCE: f64 = 1e-8;
+
+/// Time series of the reference on its output grid (`time[k] = k·output_dt`, last point at
+/// the stop time), plus the latch time.
+#[derive(Clone, Debug, Default)]
+pub struct ReferenceResult {
+    pub time: Vec<f64>,
+    /// Boom angle θ [rad].
+    pub angle: Vec<f64>,
+    /// Boom angular velocity ω [rad/s].
+    pub angular_velocity: Vec<f64>,
+    /// Cylinder force from the drive, `p3·A_cap − p4·A_ann − r_f·v` [N].
+    pub force: Vec<f64>,
+    /// Piston velocity `h(θ)·ω` [m/s].
+    pub velocity: Vec<f64>,
+    /// Piston position `l(θ) − l_min` [m].
+    pub position: Vec<f64>,
+    /// Pipe pressures p1..p6 [Pa gauge]; `pressures[2]` is the cap pressure p3.
+    pub pressures: [Vec<f64>; 6],
+    /// Magnitude of the joint-A constraint force [N].
+    pub joint_a: Vec<f64>,
+    /// Time at which the boom reached `valve.close_angle` and the valve started closing
+    /// (`None`: not reached, or `valve.auto_close` false).
+    pub latch_time: Option<f64>,
+    /// Integrator statistics (accepted, rejected steps).
+    pub n_steps: u64,
+    pub n_rejected: u64,
+}
+
+/// Column names of [`ReferenceResult::write_csv`] (FMU variable names where one exists).
+pub const CSV_COLUMNS: [&str; 13] = [
+    "time",
+    "boom.angle",
+    "boom.angular_velocity",
+    "cylinder.force",
+    "cylinder.velocity",
+    "cylinder.position",
+    "pump.pressure",
+    "pipe2.pressure",
+    "cylinder.cap_pressure",
+    "cylinder.rod_pressure",
+    "pipe5.pressure",
+    "pipe6.pressure",
+    "jointA.force",
+];
+
+impl ReferenceResult {
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+    /// Row `k` in the order of [`CSV_COLUMNS`].
+    pub fn row(&self, k: usize) -> [f64; 13] {
+        let p = &self.pressures;
+        [
+            self.time[k],
+            self.angle[k],
+            self.angular_velocity[k],
+            self.force[k],
+            self.velocity[k],
+            self.position[k],
+            p[0][k],
+            p[1][k],
+            p[2][k],
+            p[3][k],
+            p[4][k],
+            p[5][k],
+            self.joint_a[k],
+        ]
+    }
+    /// CSV with a header row of [`CSV_COLUMNS`]; SI units.
+    pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
+        writeln!(w, "{}", CSV_COLUMNS.join(","))?;
+        for k in 0..self.len() {
+            let r = self.row(k);
+            let s: Vec<String> = r.iter().map(|x| format!("{:.12e}", x)).collect();
+            writeln!(w, "{}", s.join(","))?;
+        }
+        Ok(())
+    }
+    /// Largest cap pressure p3 [Pa].
+    pub fn peak_cap_pressure(&self) -> f64 {
+        self.pressures[2].iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// Largest joint-A force [N].
+    pub fn peak_joint_a(&self) -> f64 {
+        self.joint_a.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// The assembled 8-state system.
+pub struct Seed003System {
+    pub mech: AugerMechanics,
+    pub drive: AugerDrive,
+    pub l_min: f64,
+    pub command: f64,
+}
+
+/// Derived quantities at one state.
+#[derive(Clone, Copy, Debug)]
+pub struct Coupled {
+    pub force: f64,
+    pub velocity: f64,
+    pub position: f64,
+    pub alpha: f64,
+    pub joint_a: Vector2<f64>,
+    pub lever_arm: f64,
+    pub gravity_moment: f64,
+}
+
+impl Seed003System {
+    fn pressures(y: &State) -> SVector<f64, 6> {
+        SVector::<f64, 6>::from_column_slice(&y.as_slice()[2..8])
+    }
+
+    /// Coupling quantities at state `y` (no time dependence).
+    pub fn coupled(&self, y: &State) -> Coupled {
+        let (theta, omega) = (y[0], y[1]);
+        let k = self.mech.geometry().cylinder(theta);
+        let velocity = k.lever_arm * omega;
+        let position = k.length - self.l_min;
+        let force = self.drive.force(&Self::pressures(y), velocity);
+        let s = self.mech.evaluate(theta, omega, force);
+        Coupled { force, velocity, position, alpha: s.alpha, joint_a: s.joint_a, lever_arm: s.lever_arm, gravity_moment: s.gravity_moment }
+    }
+
+    /// Right-hand side of the monolithic ODE at time `t`.
+    pub fn rhs(&self, t: f64, y: &State) -> State {
+        let c = self.coupled(y);
+        let p = Self::pressures(y);
+        let mech = self.mech.rhs(&Vector2::new(y[0], y[1]), c.force);
+        let inp = DriveInputs { velocity: c.velocity, position: c.position, command: self.command };
+        let dp = self.drive.rhs(t, &p, &inp, c.position);
+        let mut out = State::zeros();
+        out[0] = mech[0];
+        out[1] = mech[1];
+        for i in 0..6 {
+            out[2 + i] = dp[i];
+        }
+        out
+    }
+
+    /// Integrate from `t0` to `t1`, stopping exactly at every breakpoint inside the interval.
+    fn integrate(&self, solver: &mut Rosenbrock23<8>, t0: f64, t1: f64, y: &mut State, breakpoints: &[f64]) -> Result<(), (SolveError, f64)> {
+        let mut f = |t: f64, y: &State| self.rhs(t, y);
+        let mut t = t0;
+        for &b in breakpoints {
+            if b > t && b < t1 {
+                solver.integrate(&mut f, t, b, y)?;
+                t = b;
+            }
+        }
+        solver.integrate(&mut f, t, t1, y)
+    }
+}
+
+/// Monolithic reference of the seed-003 system from the two FMUs' parameter values
+/// (`Values::from_table(auger_mechanics::VARIABLES)` and `..auger_drive::VARIABLES`, possibly
+/// modified), from 0 to `stop_time`, relative tolerance `rtol`, output every `output_dt`.
+///
+/// Initial state as in the co-simulation: pressures at `initial_pressure`, the boom settled on
+/// its transport rest under the initial cylinder force (mechanics `initialize`).
+///
+/// Panics when the parameters are rejected by the models or the integrator fails (a
+/// reference that cannot be computed is a bug to be seen, not a value to be used).
+pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time: f64, rtol: f64, output_dt: f64) -> ReferenceResult {
+    assert!(stop_time > 0.0 && output_dt > 0.0 && rtol > 0.0);
+    let mut mech = AugerMechanics::new(mech_values).expect("mechanics parameters");
+    let mut drive = AugerDrive::new(drive_values).expect("drive parameters");
+    let close_angle = drive_values.real(auger_drive::vr::CLOSE_ANGLE);
+    let close_time = drive_values.real(auger_drive::vr::CLOSE_TIME);
+    let auto_close = drive_values.boolean(auger_drive::vr::AUTO_CLOSE);
+    let command = drive_values.real(auger_drive::vr::COMMAND).clamp(-1.0, 1.0);
+
+    // Initial state: as the co-simulation master's initial exchange (velocity 0).
+    let p0 = drive.pressures();
+    let f0 = drive.force(&p0, 0.0);
+    let mut mv = mech_values.clone();
+    mv.set_real(auger_mechanics::vr::FORCE, f0);
+    mech.initialize(0.0, &mut mv).expect("mechanics initialisation");
+    let y_mech = mech.state();
+    let mut y = State::zeros();
+    y[0] = y_mech[0];
+    y[1] = y_mech[1];
+    for i in 0..6 {
+        y[2 + i] = p0[i];
+    }
+
+    let l_min = mech.retracted_length();
+    let mut latch_time = None;
+    if auto_close && y[0] >= close_angle {
+        drive.update_latch(0.0, y[0]);
+        latch_time = Some(0.0);
+    }
+    let mut sys = Seed003System { mech, drive, l_min, command };
+
+    let tol = Tolerances::from_nominal(rtol, [1.0, 0.01, 1e6, 1e6, 1e6, 1e6, 1e6, 1e6]);
+    let mut solver = Rosenbrock23::<8>::new(tol, 0.05);
+    solver.max_steps = 10_000_000;
+
+    let n_out = (stop_time / output_dt - 1e-9).ceil() as usize;
+    let mut res = ReferenceResult::default();
+    let push = |res: &mut ReferenceResult, sys: &Seed003System, t: f64, y: &State| {
+        let c = sys.coupled(y);
+        res.time.push(t);
+        res.angle.push(y[0]);
+        res.angular_velocity.push(y[1]);
+        res.force.push(c.force);
+        res.velocity.push(c.velocity);
+        res.position.push(c.position);
+        for i in 0..6 {
+            res.pressures[i].push(y[2 + i]);
+        }
+        res.joint_a.push(c.joint_a.norm());
+    };
+    push(&mut res, &sys, 0.0, &y);
+
+    let mut t = 0.0;
+    for k in 1..=n_out {
+        let t_next = if k == n_out { stop_time } else { k as f64 * output_dt };
+        let bps: Vec<f64> = latch_time.map(|tl| vec![tl + close_time]).unwrap_or_default();
+        let y_start = y;
+        let solver_start = solver.clone();
+        sys.integrate(&mut solver, t, t_next, &mut y, &bps).unwrap_or_else(fail);
+        if auto_close && latch_time.is_none() && y[0] >= close_angle {
+            // The boom crossed the closing angle in (t, t_next]: bisect, advancing the lower
+            // end (angle below) with its state, on the latch-free equations.
+            let (mut lo, mut hi) = (t, t_next);
+            let mut y_lo = y_start;
+            let mut s_lo = solver_start;
+            while hi - lo > LATCH_TIME_TOLERANCE {
+                let mid = 0.5 * (lo + hi);
+                let mut ym = y_lo;
+                let mut sm = s_lo.clone();
+                sys.integrate(&mut sm, lo, mid, &mut ym, &[]).unwrap_or_else(fail);
+                if ym[0] >= close_angle {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                    y_lo = ym;
+                    s_lo = sm;
+                }
+            }
+            let tl = 0.5 * (lo + hi);
+            let mut s = s_lo;
+            y = y_lo;
+            sys.integrate(&mut s, lo, tl, &mut y, &[]).unwrap_or_else(fail);
+            sys.drive.update_latch(tl, close_angle);
+            latch_time = Some(tl);
+            sys.integrate(&mut s, tl, t_next, &mut y, &[tl + close_time]).unwrap_or_else(fail);
+            solver = s;
+        }
+        t = t_next;
+        push(&mut res, &sys, t, &y);
+    }
+    res.latch_time = latch_time;
+    res.n_steps = solver.n_steps;
+    res.n_rejected = solver.n_rejected;
+    res
+}
+
+fn fail((e, t): (SolveError, f64)) {
+    panic!("seed-003 reference: {} (t = {} s)", e, t)
+}
+
+/// [`seed003_reference`] with the FMUs' default parameters.
+pub fn seed003_reference_default(stop_time: f64, rtol: f64, output_dt: f64) -> ReferenceResult {
+    seed003_reference(&Values::from_table(auger_mechanics::VARIABLES), &Values::from_table(auger_drive::VARIABLES), stop_time, rtol, output_dt)
+}
