@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{f4c7b2b6-8369-191c-906d-f869b34b686a}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="auger_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{2c67a242-a9fc-d305-6db0-770da6f31fe9}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="auger_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -298,12 +298,12 @@
       <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
+      <Unknown index="16" dependencies="5"/>
       <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
+      <Unknown index="19" dependencies="5"/>
       <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
+      <Unknown index="21" dependencies="5"/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="55" dependencies=""/>
     </Outputs>

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{76e1cfba-624c-9f91-30c9-6f3ffc175b7d}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="auger_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{38bacda6-8929-9dbc-361b-8af0b3a9eb7d}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="auger_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -205,15 +205,15 @@
       <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
+      <Unknown index="9" dependencies="2"/>
+      <Unknown index="10" dependencies="2"/>
+      <Unknown index="11" dependencies="2"/>
+      <Unknown index="12" dependencies="2"/>
+      <Unknown index="13" dependencies="2"/>
+      <Unknown index="14" dependencies="2"/>
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
+      <Unknown index="33" dependencies="2"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>

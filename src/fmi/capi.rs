@@ -8,6 +8,8 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::instance::{mask, Instance, Logger, SavedState, Status};
+#[allow(unused_imports)]
+use super::model::Capabilities;
 use super::model::ModelInfo;
 use fmi::fmi2::binding as b;
 use std::ffi::{c_char, c_void, CStr, CString};
@@ -502,31 +504,44 @@ const _: b::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: b::fmi2Component,
-    _unknown: *const b::fmi2ValueReference,
-    _n_unknown: usize,
-    _known: *const b::fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const b::fmi2Real,
-    _dv_unknown: *mut b::fmi2Real,
+    unknown: *const b::fmi2ValueReference,
+    n_unknown: usize,
+    known: *const b::fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const b::fmi2Real,
+    dv_unknown: *mut b::fmi2Real,
 ) -> b::fmi2Status {
-    with(c, "fmi2GetDirectionalDerivative", |i| {
-        i.unsupported("fmi2GetDirectionalDerivative", mask::DIRECTIONAL, "not provided (providesDirectionalDerivative = false)")
+    const F: &str = "fmi2GetDirectionalDerivative";
+    with(c, F, |i| {
+        let u = tryst!(slice(i, F, "vUnknown_ref", unknown, n_unknown));
+        let k = tryst!(slice(i, F, "vKnown_ref", known, n_known));
+        let dk = tryst!(slice(i, F, "dvKnown", dv_known, n_known));
+        let du = tryst!(slice_mut(i, F, "dvUnknown", dv_unknown, n_unknown));
+        i.get_directional_derivative(u, k, dk, du)
     })
 }
 const _: b::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: b::fmi2Component, _vr: *const b::fmi2ValueReference, _n: usize, _order: *const b::fmi2Integer, _value: *const b::fmi2Real) -> b::fmi2Status {
-    with(c, "fmi2SetRealInputDerivatives", |i| {
-        i.unsupported("fmi2SetRealInputDerivatives", mask::SET_INPUT_DERIVATIVES, "not supported (canInterpolateInputs = false)")
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: b::fmi2Component, vr: *const b::fmi2ValueReference, n: usize, order: *const b::fmi2Integer, value: *const b::fmi2Real) -> b::fmi2Status {
+    const F: &str = "fmi2SetRealInputDerivatives";
+    with(c, F, |i| {
+        let vrs = tryst!(slice(i, F, "vr", vr, n));
+        let ord = tryst!(slice(i, F, "order", order, n));
+        let vals = tryst!(slice(i, F, "value", value, n));
+        i.set_real_input_derivatives(vrs, ord, vals)
     })
 }
 const _: b::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: b::fmi2Component, _vr: *const b::fmi2ValueReference, _n: usize, _order: *const b::fmi2Integer, _value: *mut b::fmi2Real) -> b::fmi2Status {
-    with(c, "fmi2GetRealOutputDerivatives", |i| {
-        i.unsupported("fmi2GetRealOutputDerivatives", mask::GET_OUTPUT_DERIVATIVES, "not supported (maxOutputDerivativeOrder = 0)")
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: b::fmi2Component, vr: *const b::fmi2ValueReference, n: usize, order: *const b::fmi2Integer, value: *mut b::fmi2Real) -> b::fmi2Status {
+    const F: &str = "fmi2GetRealOutputDerivatives";
+    with(c, F, |i| {
+        let vrs = tryst!(slice(i, F, "vr", vr, n));
+        let ord = tryst!(slice(i, F, "order", order, n));
+        let out = tryst!(slice_mut(i, F, "value", value, n));
+        i.get_real_output_derivatives(vrs, ord, out)
     })
 }
 const _: b::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);

@@ -123,6 +123,8 @@ pub struct Instance {
     model: Option<Box<dyn Model>>,
     /// Initial outputs must be recomputed (a parameter or input changed during initialisation).
     init_dirty: bool,
+    /// An input changed after a step: outputs with direct feedthrough are recomputed on get.
+    outputs_dirty: bool,
     start_time: f64,
     stop_time: Option<f64>,
     time: f64,
@@ -145,6 +147,7 @@ impl Instance {
             values,
             model: None,
             init_dirty: true,
+            outputs_dirty: false,
             start_time: 0.0,
             stop_time: None,
             time: 0.0,
@@ -345,6 +348,16 @@ impl Instance {
                 return Err(s);
             }
         }
+        if self.outputs_dirty && self.mode == Mode::StepComplete {
+            self.outputs_dirty = false;
+            if let Some(m) = self.model.as_ref() {
+                if self.info.capabilities.provides_directional_derivative {
+                    if let Err(e) = m.evaluate_outputs(self.time, &mut self.values) {
+                        return Err(self.fail(function, &e));
+                    }
+                }
+            }
+        }
         Ok(())
     }
 
@@ -438,6 +451,8 @@ impl Instance {
             apply(&mut self.values, vr, y);
             if var.causality == Causality::Parameter {
                 tunable_changed = true;
+            } else {
+                self.outputs_dirty = true;
             }
         }
         if self.mode == Mode::InitializationMode || self.mode == Mode::Instantiated {
@@ -520,7 +535,11 @@ impl Instance {
             None => return self.fail(F, "model not initialised"),
         };
         let t0 = self.time;
-        match model.do_step(t0, h, &mut self.values) {
+        let outcome = model.do_step(t0, h, &mut self.values);
+        self.outputs_dirty = false;
+        // Input derivatives hold for one step only (the master sets them before each step).
+        self.values.input_derivatives.iter_mut().for_each(|d| *d = 0.0);
+        match outcome {
             StepOutcome::Ok => {
                 self.time = t0 + h;
                 self.last_successful_time = self.time;
@@ -539,6 +558,140 @@ impl Instance {
             }
             StepOutcome::Error(e) => self.fail(F, &e),
         }
+    }
+
+    /// `fmi2SetRealInputDerivatives`: first derivatives of real inputs for the next step.
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], vals: &[f64]) -> Status {
+        const F: &str = "fmi2SetRealInputDerivatives";
+        if let Err(s) = self.check(F, mask::SET_INPUT_DERIVATIVES) {
+            return s;
+        }
+        if !self.info.capabilities.can_interpolate_inputs {
+            return self.fail(F, "not supported (canInterpolateInputs = false)");
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(vals) {
+            let var = match self.lookup(vr, Kind::Real) {
+                Ok(v) => v,
+                Err(e) => return self.fail(F, &e),
+            };
+            if var.causality != Causality::Input {
+                return self.fail(F, &format!("{} is not an input", var.name));
+            }
+            if order != 1 {
+                return self.fail(F, &format!("derivative order {} of {} is not supported (only 1)", order, var.name));
+            }
+            if !x.is_finite() {
+                return self.fail(F, &format!("derivative of {} = {} is not finite", var.name, x));
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            self.values.input_derivatives[vr as usize] = x;
+        }
+        Status::Ok
+    }
+
+    /// `fmi2GetRealOutputDerivatives` at the current time.
+    pub fn get_real_output_derivatives(&mut self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetRealOutputDerivatives";
+        if let Err(s) = self.check(F, mask::GET_OUTPUT_DERIVATIVES) {
+            return s;
+        }
+        let max = self.info.capabilities.max_output_derivative_order as i32;
+        for ((&vr, &order), o) in vrs.iter().zip(orders).zip(out.iter_mut()) {
+            let var = match self.lookup(vr, Kind::Real) {
+                Ok(v) => v,
+                Err(e) => return self.fail(F, &e),
+            };
+            if var.causality != Causality::Output {
+                return self.fail(F, &format!("{} is not an output", var.name));
+            }
+            if order < 1 || order > max {
+                return self.fail(F, &format!("derivative order {} of {} is outside 1..{} (maxOutputDerivativeOrder)", order, var.name, max));
+            }
+            let r = match self.model.as_ref() {
+                Some(m) => m.output_derivative(self.time, &self.values, vr, order),
+                None => Err("model not initialised".into()),
+            };
+            match r {
+                Ok(x) if x.is_finite() => *o = x,
+                Ok(x) => return self.fail(F, &format!("derivative of {} is {}", var.name, x)),
+                Err(e) => return self.fail(F, &e),
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmi2GetDirectionalDerivative`: ∂(unknowns)/∂(knowns)·dv at the current point, by
+    /// central differences of [`Model::evaluate_outputs`] (states held, inputs perturbed).
+    pub fn get_directional_derivative(&mut self, unknown: &[u32], known: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetDirectionalDerivative";
+        if let Err(s) = self.check(F, mask::DIRECTIONAL) {
+            return s;
+        }
+        if !self.info.capabilities.provides_directional_derivative {
+            return self.fail(F, "not provided (providesDirectionalDerivative = false)");
+        }
+        for &vr in unknown {
+            match self.lookup(vr, Kind::Real) {
+                Ok(v) if v.causality == Causality::Output => {}
+                Ok(v) => return self.fail(F, &format!("unknown {} is not an output", v.name)),
+                Err(e) => return self.fail(F, &e),
+            }
+        }
+        for (&vr, &d) in known.iter().zip(dv_known) {
+            match self.lookup(vr, Kind::Real) {
+                Ok(v) if v.causality == Causality::Input => {}
+                Ok(v) => return self.fail(F, &format!("known {} is not an input", v.name)),
+                Err(e) => return self.fail(F, &e),
+            }
+            if !d.is_finite() {
+                return self.fail(F, "seed vector dvKnown is not finite");
+            }
+        }
+        if let Err(s) = self.refresh_for_get(F) {
+            return s;
+        }
+        let Some(model) = self.model.as_ref() else { return self.fail(F, "model not initialised") };
+        // Step size relative to the inputs' magnitude along the seed direction.
+        let mut scale = 0.0f64;
+        let mut dnorm = 0.0f64;
+        for (&vr, &d) in known.iter().zip(dv_known) {
+            scale = scale.max(self.values.real(vr).abs());
+            dnorm = dnorm.max(d.abs());
+        }
+        if dnorm == 0.0 {
+            dv_unknown.iter_mut().for_each(|x| *x = 0.0);
+            return Status::Ok;
+        }
+        let eps = 1e-6 * scale.max(1e-3) / dnorm;
+        // Central differences, one-sided where an input sits at its min/max (e.g. a valve
+        // command at full opening), so the derivative is the one inside the range.
+        let outside = |sign: f64| {
+            known.iter().zip(dv_known).any(|(&vr, &d)| {
+                let var = &self.info.variables[vr as usize];
+                let x = self.values.real(vr) + sign * eps * d;
+                var.min.map(|lo| x < lo).unwrap_or(false) || var.max.map(|hi| x > hi).unwrap_or(false)
+            })
+        };
+        let (a, b) = match (outside(1.0), outside(-1.0)) {
+            (false, false) | (true, true) => (1.0, -1.0),
+            (true, false) => (0.0, -1.0),
+            (false, true) => (1.0, 0.0),
+        };
+        let mut plus = self.values.clone();
+        let mut minus = self.values.clone();
+        for (&vr, &d) in known.iter().zip(dv_known) {
+            plus.reals[vr as usize] += a * eps * d;
+            minus.reals[vr as usize] += b * eps * d;
+        }
+        let r = model.evaluate_outputs(self.time, &mut plus).and_then(|_| model.evaluate_outputs(self.time, &mut minus));
+        if let Err(e) = r {
+            return self.fail(F, &e);
+        }
+        for (o, &vr) in dv_unknown.iter_mut().zip(unknown) {
+            *o = (plus.real(vr) - minus.real(vr)) / ((a - b) * eps);
+        }
+        Status::Ok
     }
 
     pub fn last_successful_time(&mut self) -> Result<f64, Status> {

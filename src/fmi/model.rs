@@ -14,13 +14,16 @@ pub struct Values {
     pub ints: Vec<i32>,
     pub bools: Vec<bool>,
     pub strings: Vec<String>,
+    /// First time derivative of each real input for the coming step
+    /// (`fmi2SetRealInputDerivatives`); zero = hold the input constant. Reset after every step.
+    pub input_derivatives: Vec<f64>,
 }
 
 impl Values {
     /// Start values of a table.
     pub fn from_table(vars: &[Var]) -> Values {
         let n = vars.len();
-        let mut v = Values { reals: vec![0.0; n], ints: vec![0; n], bools: vec![false; n], strings: vec![String::new(); n] };
+        let mut v = Values { reals: vec![0.0; n], ints: vec![0; n], bools: vec![false; n], strings: vec![String::new(); n], input_derivatives: vec![0.0; n] };
         for (i, var) in vars.iter().enumerate() {
             match var.start {
                 Start::Real(x) => v.reals[i] = x,
@@ -39,6 +42,11 @@ impl Values {
     #[inline]
     pub fn set_real(&mut self, vr: u32, x: f64) {
         self.reals[vr as usize] = x;
+    }
+    /// Time derivative of a real input over the coming step (0 unless the master set it).
+    #[inline]
+    pub fn real_derivative(&self, vr: u32) -> f64 {
+        self.input_derivatives[vr as usize]
     }
     #[inline]
     pub fn boolean(&self, vr: u32) -> bool {
@@ -76,6 +84,17 @@ pub trait Model: Send {
     fn save_state(&self, out: &mut Vec<f64>);
     /// Restore what [`Model::save_state`] wrote. The model was just built from the saved values.
     fn restore_state(&mut self, data: &[f64]) -> Result<(), String>;
+    /// Recompute the outputs from the current states and the inputs in `values` without
+    /// advancing time (used for `fmi2GetDirectionalDerivative` by finite differences).
+    fn evaluate_outputs(&self, time: f64, values: &mut Values) -> Result<(), String> {
+        let _ = (time, values);
+        Err("this FMU does not evaluate outputs for directional derivatives".into())
+    }
+    /// Time derivative of `order` of output `vr` at the current time (`fmi2GetRealOutputDerivatives`).
+    fn output_derivative(&self, time: f64, values: &Values, vr: u32, order: i32) -> Result<f64, String> {
+        let _ = (time, values, order);
+        Err(format!("no output derivative for value reference {}", vr))
+    }
     /// A tunable parameter changed between steps: re-read it.
     fn parameters_changed(&mut self, values: &Values) -> Result<(), String> {
         let _ = values;
@@ -90,6 +109,24 @@ pub struct Experiment {
     pub stop_time: f64,
     pub step_size: f64,
     pub tolerance: f64,
+}
+
+/// Optional FMI 2.0 co-simulation capabilities of a model (`<CoSimulation>` attributes).
+#[derive(Clone, Copy, Debug)]
+pub struct Capabilities {
+    /// `canInterpolateInputs`: the model uses first derivatives of its inputs inside a step.
+    pub can_interpolate_inputs: bool,
+    /// `maxOutputDerivativeOrder`: orders answered by [`Model::output_derivative`].
+    pub max_output_derivative_order: u32,
+    /// `providesDirectionalDerivative`: [`Model::evaluate_outputs`] is implemented.
+    pub provides_directional_derivative: bool,
+}
+
+impl Capabilities {
+    /// Zero-order hold only.
+    pub const BASIC: Capabilities = Capabilities { can_interpolate_inputs: false, max_output_derivative_order: 0, provides_directional_derivative: false };
+    /// Input interpolation, first output derivatives and directional derivatives.
+    pub const COUPLING: Capabilities = Capabilities { can_interpolate_inputs: true, max_output_derivative_order: 1, provides_directional_derivative: true };
 }
 
 /// Static description of one FMU: its table, its metadata and its constructor.
@@ -107,6 +144,7 @@ pub struct ModelInfo {
     pub create: fn(&Values) -> Result<Box<dyn Model>, String>,
     /// HTML fragment with the equations (for `documentation/index.html`).
     pub equations_html: &'static str,
+    pub capabilities: Capabilities,
 }
 
 impl ModelInfo {
@@ -157,6 +195,7 @@ impl ModelInfo {
         let mut h = Fnv128::new();
         h.write(self.model_name.as_bytes());
         h.write(self.identifier.as_bytes());
+        h.write(format!("{:?}", self.capabilities).as_bytes());
         for v in self.variables {
             h.write(format!("{:?}|{}|{:?}|{:?}|{:?}|{:?}|{}|{}|{:?}|{:?}|{}|{:?}|{:?}", v.vr, v.name, v.kind, v.causality, v.variability, v.start, v.unit, v.display_unit, v.min, v.max, v.min_exclusive, v.out_of_range, v.depends_on).as_bytes());
         }

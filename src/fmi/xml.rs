@@ -104,14 +104,14 @@ pub fn model_description(m: &ModelInfo) -> String {
             ("modelIdentifier", m.identifier.into()),
             ("needsExecutionTool", f.clone()),
             ("canHandleVariableCommunicationStepSize", t.clone()),
-            ("canInterpolateInputs", f.clone()),
-            ("maxOutputDerivativeOrder", "0".into()),
+            ("canInterpolateInputs", m.capabilities.can_interpolate_inputs.to_string()),
+            ("maxOutputDerivativeOrder", m.capabilities.max_output_derivative_order.to_string()),
             ("canRunAsynchronuously", f.clone()),
             ("canBeInstantiatedOnlyOncePerProcess", f.clone()),
             ("canNotUseMemoryManagementFunctions", t.clone()),
             ("canGetAndSetFMUstate", t.clone()),
             ("canSerializeFMUstate", t.clone()),
-            ("providesDirectionalDerivative", f),
+            ("providesDirectionalDerivative", m.capabilities.provides_directional_derivative.to_string()),
         ],
     );
 

@@ -15,7 +15,7 @@ use crate::components::orifice::Orifice;
 use crate::components::pump::FixedPump;
 use crate::components::relief_valve::ReliefValve;
 use crate::components::volume::Volume;
-use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
 use nalgebra::SVector;
@@ -79,6 +79,7 @@ pub mod vr {
 }
 
 const P: &[u32] = &[vr::VELOCITY];
+const U: &[u32] = &[vr::COMMAND];
 
 pub static VARIABLES: &[Var] = &[
     Var::time(vr::TIME),
@@ -96,12 +97,12 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::Q_PUMP, "pump.flow", "m3/s", "Geometric pump flow omega*Dp").display("L/min"),
     Var::output(vr::Q_LEAK, "pump.leakage_flow", "m3/s", "Pump leakage p1/R_lk").display("L/min"),
     Var::output(vr::Q_RELIEF, "unloading_valve.flow", "m3/s", "Flow over the unloading valve to tank").display("L/min"),
-    Var::output(vr::Q_INLET, "valve.inlet_flow", "m3/s", "Flow through the directional valve P-A (meter-in)").display("L/min"),
+    Var::output(vr::Q_INLET, "valve.inlet_flow", "m3/s", "Flow through the directional valve P-A (meter-in)").display("L/min").depends(U),
     Var::output(vr::Q_CHECK, "check_valve.flow", "m3/s", "Flow through the check valve into pipe 3").display("L/min"),
     Var::output(vr::Q_CBV, "counterbalance_valve.flow", "m3/s", "Flow from the rod side through the counterbalance valve").display("L/min"),
-    Var::output(vr::Q_OUTLET, "valve.outlet_flow", "m3/s", "Flow through the directional valve B-T (meter-out)").display("L/min"),
+    Var::output(vr::Q_OUTLET, "valve.outlet_flow", "m3/s", "Flow through the directional valve B-T (meter-out)").display("L/min").depends(U),
     Var::output(vr::Q_FILTER, "filter.flow", "m3/s", "Flow through the return filter to tank").display("L/min"),
-    Var::output(vr::OPENING, "valve.opening", "", "Effective directional valve opening (command times closing ramp)"),
+    Var::output(vr::OPENING, "valve.opening", "", "Effective directional valve opening (command times closing ramp)").depends(U),
     Var::bool_output(vr::CLOSED, "valve.closed", "True once the boom reached valve.close_angle and the valve closed"),
     Var::param(vr::PUMP_SPEED, "pump.speed", 151.843_644_923_506_8, "rad/s", "Pump shaft speed (seed 003, Table 1: 1450 rpm)").display("rpm").positive(),
     Var::param(vr::PUMP_DISP, "pump.displacement", 1.702_958_8e-5, "m3/rad", "Pump displacement (seed 003, Table 1: 107 ml/rev)").display("ml/rev").positive(),
@@ -151,7 +152,9 @@ pub static INFO: ModelInfo = ModelInfo {
 <li>pipe 2: Q<sub>vi</sub> &minus; Q<sub>cv</sub> (eq. 17); pipe 3 + cap chamber: Q<sub>cv</sub> &minus; A<sub>pis</sub>v (eq. 18)</li>\
 <li>F = p3 A<sub>pis</sub> &minus; p4 A<sub>ann</sub> &minus; r<sub>f</sub> v (eq. 19)</li>\
 <li>pipe 4 + rod chamber: A<sub>ann</sub>v &minus; Q<sub>bv</sub> (eq. 20); pipe 5: Q<sub>bv</sub> &minus; Q<sub>vo</sub> (eq. 21); pipe 6: Q<sub>vo</sub> &minus; p6/R<sub>fi</sub> (eq. 22)</li>\
-<li>Q<sub>vi</sub>, Q<sub>vo</sub>: turbulent orifices C<sub>d</sub>A&radic;(2&Delta;p/&rho;) of the directional valve; Q<sub>cv</sub> = max(0, &Delta;p &minus; p<sub>crack</sub>)/R<sub>cv</sub>; Q<sub>bv</sub> = x(p4 + a&middot;p2)&middot;(p4 &minus; p5)/R<sub>bv</sub></li></ul>",
+<li>Q<sub>vi</sub>, Q<sub>vo</sub>: turbulent orifices C<sub>d</sub>A&radic;(2&Delta;p/&rho;) of the directional valve; Q<sub>cv</sub> = max(0, &Delta;p &minus; p<sub>crack</sub>)/R<sub>cv</sub>; Q<sub>bv</sub> = x(p4 + a&middot;p2)&middot;(p4 &minus; p5)/R<sub>bv</sub></li></ul>\
+<p>Inside a step the piston position follows the velocity, x(t) = x0 + v0&tau; + dv&tau;&sup2;/2 (dv from fmi2SetRealInputDerivatives, else 0). fmi2GetRealOutputDerivatives gives dF/dt; fmi2GetDirectionalDerivative gives &part;F/&part;v = &minus;r<sub>f</sub>.</p>",
+    capabilities: Capabilities::COUPLING,
 };
 
 /// Inputs held over one communication step.
@@ -348,13 +351,19 @@ impl Model for AugerDrive {
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let inp = Self::inputs(v);
+        let dv = v.real_derivative(vr::VELOCITY);
         self.update_latch(time, v.real(vr::ANGLE));
         let mut p = self.p;
         let mut solver = self.solver.clone();
         let this = &*self;
-        // Position follows the held velocity inside the step, so chamber volumes match the
-        // piston flow A·v (no volume drift between communication points).
-        let mut f = |t: f64, p: &SVector<f64, 6>| this.rhs(t, p, &inp, inp.position + inp.velocity * (t - time));
+        // The position follows the velocity inside the step, so chamber volumes match the
+        // piston flow A·v (no volume drift between communication points); the velocity is held
+        // or extrapolated with its derivative from the master.
+        let mut f = |t: f64, p: &SVector<f64, 6>| {
+            let tau = t - time;
+            let inp_t = DriveInputs { velocity: inp.velocity + dv * tau, ..inp };
+            this.rhs(t, p, &inp_t, inp.position + inp.velocity * tau + 0.5 * dv * tau * tau)
+        };
         let r = solver.integrate(&mut f, time, time + step, &mut p);
         self.solver = solver;
         self.p = p;
@@ -362,11 +371,40 @@ impl Model for AugerDrive {
             Ok(()) => time + step,
             Err((_, t)) => *t,
         };
-        self.write_outputs(t_end, v, &inp);
+        let inp_end = DriveInputs { velocity: inp.velocity + dv * (t_end - time), ..inp };
+        self.write_outputs(t_end, v, &inp_end);
         match r {
             Ok(()) => StepOutcome::Ok,
             Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
         }
+    }
+
+    fn evaluate_outputs(&self, time: f64, v: &mut Values) -> Result<(), String> {
+        let inp = Self::inputs(v);
+        self.write_outputs(time, v, &inp);
+        Ok(())
+    }
+
+    fn output_derivative(&self, time: f64, v: &Values, id: u32, order: i32) -> Result<f64, String> {
+        if order != 1 {
+            return Err(format!("derivative order {} not available", order));
+        }
+        let inp = Self::inputs(v);
+        let dp = self.rhs(time, &self.p, &inp, inp.position);
+        let k = match id {
+            vr::P1 => 0,
+            vr::P2 => 1,
+            vr::P3 => 2,
+            vr::P4 => 3,
+            vr::P5 => 4,
+            vr::P6 => 5,
+            // dF/dt = A_cap·p3' − A_ann·p4' − r_f·v' (eq. 19; v' from the input derivative)
+            vr::FORCE => {
+                return Ok(self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3] - self.cyl.friction * v.real_derivative(vr::VELOCITY));
+            }
+            _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
+        };
+        Ok(dp[k])
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {

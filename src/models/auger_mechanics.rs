@@ -8,7 +8,7 @@
 
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_boom::{LuffingGeometry, RigidBoom};
-use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
 use nalgebra::{SVector, Vector2};
@@ -49,6 +49,8 @@ pub mod vr {
     pub const ANGULAR_ACCELERATION: u32 = 32;
 }
 
+const F: &[u32] = &[vr::FORCE];
+
 pub static VARIABLES: &[Var] = &[
     Var::time(vr::TIME),
     Var::input(vr::FORCE, "cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
@@ -58,12 +60,12 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::ANGLE, "boom.angle", "rad", "Boom angle above horizontal (luffing angle)").display("deg"),
     Var::output(vr::ANGULAR_VELOCITY, "boom.angular_velocity", "rad/s", "Boom angular velocity").display("deg/s"),
     Var::output(vr::LEVER_ARM, "cylinder.lever_arm", "m", "Moment arm h of the cylinder force about joint A (h = dl/dtheta)"),
-    Var::output(vr::JOINT_A_X, "jointA.force_x", "N", "Force of joint A on the boom, horizontal component").display("kN"),
-    Var::output(vr::JOINT_A_Y, "jointA.force_y", "N", "Force of joint A on the boom, vertical component").display("kN"),
-    Var::output(vr::JOINT_A, "jointA.force", "N", "Magnitude of the constraint force of joint A").display("kN"),
-    Var::output(vr::JOINT_C_X, "jointC.force_x", "N", "Force of joint C on the cylinder, horizontal component").display("kN"),
-    Var::output(vr::JOINT_C_Y, "jointC.force_y", "N", "Force of joint C on the cylinder, vertical component").display("kN"),
-    Var::output(vr::JOINT_C, "jointC.force", "N", "Magnitude of the constraint force of joint C").display("kN"),
+    Var::output(vr::JOINT_A_X, "jointA.force_x", "N", "Force of joint A on the boom, horizontal component").display("kN").depends(F),
+    Var::output(vr::JOINT_A_Y, "jointA.force_y", "N", "Force of joint A on the boom, vertical component").display("kN").depends(F),
+    Var::output(vr::JOINT_A, "jointA.force", "N", "Magnitude of the constraint force of joint A").display("kN").depends(F),
+    Var::output(vr::JOINT_C_X, "jointC.force_x", "N", "Force of joint C on the cylinder, horizontal component").display("kN").depends(F),
+    Var::output(vr::JOINT_C_Y, "jointC.force_y", "N", "Force of joint C on the cylinder, vertical component").display("kN").depends(F),
+    Var::output(vr::JOINT_C, "jointC.force", "N", "Magnitude of the constraint force of joint C").display("kN").depends(F),
     Var::output(vr::GRAVITY_MOMENT, "boom.gravity_moment", "N.m", "Moment of the boom weight about A (positive raising)").display("kN.m"),
     Var::output(vr::STOP_MOMENT, "boom.stop_moment", "N.m", "Moment of the transport rest and the cylinder end stop about A").display("kN.m"),
     Var::param(vr::R1, "geometry.r1", 1.05, "m", "Distance B-C (seed 003, Table 1; B lies under A)").positive(),
@@ -82,7 +84,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::REST_D, "rest.damping", 6e7, "N.m.s/rad", "Angular damping of the transport rest").min(0.0),
     Var::param(vr::ANGLE0, "boom.initial_angle", 0.0, "rad", "Boom angle at the start (0 = resting on the transport rest, solved for static equilibrium)").display("deg").range(0.0, 1.7),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Boom angular acceleration"),
+    Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Boom angular acceleration").depends(F),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -95,7 +97,9 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(AugerMechanics::new(v)?)),
     equations_html: "<p>States &theta;, &omega;. J<sub>A</sub>&omega;' = F&middot;h(&theta;) + M<sub>g</sub>(&theta;) + M<sub>rest</sub> + F<sub>stop</sub>&middot;h(&theta;), J<sub>A</sub> = J<sub>L</sub> + M<sub>L</sub>|r<sub>G</sub>|&sup2;.</p>\
 <p>Geometry (Table 1): A = (0,0), C = (r1, &minus;r4), P = r3(cos&theta;, sin&theta;); l = |CP|, h = dl/d&theta;, cylinder velocity l' = h&middot;&omega; (eq. 11).</p>\
-<p>Joint A: R<sub>A</sub> = M a<sub>G</sub> &minus; F&middot;e<sub>CP</sub> &minus; M g (eq. 6). Joint C: R<sub>C</sub> = F&middot;e<sub>CP</sub> (massless cylinder).</p>",
+<p>Joint A: R<sub>A</sub> = M a<sub>G</sub> &minus; F&middot;e<sub>CP</sub> &minus; M g (eq. 6). Joint C: R<sub>C</sub> = F&middot;e<sub>CP</sub> (massless cylinder).</p>\
+<p>With fmi2SetRealInputDerivatives the force is extrapolated linearly inside the step; fmi2GetRealOutputDerivatives gives d/dt of piston velocity, position, boom angle and rate.</p>",
+    capabilities: Capabilities::COUPLING,
 };
 
 #[derive(Clone, Debug)]
@@ -243,18 +247,49 @@ impl Model for AugerMechanics {
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let force = v.real(vr::FORCE);
+        let dforce = v.real_derivative(vr::FORCE);
         let mut y = self.y;
         let this = &*self;
-        let mut f = |_t: f64, y: &SVector<f64, 2>| this.rhs(y, force);
+        // Force held (zero-order hold) or extrapolated with its derivative from the master.
+        let mut f = |t: f64, y: &SVector<f64, 2>| this.rhs(y, force + dforce * (t - time));
         let mut solver = self.solver.clone();
         let r = solver.integrate(&mut f, time, time + step, &mut y);
         self.solver = solver;
         self.y = y;
-        self.write_outputs(v, force);
+        let t_end = match &r {
+            Ok(()) => time + step,
+            Err((_, t)) => *t,
+        };
+        self.write_outputs(v, force + dforce * (t_end - time));
         match r {
             Ok(()) => StepOutcome::Ok,
             Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
         }
+    }
+
+    fn evaluate_outputs(&self, _time: f64, v: &mut Values) -> Result<(), String> {
+        self.write_outputs(v, v.real(vr::FORCE));
+        Ok(())
+    }
+
+    fn output_derivative(&self, _time: f64, v: &Values, id: u32, order: i32) -> Result<f64, String> {
+        if order != 1 {
+            return Err(format!("derivative order {} not available", order));
+        }
+        let (th, om) = (self.y[0], self.y[1]);
+        let s = self.evaluate(th, om, v.real(vr::FORCE));
+        Ok(match id {
+            vr::ANGLE => om,
+            vr::ANGULAR_VELOCITY => s.alpha,
+            vr::POSITION | vr::LENGTH => s.velocity,
+            vr::VELOCITY => {
+                // d/dt (h ω) = h α + (dh/dθ) ω²
+                let e = 1e-6;
+                let dh = (self.geo.cylinder(th + e).lever_arm - self.geo.cylinder(th - e).lever_arm) / (2.0 * e);
+                s.lever_arm * s.alpha + dh * om * om
+            }
+            _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
+        })
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {
