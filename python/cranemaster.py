@@ -128,8 +128,15 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
                record_every: float | None = None, stop_when=None):
     """Run the pair from 0 to stop_time with communication step `step`.
 
-    scheme: "jacobi" (both step on the values of the last communication point) or
-    "gauss-seidel" (mechanics first; the drive then sees the new piston motion).
+    scheme:
+      "jacobi"        both step on the values of the last communication point (zero-order hold);
+      "gauss-seidel"  mechanics first; the drive then sees the new piston motion (held);
+      "jacobi-extrapolated"  Jacobi, and each FMU also gets the partner's output derivatives
+                      (fmi2GetRealOutputDerivatives -> fmi2SetRealInputDerivatives) and
+                      extrapolates its inputs linearly over the step;
+      "gauss-seidel-interpolated"  the mechanics extrapolates the force with its derivative, then
+                      the drive gets v(t) with dv/dt = (v(t+h) - v(t))/h: exact linear
+                      interpolation of the piston motion over the step.
     """
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech]
@@ -165,8 +172,40 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
 
     record(0.0)
     t = 0.0
+    force_vr = [drive.vr[n] for n in d2m if n == "cylinder.force"]
+    vel_name = "cylinder.velocity" if "cylinder.velocity" in m2d else None
+
+    def set_derivs(dst, names, src):
+        # first derivatives of the coupling outputs that have them
+        names = [n for n in names if n in ("cylinder.force", "cylinder.velocity", "cylinder.position", "boom.angle")]
+        if not names:
+            return
+        d = src.fmu.getRealOutputDerivatives([src.vr[n] for n in names], [1] * len(names))
+        dst.fmu.setRealInputDerivatives([dst.vr[n] for n in names], [1] * len(names), list(d))
+
     for k in range(n_steps):
-        if scheme == "jacobi":
+        if scheme == "jacobi-extrapolated":
+            um = drive.get(d2m)
+            ud = mech.get(m2d)
+            mech.set_by_name(um)
+            set_derivs(mech, d2m, drive)
+            drive.set_by_name(ud)
+            set_derivs(drive, [vel_name] if vel_name else [], mech)
+            mech.fmu.doStep(t, step)
+            drive.fmu.doStep(t, step)
+        elif scheme == "gauss-seidel-interpolated":
+            ud0 = mech.get(m2d)
+            mech.set_by_name(drive.get(d2m))
+            set_derivs(mech, d2m, drive)
+            mech.fmu.doStep(t, step)
+            ud1 = mech.get(m2d)
+            drive.set_by_name(ud0)
+            if vel_name:
+                drive.fmu.setRealInputDerivatives([drive.vr[vel_name]], [1], [(ud1[vel_name] - ud0[vel_name]) / step])
+            drive.fmu.doStep(t, step)
+            # the drive's force output at t+h used the interpolated velocity at t+h
+            drive.set_by_name(ud1)
+        elif scheme == "jacobi":
             um = drive.get(d2m)
             ud = mech.get(m2d)
             mech.set_by_name(um)
