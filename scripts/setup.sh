@@ -8,11 +8,17 @@ if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ls /usr/lib/x86_6
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
         echo "== installing libclang-dev (needed by bindgen in fmi-sys)"
         apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev valgrind >/dev/null
     else
         echo "error: libclang is missing; install it (Debian: sudo apt-get install libclang-dev)" >&2
         exit 1
     fi
+fi
+
+if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "== installing valgrind (memcheck test)"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null
 fi
 
 if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest" >/dev/null 2>&1; then

@@ -143,3 +143,21 @@ fn drive_closes_the_valve_at_the_target_angle_and_holds() {
     assert_eq!(get(&mut d, "valve.opening"), 0.0);
     assert!(get(&mut d, "valve.inlet_flow").abs() < 1e-12);
 }
+
+#[test]
+fn integrator_failure_is_a_discard_with_the_last_successful_time_never_ok_with_garbage() {
+    // A tolerance the integrator cannot meet in floating point: the step must be discarded.
+    let mut d = init(&auger_drive::INFO, &[("solver.relative_tolerance", 1e-17)]);
+    let saved = d.serialize("t").unwrap();
+    let st = d.do_step(0.0, 0.01);
+    assert_eq!(st, Status::Discard);
+    let t_last = d.last_successful_time().unwrap();
+    assert!((0.0..0.01).contains(&t_last), "last successful time {}", t_last);
+    // outputs are those of the last successful time, all finite
+    for v in auger_drive::VARIABLES.iter().filter(|v| v.causality == crane_fmu::fmi::vars::Causality::Output && v.kind == crane_fmu::fmi::vars::Kind::Real) {
+        assert!(get(&mut d, v.name).is_finite());
+    }
+    // no further step from a failed step; rollback works
+    assert_eq!(d.do_step(t_last, 0.01), Status::Error);
+    assert_eq!(d.deserialize("t", &saved), Status::Ok);
+}

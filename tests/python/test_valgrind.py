@@ -1,0 +1,29 @@
+"""valgrind memcheck on a native-master co-simulation of the seed-003 pair (no Python in the
+process): no invalid reads/writes and no definite leaks from our library."""
+
+import os
+import re
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def test_memcheck_clean_on_native_master_run():
+    if shutil.which("valgrind") is None:
+        pytest.fail("valgrind is not installed (Debian package valgrind); .ci/run installs it")
+    exe = os.path.join(ROOT, "target", "release", "native_master")
+    if not os.path.exists(exe):
+        subprocess.run(["cargo", "build", "--release", "--bin", "native_master"], cwd=ROOT, check=True)
+    fmus = [os.path.join(ROOT, "dist", n + ".fmu") for n in ("AugerLuffingMechanics", "AugerLuffingDrive")]
+    p = subprocess.run(
+        ["valgrind", "--error-exitcode=9", "--leak-check=full", "--errors-for-leak-kinds=definite", exe, *fmus, "--stop", "0.3"],
+        cwd=ROOT, capture_output=True, text=True, timeout=600,
+    )
+    out = p.stdout + p.stderr
+    assert p.returncode == 0, out[-3000:]
+    assert re.search(r"ERROR SUMMARY: 0 errors", out), out[-3000:]
+    assert re.search(r"definitely lost: 0 bytes", out) or "All heap blocks were freed" in out, out[-3000:]
+    assert "boom angle" in out  # the run itself completed
