@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{2c67a242-a9fc-d305-6db0-770da6f31fe9}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{50d4b36f-3fd1-09ae-c67a-8be1858a6411}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -284,6 +284,10 @@
     <!-- index 55 -->
     <ScalarVariable name="cylinder.cap_flow" valueReference="54" description="Flow into the cap chamber (= check valve flow)" causality="output" variability="continuous">
       <Real unit="m3/s" displayUnit="L/min"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="valve.open_time" valueReference="55" description="Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="2.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -45,11 +45,22 @@ class Slave:
         self.messages: list[tuple[int, str]] = []
 
         def log(_env, _name, status, _cat, message):
-            self.messages.append((status, message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)))
+            text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
+            self.messages.append((status, text))
+            if status >= 2:  # discard, error, fatal: show them
+                print(f"[{self.md.modelName}] {['OK', 'WARNING', 'DISCARD', 'ERROR', 'FATAL'][min(status, 4)]}: {text}")
 
-        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
-        self._logger = log
-        self.fmu.instantiate(loggingOn=False, callbacks=None)
+        # fmpy's native proxy formats the "%s" + message varargs before calling back into Python.
+        from ctypes import byref
+        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+        from fmpy.logging import addLoggerProxy
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(log)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(cb))
+        self._callbacks = cb
+        self.fmu.instantiate(loggingOn=False, callbacks=cb)
 
     @property
     def inputs(self):

@@ -45,7 +45,9 @@ fn mechanics_holds_still_under_the_static_cylinder_force() {
     let d = [p[0] - r1, p[1] + r4];
     let l = (d[0] * d[0] + d[1] * d[1]).sqrt();
     let h = (p[0] * d[1] - p[1] * d[0]) / l;
-    let xg = 5.8 * th.cos() - 0.21 * th.sin();
+    let cg_y = auger_mechanics::VARIABLES[auger_mechanics::vr::CG_Y as usize].start;
+    let cg_y = match cg_y { crane_fmu::fmi::vars::Start::Real(x) => x, _ => unreachable!() };
+    let xg = 5.8 * th.cos() - cg_y * th.sin();
     let mg = 9.5e3 * 9.81;
     let force = mg * xg / h;
     let mut m = init(&auger_mechanics::INFO, &[("boom.initial_angle", th)]);
@@ -147,17 +149,17 @@ fn drive_closes_the_valve_at_the_target_angle_and_holds() {
 #[test]
 fn integrator_failure_is_a_discard_with_the_last_successful_time_never_ok_with_garbage() {
     // A tolerance the integrator cannot meet in floating point: the step must be discarded.
-    let mut d = init(&auger_drive::INFO, &[("solver.relative_tolerance", 1e-17)]);
+    let mut d = init(&auger_drive::INFO, &[("solver.relative_tolerance", 1e-17), ("initial_pressure", 5e6), ("valve.open_time", 0.0)]);
     let saved = d.serialize("t").unwrap();
-    let st = d.do_step(0.0, 0.01);
+    let st = d.do_step(0.0, 0.5);
     assert_eq!(st, Status::Discard);
     let t_last = d.last_successful_time().unwrap();
-    assert!((0.0..0.01).contains(&t_last), "last successful time {}", t_last);
+    assert!((0.0..0.5).contains(&t_last), "last successful time {}", t_last);
     // outputs are those of the last successful time, all finite
     for v in auger_drive::VARIABLES.iter().filter(|v| v.causality == crane_fmu::fmi::vars::Causality::Output && v.kind == crane_fmu::fmi::vars::Kind::Real) {
         assert!(get(&mut d, v.name).is_finite());
     }
     // no further step from a failed step; rollback works
-    assert_eq!(d.do_step(t_last, 0.01), Status::Error);
+    assert_eq!(d.do_step(t_last, 0.5), Status::Error);
     assert_eq!(d.deserialize("t", &saved), Status::Ok);
 }

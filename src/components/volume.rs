@@ -14,17 +14,19 @@ pub struct Volume {
 }
 
 impl Volume {
-    /// Effective bulk modulus at gauge pressure `p` [Pa].
+    /// Effective bulk modulus at gauge pressure `p` [Pa] while the pressure falls.
     #[inline]
     pub fn effective_bulk_modulus(&self, p: f64) -> f64 {
         let band = 1e5;
-        let s = ((p - self.cavitation_pressure) / band).clamp(1e-3, 1.0);
-        self.bulk_modulus * s
+        let s = ((p - self.cavitation_pressure) / band).clamp(0.0, 1.0);
+        self.bulk_modulus * s * s * (3.0 - 2.0 * s)
     }
     /// Pressure rate [Pa/s] of a volume `v` [m³] with net inflow `q_net` [m³/s] and
     /// volume rate `dv_dt` [m³/s].
     #[inline]
     pub fn pressure_rate(&self, p: f64, v: f64, q_net: f64, dv_dt: f64) -> f64 {
-        self.effective_bulk_modulus(p) / v * (q_net - dv_dt)
+        let q = q_net - dv_dt;
+        let beta = if q >= 0.0 { self.bulk_modulus } else { self.effective_bulk_modulus(p) };
+        beta / v * q
     }
 }

@@ -76,6 +76,7 @@ pub mod vr {
     pub const P_INIT: u32 = 52;
     pub const RTOL: u32 = 53;
     pub const Q_CAP: u32 = 54;
+    pub const OPEN_TIME: u32 = 55;
 }
 
 const P: &[u32] = &[vr::VELOCITY];
@@ -115,12 +116,12 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::A_IN, "valve.inlet_area", 1.86e-6, "m2", "Meter-in opening P-A at full command (assumption: sets the 232 s luffing time)").display("mm2").positive(),
     Var::param(vr::A_OUT, "valve.outlet_area", 8e-6, "m2", "Meter-out opening B-T at full command (assumption)").display("mm2").positive(),
     Var::param(vr::CLOSE_ANGLE, "valve.close_angle", std::f64::consts::FRAC_PI_2, "rad", "Boom angle at which the directional valve closes (seed 003: vertical)").display("deg"),
-    Var::param(vr::CLOSE_TIME, "valve.close_time", 0.1, "s", "Closing ramp of the directional valve (the seed closes it 'immediately')").positive(),
+    Var::param(vr::CLOSE_TIME, "valve.close_time", 0.5, "s", "Closing ramp of the directional valve (assumption: the seed closes it 'immediately' but notes the real valve's operation delay; 0.5 s gives the measured cap pressure of about 0 after closing)").positive(),
     Var::bool_param(vr::AUTO_CLOSE, "valve.auto_close", true, "Close the directional valve when boom.angle reaches valve.close_angle"),
     Var::param(vr::CV_CRACK, "check_valve.cracking_pressure", 1e5, "Pa", "Cracking pressure of the check valve (assumption)").display("MPa").min(0.0),
     Var::param(vr::CV_R, "check_valve.resistance", 3e8, "Pa.s/m3", "Resistance of the open check valve (assumption)").positive(),
-    Var::param(vr::CBV_CRACK, "counterbalance_valve.crack_pressure", 4e6, "Pa", "Spring setting of the counterbalance valve (assumption: above the 2 MPa holding pressure)").display("MPa").positive(),
-    Var::param(vr::CBV_RATIO, "counterbalance_valve.pilot_ratio", 3.0, "", "Pilot area ratio of the counterbalance valve (assumption)").min(0.0),
+    Var::param(vr::CBV_CRACK, "counterbalance_valve.crack_pressure", 3.5e6, "Pa", "Spring setting of the counterbalance valve (assumption: about 1.7 x the 2 MPa holding pressure)").display("MPa").positive(),
+    Var::param(vr::CBV_RATIO, "counterbalance_valve.pilot_ratio", 5.0, "", "Pilot area ratio of the counterbalance valve (assumption)").min(0.0),
     Var::param(vr::CBV_BAND, "counterbalance_valve.opening_band", 1e6, "Pa", "Pressure rise from closed to fully open (assumption)").display("MPa").positive(),
     Var::param(vr::CBV_R, "counterbalance_valve.resistance", 2.4e9, "Pa.s/m3", "Resistance of the open counterbalance valve (assumption: 0.3 MPa at 7.5 L/min)").positive(),
     Var::param(vr::R_FILTER, "filter.resistance", 2e8, "Pa.s/m3", "Return filter resistance (assumption: 0.1 MPa at 30 L/min)").positive(),
@@ -137,6 +138,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::P_INIT, "initial_pressure", 0.0, "Pa", "Initial gauge pressure of all pipes and chambers").display("MPa").range(-1e5, 1e8),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
     Var::output(vr::Q_CAP, "cylinder.cap_flow", "m3/s", "Flow into the cap chamber (= check valve flow)").display("L/min"),
+    Var::param(vr::OPEN_TIME, "valve.open_time", 2.0, "s", "Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)").min(0.0),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -195,6 +197,9 @@ pub struct AugerDrive {
     pipe_volumes: [f64; 4], // V1, V2, V5, V6
     close_angle: f64,
     close_time: f64,
+    open_time: f64,
+    /// Start of the run: the valve opening ramp begins here.
+    start_time: f64,
     auto_close: bool,
     /// Time at which the valve started closing (NaN: not yet).
     close_start: f64,
@@ -236,6 +241,8 @@ impl AugerDrive {
             pipe_volumes: [v.real(vr::V1), v.real(vr::V2), v.real(vr::V5), v.real(vr::V6)],
             close_angle: v.real(vr::CLOSE_ANGLE),
             close_time: v.real(vr::CLOSE_TIME),
+            open_time: v.real(vr::OPEN_TIME),
+            start_time: 0.0,
             auto_close: v.boolean(vr::AUTO_CLOSE),
             close_start: f64::NAN,
             p: SVector::<f64, 6>::repeat(p0),
@@ -255,10 +262,11 @@ impl AugerDrive {
 
     /// Closing factor of the directional valve at time `t` (1 open .. 0 closed).
     fn close_factor(&self, t: f64) -> f64 {
+        let open = if self.open_time > 0.0 { ((t - self.start_time) / self.open_time).clamp(0.0, 1.0) } else { 1.0 };
         if self.close_start.is_nan() {
-            1.0
+            open
         } else {
-            1.0 - ((t - self.close_start) / self.close_time).clamp(0.0, 1.0)
+            open * (1.0 - ((t - self.close_start) / self.close_time).clamp(0.0, 1.0))
         }
     }
 
@@ -270,8 +278,9 @@ impl AugerDrive {
         }
     }
 
+    /// The valve has been closed at the target angle (latched and its closing ramp finished).
     pub fn is_closed(&self, t: f64) -> bool {
-        self.close_factor(t) == 0.0
+        !self.close_start.is_nan() && t >= self.close_start + self.close_time
     }
 
     /// Flows at time `t`, pressures `p` (seed 003, eq. 16–22).
@@ -343,6 +352,7 @@ impl Model for AugerDrive {
     fn initialize(&mut self, time: f64, v: &mut Values) -> Result<(), String> {
         self.p = SVector::<f64, 6>::repeat(v.real(vr::P_INIT));
         self.close_start = f64::NAN;
+        self.start_time = time;
         self.update_latch(time, v.real(vr::ANGLE));
         let inp = Self::inputs(v);
         self.write_outputs(time, v, &inp);
@@ -411,15 +421,17 @@ impl Model for AugerDrive {
         out.extend_from_slice(self.p.as_slice());
         out.push(self.close_start);
         out.push(self.solver.h_next);
+        out.push(self.start_time);
     }
 
     fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
-        if d.len() != 8 {
-            return Err(format!("drive state has {} numbers, expected 8", d.len()));
+        if d.len() != 9 {
+            return Err(format!("drive state has {} numbers, expected 9", d.len()));
         }
         self.p = SVector::<f64, 6>::from_column_slice(&d[..6]);
         self.close_start = d[6];
         self.solver.h_next = d[7];
+        self.start_time = d[8];
         Ok(())
     }
 }

@@ -75,7 +75,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::MASS, "boom.mass", 9.5e3, "kg", "Boom mass M_L (seed 003, Table 1)").positive(),
     Var::param(vr::INERTIA, "boom.inertia", 2.74e4, "kg.m2", "Boom moment of inertia J_L about its centre of gravity (seed 003, Table 1)").positive(),
     Var::param(vr::CG_X, "boom.cg_x", 5.8, "m", "Centre of gravity along A-P (assumption: calibrated to the 12.3 MPa peak cap pressure)").positive(),
-    Var::param(vr::CG_Y, "boom.cg_y", 0.21, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated to the 2 MPa rod pressure at 90 deg)"),
+    Var::param(vr::CG_Y, "boom.cg_y", 0.175, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing)"),
     Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
     Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke from the horizontal boom to the end stop (assumption)").positive(),
     Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stop at full stroke").positive(),
@@ -191,26 +191,32 @@ impl AugerMechanics {
         self.y = y;
     }
 
-    /// Static equilibrium on the transport rest under `force` (Newton on the net moment).
+    /// Static equilibrium on the transport rest under `force`: the rest's spring carries the net
+    /// moment, θ = (F·h + M_g)/k_rest (< 0), refined by Newton on the contact side.
     fn settle_on_rest(&mut self, force: f64) {
-        let mut th = 0.0;
-        for _ in 0..20 {
-            let m = |t: f64| self.evaluate(t, 0.0, force).alpha;
-            let f0 = m(th);
-            if f0.abs() < 1e-14 {
+        let net = |t: f64| self.evaluate(t, 0.0, force).alpha;
+        let m0 = {
+            let k = self.geo.cylinder(0.0);
+            force * k.lever_arm + self.boom.gravity_moment(0.0)
+        };
+        if m0 >= 0.0 {
+            return; // the cylinder already lifts the boom: it does not rest
+        }
+        let mut th = m0 / self.rest.stiffness;
+        for _ in 0..10 {
+            let f0 = net(th);
+            let d = th.abs() * 1e-6;
+            let df = (net(th + d) - net(th - d)) / (2.0 * d);
+            if df == 0.0 || !df.is_finite() {
                 break;
             }
-            let d = 1e-9;
-            let df = (m(th + d) - f0) / d;
-            if df == 0.0 {
+            let next = th - f0 / df;
+            if !(next < 0.0) {
                 break;
             }
-            th -= f0 / df;
+            th = next;
         }
-        // Only if the boom actually rests (net moment pushing it down at θ = 0).
-        if th < 0.0 {
-            self.y = SVector::<f64, 2>::new(th, 0.0);
-        }
+        self.y = SVector::<f64, 2>::new(th, 0.0);
     }
 
     fn write_outputs(&self, v: &mut Values, force: f64) {
