@@ -10,3 +10,8 @@
 
 mod rosenbrock;
 pub use rosenbrock::{Rosenbrock23, SolveError, Tolerances};
+
+/// Dynamic-size variant (state dimension chosen by a parameter, e.g. the number of beam
+/// elements), with its workspace allocated once at construction.
+mod rosenbrock_dyn;
+pub use rosenbrock_dyn::Rosenbrock23Dyn;
