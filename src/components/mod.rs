@@ -7,11 +7,16 @@ pub mod check_valve;
 pub mod counterbalance_valve;
 pub mod cylinder;
 pub mod directional_valve;
+pub mod elastic_rope;
 pub mod end_stop;
+pub mod flexible_boom;
 pub mod luffing_boom;
 pub mod orifice;
+pub mod pi_controller;
 pub mod pump;
 pub mod relief_valve;
+pub mod servo_valve;
+pub mod spool_actuator;
 pub mod volume;
 
 /// Ramp `max(0, x)` rounded by a parabola within `|x| < w` (same units as `x`): continuously
