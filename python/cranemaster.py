@@ -59,6 +59,14 @@ class Slave:
     def outputs(self):
         return [v.name for v in self.md.modelVariables if v.causality == "output"]
 
+    @property
+    def calculated_parameters(self):
+        return [v.name for v in self.md.modelVariables if v.causality == "calculatedParameter"]
+
+    @property
+    def parameters(self):
+        return [v.name for v in self.md.modelVariables if v.causality == "parameter"]
+
     def set(self, **values):
         reals, bools, ints = {}, {}, {}
         for k, x in values.items():
@@ -123,13 +131,33 @@ def connections(a: Slave, b: Slave):
     return con
 
 
+def initial_value_connections(a: Slave, b: Slave):
+    """Calculated parameters of one FMU that are (fixed) parameters of the other, by name.
+
+    Used for start values that one FMU computes and the other needs, e.g. the static holding
+    force `cylinder.initial_force` of the seed-000 mechanics for the drive's initial pressures.
+    """
+    con = []
+    for n in a.calculated_parameters:
+        if n in b.parameters:
+            con.append((a, b, n))
+    for n in b.calculated_parameters:
+        if n in a.parameters:
+            con.append((b, a, n))
+    return con
+
+
 def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme: str = "gauss-seidel",
                mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
-               record_every: float | None = None, stop_when=None):
+               record_every: float | None = None, stop_when=None, drive_input_fn=None):
     """Run the pair from 0 to stop_time with communication step `step`.
 
     scheme: "jacobi" (both step on the values of the last communication point) or
     "gauss-seidel" (mechanics first; the drive then sees the new piston motion).
+    drive_input_fn: optional t -> dict of drive inputs (e.g. a desired-angle profile), applied at
+    t = 0 and before every drive step with the values at the start of the step.
+    Calculated parameters of one FMU that are parameters of the other (same name) are copied
+    during initialisation mode, before the outputs are exchanged.
     """
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech]
@@ -140,8 +168,12 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             s.set_by_name(params)
     if drive_inputs:
         drive.set_by_name(drive_inputs)
+    if drive_input_fn is not None:
+        drive.set_by_name(drive_input_fn(0.0))
     mech.fmu.enterInitializationMode()
     drive.fmu.enterInitializationMode()
+    for src, dst, n in initial_value_connections(mech, drive):
+        dst.set_by_name(src.get([n]))
     # Initial exchange (a few sweeps: the drive force depends on the piston velocity).
     for _ in range(3):
         mech.set_by_name(drive.get(d2m))
@@ -166,6 +198,8 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     record(0.0)
     t = 0.0
     for k in range(n_steps):
+        if drive_input_fn is not None:
+            drive.set_by_name(drive_input_fn(t))
         if scheme == "jacobi":
             um = drive.get(d2m)
             ud = mech.get(m2d)

@@ -3,8 +3,10 @@
 
 pub mod auger_drive;
 pub mod auger_mechanics;
+pub mod crane_drive;
+pub mod crane_mechanics;
 
 use crate::fmi::model::ModelInfo;
 
 /// Every FMU in this library.
-pub static ALL: &[&ModelInfo] = &[&auger_mechanics::INFO, &auger_drive::INFO];
+pub static ALL: &[&ModelInfo] = &[&auger_mechanics::INFO, &auger_drive::INFO, &crane_mechanics::INFO, &crane_drive::INFO];

@@ -1,0 +1,353 @@
+//! Seed 000 hydraulic-drive FMU: the luffing cylinder circuit of Fig. 3 with angle-position
+//! control (seed 000, eqs. 19–27).
+//!
+//! Constant supply pressure p_s and tank pressure p_T; zero-lapped 4/3 servo valve with
+//! turbulent flows (eqs. 19–20); spool with second-order dynamics (eq. 23) driven by the PI
+//! angle controller (eqs. 21–22) or, with `controller.enabled = false`, by the external
+//! normalised command `valve.command`; chamber pressures by continuity with the hydraulic
+//! capacities C = V/E (eq. 24); port relief valves s1 (line a) and s2 (line b) to tank;
+//! cylinder force with viscous damping (eq. 27). States: p_a, p_b, x_v, u_v, ξ.
+//! Inputs: piston velocity and position (the position is extrapolated with the velocity
+//! inside the step), measured and desired boom angle.
+
+use crate::components::cylinder::Cylinder;
+use crate::components::pi_controller::PiController;
+use crate::components::relief_valve::ReliefValve;
+use crate::components::servo_valve::ZeroLappedValve;
+use crate::components::spool_actuator::SpoolActuator;
+use crate::components::volume::Volume;
+use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::{Rosenbrock23, Tolerances};
+use nalgebra::SVector;
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const VELOCITY: u32 = 1;
+    pub const POSITION: u32 = 2;
+    pub const ANGLE: u32 = 3;
+    pub const DESIRED: u32 = 4;
+    pub const COMMAND: u32 = 5;
+    pub const FORCE: u32 = 6;
+    pub const PA: u32 = 7;
+    pub const PB: u32 = 8;
+    pub const QA: u32 = 9;
+    pub const QB: u32 = 10;
+    pub const QR1: u32 = 11;
+    pub const QR2: u32 = 12;
+    pub const XV: u32 = 13;
+    pub const UV: u32 = 14;
+    pub const VY: u32 = 15;
+    pub const ERROR: u32 = 16;
+    pub const Q_SUPPLY: u32 = 17;
+    pub const ENERGY: u32 = 18;
+    pub const PS: u32 = 19;
+    pub const PT: u32 = 20;
+    pub const Q_NOM: u32 = 21;
+    pub const DP_NOM: u32 = 22;
+    pub const XV_MAX: u32 = 23;
+    pub const P_LAM: u32 = 24;
+    pub const W_V: u32 = 25;
+    pub const Z_V: u32 = 26;
+    pub const ENABLED: u32 = 27;
+    pub const KP: u32 = 28;
+    pub const TP: u32 = 29;
+    pub const PR1: u32 = 30;
+    pub const PR2: u32 = 31;
+    pub const R_RELIEF: u32 = 32;
+    pub const BETA: u32 = 33;
+    pub const D_PIS: u32 = 34;
+    pub const D_ROD: u32 = 35;
+    pub const STROKE: u32 = 36;
+    pub const VA0: u32 = 37;
+    pub const VB0: u32 = 38;
+    pub const DAMPING: u32 = 39;
+    pub const F0: u32 = 40;
+    pub const PB0: u32 = 41;
+    pub const RTOL: u32 = 42;
+    pub const BV: u32 = 43;
+}
+
+const V: &[u32] = &[vr::VELOCITY];
+const CTRL: &[u32] = &[vr::ANGLE, vr::DESIRED, vr::COMMAND];
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::VELOCITY, "cylinder.velocity", 0.0, "m/s", "Piston velocity, positive extending; from the mechanics FMU").display("mm/s"),
+    Var::input(vr::POSITION, "cylinder.position", 0.457, "m", "Piston stroke position (0 = retracted); sets the chamber volumes; from the mechanics FMU").display("mm"),
+    Var::input(vr::ANGLE, "boom.angle", 0.174_532_925_199_432_95, "rad", "Measured boom angle (feedback of the PI controller); from the mechanics FMU").display("deg"),
+    Var::input(vr::DESIRED, "boom.desired_angle", 0.174_532_925_199_432_95, "rad", "Desired boom angle w(t) of the PI controller (seed 000, eq. 21); used when controller.enabled").display("deg"),
+    Var::input(vr::COMMAND, "valve.command", 0.0, "", "External spool command, normalised: +1 = full opening P-a, b-T (raising), -1 = P-b, a-T; used only when controller.enabled = false (third-party controller)").range(-1.0, 1.0).saturating(),
+    Var::output(vr::FORCE, "cylinder.force", "N", "Cylinder force Fk = pa*Aa - pb*Ab - c*v, positive pushing (seed 000, eq. 27)").display("kN").depends(V),
+    Var::output(vr::PA, "cylinder.pressure_a", "Pa", "Pressure in chamber a (piston side) and its line").display("MPa"),
+    Var::output(vr::PB, "cylinder.pressure_b", "Pa", "Pressure in chamber b (rod side) and its line").display("MPa"),
+    Var::output(vr::QA, "valve.flow_a", "m3/s", "Valve flow Qa into chamber a (seed 000, eq. 19)").display("L/min"),
+    Var::output(vr::QB, "valve.flow_b", "m3/s", "Valve flow Qb out of chamber b (seed 000, eq. 20)").display("L/min"),
+    Var::output(vr::QR1, "relief_valve_1.flow", "m3/s", "Flow Qr1 of relief valve s1 from line a to tank").display("L/min"),
+    Var::output(vr::QR2, "relief_valve_2.flow", "m3/s", "Flow Qr2 of relief valve s2 from line b to tank").display("L/min"),
+    Var::output(vr::XV, "valve.spool_position", "m", "Spool position xv (positive: P-a, b-T open)").display("mm"),
+    Var::output(vr::UV, "valve.spool_velocity", "m/s", "Spool velocity uv (seed 000, eq. 23)").display("mm/s"),
+    Var::output(vr::VY, "controller.command", "m", "Spool command vy after the stroke limit (PI output, eq. 21-22, or the external command)").display("mm").depends(CTRL),
+    Var::output(vr::ERROR, "controller.error", "rad", "Angle error xd = w - theta").display("deg").depends(CTRL),
+    Var::output(vr::Q_SUPPLY, "supply.flow", "m3/s", "Flow drawn from the constant-pressure supply").display("L/min"),
+    Var::output(vr::ENERGY, "oil.energy", "J", "Energy stored in the compressed oil of both chambers, V*E*(exp(p/E) - 1 - p/E) each (exact for the chamber law with constant E)").display("kJ"),
+    Var::param(vr::PS, "supply.pressure", 25e6, "Pa", "Constant supply pressure ps (assumption; seed-models.md 1)").display("MPa").positive(),
+    Var::param(vr::PT, "tank.pressure", 0.0, "Pa", "Tank pressure pT (gauge)").display("MPa").range(0.0, 1e6),
+    Var::param(vr::Q_NOM, "valve.nominal_flow", 1.795e-3, "m3/s", "Flow of one metering edge at full opening and valve.nominal_pressure_drop; Bv = Q_N/(xv_max*sqrt(dp_N)) = 1.919e-4 m2/(s*sqrt(Pa)) (assumption, seed 002's valve)").display("L/min").positive(),
+    Var::param(vr::DP_NOM, "valve.nominal_pressure_drop", 3.5e6, "Pa", "Pressure drop per metering edge at which valve.nominal_flow is rated").display("MPa").positive(),
+    Var::param(vr::XV_MAX, "valve.max_opening", 5e-3, "m", "Spool stroke xv_max (assumption)").display("mm").positive(),
+    Var::param(vr::P_LAM, "valve.laminar_pressure", 1e5, "Pa", "Pressure drop below which the valve flow is regularised to laminar (numerical assumption)").display("MPa").positive(),
+    Var::param(vr::W_V, "valve.natural_frequency", 125.7, "rad/s", "Natural frequency of the spool dynamics sqrt(cv/mv) (assumption: mv = 0.1 kg, cv = 1.58 kN/m)").positive(),
+    Var::param(vr::Z_V, "valve.damping_ratio", 0.7, "", "Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)").positive(),
+    Var::bool_param(vr::ENABLED, "controller.enabled", true, "true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)"),
+    Var::tunable(vr::KP, "controller.gain", 0.25, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21; assumption: crossover 0.85 rad/s)").min(0.0).max(100.0),
+    Var::tunable(vr::TP, "controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive(),
+    Var::param(vr::PR1, "relief_valve_1.set_pressure", 28e6, "Pa", "Setting of relief valve s1 on line a (assumption: above the supply pressure)").display("MPa").positive(),
+    Var::param(vr::PR2, "relief_valve_2.set_pressure", 28e6, "Pa", "Setting of relief valve s2 on line b").display("MPa").positive(),
+    Var::param(vr::R_RELIEF, "relief_valve.resistance", 5.4e8, "Pa.s/m3", "Pressure rise per flow above the setting of s1 and s2 (1/Kr, Kr = 1.85e-9 m3/(s*Pa) from seed 002)").positive(),
+    Var::param(vr::BETA, "oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus E of oil and hoses (assumption, seed 002)").display("MPa").positive(),
+    Var::param(vr::D_PIS, "cylinder.piston_diameter", 0.32, "m", "Bore (assumption: Aa = 0.0804 m2)").display("mm").positive(),
+    Var::param(vr::D_ROD, "cylinder.rod_diameter", 0.22, "m", "Rod diameter (Ab = 0.0424 m2)").display("mm").positive(),
+    Var::param(vr::STROKE, "cylinder.stroke", 2.8, "m", "Stroke (same as in the mechanics FMU)").positive(),
+    Var::param(vr::VA0, "cylinder.dead_volume_a", 5e-3, "m3", "Oil volume of chamber a at position 0, including its line (assumption)").display("L").positive(),
+    Var::param(vr::VB0, "cylinder.dead_volume_b", 5e-3, "m3", "Oil volume of chamber b at full stroke, including its line (assumption)").display("L").positive(),
+    Var::param(vr::DAMPING, "cylinder.damping", 5e4, "N.s/m", "Viscous damping coefficient c of the cylinder (seed 000, eq. 27; assumption)").min(0.0),
+    Var::param(vr::F0, "cylinder.initial_force", 1.116e6, "N", "Cylinder force at the start (static holding force; take the mechanics FMU's calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa").display("kN"),
+    Var::param(vr::PB0, "cylinder.initial_pressure_b", 1e6, "Pa", "Pressure in chamber b at the start (assumption: 1 MPa preload)").display("MPa").min(0.0),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::calculated(vr::BV, "valve.flow_coefficient", "", "Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)"),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "CraneLuffingDrive",
+    identifier: "crane_luffing_drive",
+    description: "Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with port relief valves; inputs piston motion and boom angles, output cylinder force",
+    source: "seed 000 (Dynamic responses of hydraulic crane during luffing motion), Section 3.3, eqs. 19-27; parameters from shared/seed-models.md section 1",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 60.0, step_size: 1e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(CraneDrive::new(v)?)),
+    equations_html: "<p>States p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, u<sub>v</sub>, &xi;.</p>\
+<ul><li>PI (eq. 21-22): x<sub>d</sub> = w &minus; &theta;, &xi;' = x<sub>d</sub> (conditional anti-windup), v<sub>y</sub> = K<sub>p</sub>(x<sub>d</sub> + &xi;/T<sub>p</sub>), limited to &plusmn;x<sub>v,max</sub></li>\
+<li>spool (eq. 23): x<sub>v</sub>' = u<sub>v</sub>, u<sub>v</sub>' = &omega;<sub>v</sub>&sup2;(v<sub>y</sub> &minus; x<sub>v</sub>) &minus; 2&zeta;<sub>v</sub>&omega;<sub>v</sub>u<sub>v</sub></li>\
+<li>valve (eq. 19-20): x<sub>v</sub> &ge; 0: Q<sub>a</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>s</sub> &minus; p<sub>a</sub>), Q<sub>b</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>b</sub> &minus; p<sub>T</sub>); x<sub>v</sub> &lt; 0: Q<sub>a</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>a</sub> &minus; p<sub>T</sub>), Q<sub>b</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>s</sub> &minus; p<sub>b</sub>)</li>\
+<li>chambers (eq. 24): p<sub>a</sub>' = (Q<sub>a</sub> &minus; A<sub>a</sub>v &minus; Q<sub>r1</sub>)/C<sub>a</sub>, p<sub>b</sub>' = (A<sub>b</sub>v &minus; Q<sub>b</sub> &minus; Q<sub>r2</sub>)/C<sub>b</sub>, C = V(x)/E</li>\
+<li>force (eq. 27): F<sub>k</sub> = p<sub>a</sub>A<sub>a</sub> &minus; p<sub>b</sub>A<sub>b</sub> &minus; c&middot;v</li></ul>",
+};
+
+/// Inputs held over one communication step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DriveInputs {
+    pub velocity: f64,
+    pub position: f64,
+    pub angle: f64,
+    pub desired: f64,
+    pub command: f64,
+}
+
+/// Flows and controller signals at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DriveFlows {
+    pub qa: f64,
+    pub qb: f64,
+    pub qr1: f64,
+    pub qr2: f64,
+    pub supply: f64,
+    pub vy: f64,
+    pub error: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct CraneDrive {
+    valve: ZeroLappedValve,
+    spool: SpoolActuator,
+    pi: PiController,
+    enabled: bool,
+    relief1: ReliefValve,
+    relief2: ReliefValve,
+    oil: Volume,
+    cyl: Cylinder,
+    ps: f64,
+    pt: f64,
+    pa0: f64,
+    pb0: f64,
+    /// (p_a, p_b, x_v, u_v, ξ)
+    x: SVector<f64, 5>,
+    solver: Rosenbrock23<5>,
+}
+
+impl CraneDrive {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let cyl = Cylinder {
+            piston_diameter: v.real(vr::D_PIS),
+            rod_diameter: v.real(vr::D_ROD),
+            stroke: v.real(vr::STROKE),
+            cap_dead_volume: v.real(vr::VA0),
+            rod_dead_volume: v.real(vr::VB0),
+            friction: v.real(vr::DAMPING),
+        };
+        if cyl.rod_diameter >= cyl.piston_diameter {
+            return Err(format!("cylinder.rod_diameter = {} m must be smaller than cylinder.piston_diameter = {} m", cyl.rod_diameter, cyl.piston_diameter));
+        }
+        let (ps, pt) = (v.real(vr::PS), v.real(vr::PT));
+        if pt >= ps {
+            return Err(format!("tank.pressure = {} Pa must be below supply.pressure = {} Pa", pt, ps));
+        }
+        let xv_max = v.real(vr::XV_MAX);
+        let bv = v.real(vr::Q_NOM) / (xv_max * v.real(vr::DP_NOM).sqrt());
+        let pb0 = v.real(vr::PB0);
+        let pa0 = (v.real(vr::F0) + pb0 * cyl.annulus_area()) / cyl.cap_area();
+        let (pr1, pr2) = (v.real(vr::PR1), v.real(vr::PR2));
+        if pa0 < 0.0 || pa0 >= pr1 || pb0 >= pr2 {
+            return Err(format!(
+                "cylinder.initial_force = {} N with cylinder.initial_pressure_b = {} Pa needs pa = {:.4e} Pa, outside [0, relief_valve_1.set_pressure = {} Pa)",
+                v.real(vr::F0),
+                pb0,
+                pa0,
+                pr1
+            ));
+        }
+        let rtol = v.real(vr::RTOL);
+        let mut d = CraneDrive {
+            valve: ZeroLappedValve { flow_coefficient: bv, max_opening: xv_max, laminar_pressure: v.real(vr::P_LAM) },
+            spool: SpoolActuator { natural_frequency: v.real(vr::W_V), damping_ratio: v.real(vr::Z_V), max_command: xv_max },
+            pi: PiController { gain: v.real(vr::KP), reset_time: v.real(vr::TP), limit: xv_max },
+            enabled: v.boolean(vr::ENABLED),
+            relief1: ReliefValve { set_pressure: pr1, resistance: v.real(vr::R_RELIEF) },
+            relief2: ReliefValve { set_pressure: pr2, resistance: v.real(vr::R_RELIEF) },
+            oil: Volume { bulk_modulus: v.real(vr::BETA), cavitation_pressure: -1e5 },
+            cyl,
+            ps,
+            pt,
+            pa0,
+            pb0,
+            x: SVector::zeros(),
+            solver: Rosenbrock23::new(Tolerances::from_nominal(rtol, [1e6, 1e6, 1e-3, 1e-1, 1e-2]), 0.05),
+        };
+        d.x = SVector::<f64, 5>::from([pa0, pb0, 0.0, 0.0, 0.0]);
+        Ok(d)
+    }
+
+    pub fn cylinder(&self) -> &Cylinder {
+        &self.cyl
+    }
+    pub fn state(&self) -> SVector<f64, 5> {
+        self.x
+    }
+    pub fn flow_coefficient(&self) -> f64 {
+        self.valve.flow_coefficient
+    }
+
+    /// Flows and controller output at state `x`.
+    pub fn flows(&self, x: &SVector<f64, 5>, inp: &DriveInputs) -> DriveFlows {
+        let (pa, pb, xv, xi) = (x[0], x[1], x[2], x[4]);
+        let error = inp.desired - inp.angle;
+        let vy = if self.enabled { self.pi.command(error, xi) } else { inp.command.clamp(-1.0, 1.0) * self.valve.max_opening };
+        let q = self.valve.flows(xv, self.ps, self.pt, pa, pb);
+        DriveFlows {
+            qa: q.into_a,
+            qb: q.out_of_b,
+            qr1: self.relief1.flow(pa, self.pt),
+            qr2: self.relief2.flow(pb, self.pt),
+            supply: q.supply,
+            vy: vy.clamp(-self.valve.max_opening, self.valve.max_opening),
+            error,
+        }
+    }
+
+    /// State rates; `pos` is the piston position at the evaluation time.
+    pub fn rhs(&self, x: &SVector<f64, 5>, inp: &DriveInputs, pos: f64) -> SVector<f64, 5> {
+        let q = self.flows(x, inp);
+        let v = inp.velocity;
+        let (aa, ab) = (self.cyl.cap_area(), self.cyl.annulus_area());
+        let (dxv, duv) = self.spool.rates(x[2], x[3], q.vy);
+        let dxi = if self.enabled { self.pi.integrator_rate(q.error, x[4]) } else { 0.0 };
+        SVector::<f64, 5>::from([
+            self.oil.pressure_rate(x[0], self.cyl.cap_volume(pos), q.qa - q.qr1, aa * v),  // eq. 24, chamber a
+            self.oil.pressure_rate(x[1], self.cyl.rod_volume(pos), -q.qb - q.qr2, -ab * v), // eq. 24, chamber b
+            dxv,
+            duv, // eq. 23
+            dxi, // eq. 21-22
+        ])
+    }
+
+    /// Energy of the compressed oil in both chambers at piston position `pos` [J].
+    pub fn oil_energy(&self, x: &SVector<f64, 5>, pos: f64) -> f64 {
+        let e = self.oil.bulk_modulus;
+        let w = |p: f64, vol: f64| vol * e * ((p / e).exp_m1() - p / e);
+        w(x[0], self.cyl.cap_volume(pos)) + w(x[1], self.cyl.rod_volume(pos))
+    }
+
+    fn inputs(v: &Values) -> DriveInputs {
+        DriveInputs { velocity: v.real(vr::VELOCITY), position: v.real(vr::POSITION), angle: v.real(vr::ANGLE), desired: v.real(vr::DESIRED), command: v.real(vr::COMMAND) }
+    }
+
+    fn write_outputs(&self, v: &mut Values, inp: &DriveInputs, pos: f64) {
+        let q = self.flows(&self.x, inp);
+        v.set_real(vr::FORCE, self.cyl.force(self.x[0], self.x[1], inp.velocity)); // eq. 27
+        v.set_real(vr::PA, self.x[0]);
+        v.set_real(vr::PB, self.x[1]);
+        v.set_real(vr::QA, q.qa);
+        v.set_real(vr::QB, q.qb);
+        v.set_real(vr::QR1, q.qr1);
+        v.set_real(vr::QR2, q.qr2);
+        v.set_real(vr::XV, self.x[2]);
+        v.set_real(vr::UV, self.x[3]);
+        v.set_real(vr::VY, q.vy);
+        v.set_real(vr::ERROR, q.error);
+        v.set_real(vr::Q_SUPPLY, q.supply);
+        v.set_real(vr::ENERGY, self.oil_energy(&self.x, pos));
+        v.set_real(vr::BV, self.valve.flow_coefficient);
+    }
+}
+
+impl Model for CraneDrive {
+    fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
+        self.x = SVector::<f64, 5>::from([self.pa0, self.pb0, 0.0, 0.0, 0.0]);
+        self.solver.h_next = 0.0;
+        let inp = Self::inputs(v);
+        self.write_outputs(v, &inp, inp.position);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let inp = Self::inputs(v);
+        let mut x = self.x;
+        let mut solver = self.solver.clone();
+        let this = &*self;
+        // The position follows the held velocity inside the step, so the chamber volumes
+        // match the piston flow A·v.
+        let mut f = |t: f64, x: &SVector<f64, 5>| this.rhs(x, &inp, inp.position + inp.velocity * (t - time));
+        let r = solver.integrate(&mut f, time, time + step, &mut x);
+        self.solver = solver;
+        self.x = x;
+        let t_end = match &r {
+            Ok(()) => time + step,
+            Err((_, t)) => *t,
+        };
+        self.write_outputs(v, &inp, inp.position + inp.velocity * (t_end - time));
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.x.as_slice());
+        out.push(self.solver.h_next);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        if d.len() != 6 {
+            return Err(format!("drive state has {} numbers, expected 6", d.len()));
+        }
+        self.x = SVector::<f64, 5>::from_column_slice(&d[..5]);
+        self.solver.h_next = d[5];
+        Ok(())
+    }
+
+    fn parameters_changed(&mut self, v: &Values) -> Result<(), String> {
+        self.pi.gain = v.real(vr::KP);
+        self.pi.reset_time = v.real(vr::TP);
+        Ok(())
+    }
+}

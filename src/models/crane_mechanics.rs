@@ -1,0 +1,553 @@
+//! Seed 000 mechanics FMU: a flexible luffing boom driven by a cylinder force, with a
+//! point-mass payload swinging on an elastic rope from the boom tip (seed 000, Fig. 2 and 4,
+//! eqs. 5–18, Section 5 assumptions (1)–(2)).
+//!
+//! Generalised coordinates `g = (θ, q, x_L, y_L)`: boom angle (floating tangent frame at the
+//! foot A), 2n elastic coordinates of n Euler–Bernoulli elements (see
+//! [`FlexibleBoom`]), payload position. Equations (Lagrange, constant mass matrix):
+//! `M·g'' = Q_g + Q_el + Q_cyl + Q_rope`, with
+//! * cylinder (virtual work, eqs. 7–18): `Q_cyl = F·∂l/∂g`, l = |P(θ, q) − C| the pin-to-pin
+//!   length, P = R(θ)·(s_P − d_P·w'(s_P), d_P + w(s_P)) on the deformed boom;
+//! * rope: tip T = R(θ)·(L, w(L)), tension `T = max(0, k(l_r − l_0) + d·l_r')` along the rope,
+//!   acting on the tip (through ∂T/∂θ, ∂T/∂w(L)) and on the payload;
+//! * gravity on boom and payload; elastic forces −K q; end stops of the cylinder stroke.
+//!
+//! At initialisation the static equilibrium at `boom.initial_angle` is solved (elastic
+//! deflection, rope stretch, payload hanging straight below the tip) together with the
+//! cylinder force that holds it (`cylinder.initial_force`, for the drive FMU's start).
+
+use crate::components::elastic_rope::ElasticRope;
+use crate::components::end_stop::EndStop;
+use crate::components::flexible_boom::{FlexibleBoom, ShapeAt};
+use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::Rosenbrock23Dyn;
+use nalgebra::{DMatrix, DVector, Vector2};
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const FORCE: u32 = 1;
+    pub const VELOCITY: u32 = 2;
+    pub const POSITION: u32 = 3;
+    pub const LENGTH: u32 = 4;
+    pub const ANGLE: u32 = 5;
+    pub const ANGULAR_VELOCITY: u32 = 6;
+    pub const ANGULAR_ACCELERATION: u32 = 7;
+    pub const TIP_DEFLECTION: u32 = 8;
+    pub const ROPE_FORCE: u32 = 9;
+    pub const SWING_ANGLE: u32 = 10;
+    pub const FOOT_X: u32 = 11;
+    pub const FOOT_Y: u32 = 12;
+    pub const FOOT: u32 = 13;
+    pub const TIP_X: u32 = 14;
+    pub const TIP_Y: u32 = 15;
+    pub const PAYLOAD_X: u32 = 16;
+    pub const PAYLOAD_Y: u32 = 17;
+    pub const LEVER_ARM: u32 = 18;
+    pub const ENERGY: u32 = 19;
+    pub const BASE_X: u32 = 20;
+    pub const BASE_Y: u32 = 21;
+    pub const EYE_S: u32 = 22;
+    pub const EYE_D: u32 = 23;
+    pub const BOOM_L: u32 = 24;
+    pub const BOOM_M: u32 = 25;
+    pub const BOOM_EI: u32 = 26;
+    pub const ELEMENTS: u32 = 27;
+    pub const ANGLE0: u32 = 28;
+    pub const PAYLOAD_M: u32 = 29;
+    pub const SWING0: u32 = 30;
+    pub const ROPE_L: u32 = 31;
+    pub const ROPE_A: u32 = 32;
+    pub const ROPE_E: u32 = 33;
+    pub const ROPE_D: u32 = 34;
+    pub const GRAVITY: u32 = 35;
+    pub const L_MIN: u32 = 36;
+    pub const STROKE: u32 = 37;
+    pub const STOP_K: u32 = 38;
+    pub const STOP_D: u32 = 39;
+    pub const RTOL: u32 = 40;
+    pub const F0: u32 = 41;
+    pub const FREQ1: u32 = 42;
+    pub const FREQ2: u32 = 43;
+    pub const ROPE_K: u32 = 44;
+    pub const PEND_L: u32 = 45;
+}
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::FORCE, "cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
+    Var::output(vr::VELOCITY, "cylinder.velocity", "m/s", "Piston velocity = rate of the pin-to-pin length l, positive extending (seed 000, eq. 25-26)").display("mm/s"),
+    Var::output(vr::POSITION, "cylinder.position", "m", "Piston stroke position x = l - cylinder.min_length (seed 000, eq. 7)").display("mm"),
+    Var::output(vr::LENGTH, "cylinder.length", "m", "Cylinder pin-to-pin length l between the base C and the eye P on the deformed boom"),
+    Var::output(vr::ANGLE, "boom.angle", "rad", "Boom angle above horizontal: angle of the floating (tangent) frame at the foot, as an angle sensor at the foot measures it").display("deg"),
+    Var::output(vr::ANGULAR_VELOCITY, "boom.angular_velocity", "rad/s", "Rate of boom.angle").display("deg/s"),
+    Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Angular acceleration of the floating frame"),
+    Var::output(vr::TIP_DEFLECTION, "boom.tip_deflection", "m", "Elastic bending deflection w(L) of the boom tip normal to the boom frame, positive towards the upper side (negative = sagging)").display("mm"),
+    Var::output(vr::ROPE_FORCE, "rope.force", "N", "Rope tension (0 when slack)").display("kN"),
+    Var::output(vr::SWING_ANGLE, "payload.swing_angle", "rad", "Angle of the rope from the vertical, positive when the payload is further out (+x) than the tip").display("deg"),
+    Var::output(vr::FOOT_X, "foot.force_x", "N", "Force of the foot joint A on the boom, horizontal component").display("kN"),
+    Var::output(vr::FOOT_Y, "foot.force_y", "N", "Force of the foot joint A on the boom, vertical component").display("kN"),
+    Var::output(vr::FOOT, "foot.force", "N", "Magnitude of the joint reaction at the boom foot A").display("kN"),
+    Var::output(vr::TIP_X, "boom.tip_x", "m", "Horizontal position of the deformed boom tip (foot A at the origin)"),
+    Var::output(vr::TIP_Y, "boom.tip_y", "m", "Vertical position of the deformed boom tip"),
+    Var::output(vr::PAYLOAD_X, "payload.x", "m", "Horizontal payload position"),
+    Var::output(vr::PAYLOAD_Y, "payload.y", "m", "Vertical payload position"),
+    Var::output(vr::LEVER_ARM, "cylinder.lever_arm", "m", "dl/dtheta: moment arm of the cylinder force about the foot (at the current deflection)"),
+    Var::output(vr::ENERGY, "mechanics.energy", "J", "Kinetic + gravitational + elastic (boom bending, rope, end stops) energy of boom and payload; datum y = 0 at the foot").display("kJ"),
+    Var::param(vr::BASE_X, "geometry.base_x", 1.0, "m", "Cylinder base C, horizontal position relative to the boom foot A (assumption, seed-models.md 1)"),
+    Var::param(vr::BASE_Y, "geometry.base_y", -2.2, "m", "Cylinder base C, vertical position relative to the boom foot A (assumption)"),
+    Var::param(vr::EYE_S, "geometry.eye_position", 7.0, "m", "Cylinder eye P on the boom: arc length from the foot along the boom axis (assumption)").positive(),
+    Var::param(vr::EYE_D, "geometry.eye_offset", -0.5, "m", "Cylinder eye P: offset normal to the boom axis, negative = below (assumption; rigidly attached to the cross-section)"),
+    Var::param(vr::BOOM_L, "boom.length", 30.0, "m", "Boom length L from the foot to the rope sheave at the tip (assumption: mid-size truck crane)").positive(),
+    Var::param(vr::BOOM_M, "boom.mass", 8000.0, "kg", "Boom mass, uniformly distributed along L (assumption)").positive(),
+    Var::param(vr::BOOM_EI, "boom.bending_stiffness", 8.4e8, "N.m2", "Bending stiffness EI in the luffing plane, uniform (assumption: first clamped bending mode 1.1 Hz)").positive(),
+    Var::int_param(vr::ELEMENTS, "boom.elements", 6, "Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %").range(1.0, 40.0),
+    Var::param(vr::ANGLE0, "boom.initial_angle", 0.174_532_925_199_432_95, "rad", "Boom angle at the start; boom, rope and payload start in static equilibrium there").display("deg").range(-0.3, 1.45),
+    Var::param(vr::PAYLOAD_M, "payload.mass", 5300.0, "kg", "Payload point mass including the hook block (assumption)").positive(),
+    Var::param(vr::SWING0, "payload.initial_swing_angle", 0.0, "rad", "Initial swing angle of the payload (released at rest; 0 = hanging still)").display("deg").range(-0.5, 0.5),
+    Var::param(vr::ROPE_L, "rope.length", 10.0, "m", "Unstretched rope length from the tip to the payload (no hoisting during luffing)").positive(),
+    Var::param(vr::ROPE_A, "rope.area", 2e-4, "m2", "Metallic cross-section of the rope (all falls together; assumption)").display("mm2").positive(),
+    Var::param(vr::ROPE_E, "rope.youngs_modulus", 1e11, "Pa", "Young's modulus of the wire rope (assumption: 100 GPa for stranded steel rope)").display("MPa").positive(),
+    Var::param(vr::ROPE_D, "rope.damping", 2e3, "N.s/m", "Axial rope damping (assumption: about 1 % of critical for the bounce mode)").min(0.0),
+    Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    Var::param(vr::L_MIN, "cylinder.min_length", 6.2, "m", "Pin-to-pin length of the fully retracted cylinder (stroke position 0)").positive(),
+    Var::param(vr::STROKE, "cylinder.stroke", 2.8, "m", "Cylinder stroke (end stops at 0 and at the stroke)").positive(),
+    Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stops").positive(),
+    Var::param(vr::STOP_D, "cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stops").min(0.0),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::calculated(vr::F0, "cylinder.initial_force", "N", "Cylinder force that holds boom and payload in the initial static equilibrium (give it to the drive FMU's parameter of the same name)").display("kN"),
+    Var::calculated(vr::FREQ1, "boom.frequency_1", "Hz", "First bending frequency of the boom model clamped at the foot, without payload (FE eigenvalue)"),
+    Var::calculated(vr::FREQ2, "boom.frequency_2", "Hz", "Second bending frequency of the boom model clamped at the foot, without payload"),
+    Var::calculated(vr::ROPE_K, "rope.stiffness", "N/m", "Rope stiffness E*A/l0"),
+    Var::calculated(vr::PEND_L, "payload.pendulum_length", "m", "Statically stretched rope length l0 + m*g/k (pendulum length)"),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "CraneLuffingMechanics",
+    identifier: "crane_luffing_mechanics",
+    description: "Seed 000 crane luffing: flexible boom (floating frame, Euler-Bernoulli elements) luffed by a cylinder, point-mass payload on an elastic rope; input cylinder force, outputs piston motion, boom angle, tip deflection, rope force, swing angle, foot reaction",
+    source: "seed 000 (Dynamic responses of hydraulic crane during luffing motion), Sections 3 and 5, eqs. 5-18; parameters from shared/seed-models.md section 1",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 60.0, step_size: 1e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(CraneMechanics::new(v)?)),
+    equations_html: "<p>Coordinates g = (&theta;, q, x<sub>L</sub>, y<sub>L</sub>): boom angle of the floating frame, 2n nodal bending DOFs (w, w') of n Hermite beam elements clamped in the frame at the foot, payload position.</p>\
+<p>M g'' = Q, with constant M = [[J<sub>0</sub>, c<sup>T</sup>, 0], [c, M<sub>ee</sub>, 0], [0, 0, m<sub>L</sub>I]], J<sub>0</sub> = &int;&mu;s&sup2;ds, c = &int;&mu;s&phi;ds (eq. 5-6).</p>\
+<ul><li>gravity: V = g(sin&theta;&middot;S<sub>1</sub> + cos&theta;&middot;f<sup>T</sup>q) + m<sub>L</sub>g y<sub>L</sub>; elastic: &minus;Kq</li>\
+<li>cylinder (virtual work, eq. 7-18): Q = F&middot;&part;l/&part;g, l = |P &minus; C|, P = R(&theta;)(s<sub>P</sub> &minus; d<sub>P</sub>w'(s<sub>P</sub>), d<sub>P</sub> + w(s<sub>P</sub>))</li>\
+<li>rope: T = max(0, k(l<sub>r</sub> &minus; l<sub>0</sub>) + d l<sub>r</sub>'), k = EA/l<sub>0</sub>, between the tip R(&theta;)(L, w(L)) and the payload</li></ul>",
+};
+
+/// Everything the equations give at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MechEval {
+    pub length: f64,
+    pub velocity: f64,
+    pub lever_arm: f64,
+    pub stop_force: f64,
+    pub tip: Vector2<f64>,
+    pub tip_velocity: Vector2<f64>,
+    pub rope_length: f64,
+    pub rope_force: f64,
+    pub rope_dir: Vector2<f64>,
+    pub swing_angle: f64,
+    pub foot: Vector2<f64>,
+    pub angular_acceleration: f64,
+}
+
+/// Work vectors of one right-hand-side evaluation (no allocation per step).
+#[derive(Clone, Debug)]
+struct Work {
+    qb: DVector<f64>,
+    acc: DVector<f64>,
+    kq: DVector<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct CraneMechanics {
+    boom: FlexibleBoom,
+    rope: ElasticRope,
+    stop: EndStop,
+    base: Vector2<f64>,
+    eye_s: f64,
+    eye_d: f64,
+    eye_shape: ShapeAt,
+    payload_mass: f64,
+    gravity: f64,
+    l_min: f64,
+    stroke: f64,
+    theta0: f64,
+    swing0: f64,
+    /// Inverse of the boom block [[J0, cᵀ], [c, M_ee]] of the mass matrix.
+    mb_inv: DMatrix<f64>,
+    /// Boom block of the mass matrix (for the kinetic energy).
+    mb: DMatrix<f64>,
+    /// Number of boom coordinates 1 + 2n.
+    nb: usize,
+    /// Number of generalised coordinates nb + 2.
+    ng: usize,
+    initial_force: f64,
+    /// Clamped bending frequencies [Hz] (computed once).
+    frequencies: Vec<f64>,
+    y: DVector<f64>,
+    solver: Rosenbrock23Dyn,
+    work: Work,
+}
+
+#[inline]
+fn perp(r: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-r.y, r.x)
+}
+
+#[inline]
+fn rot(s: f64, c: f64, v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+impl CraneMechanics {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let n_el = v.integer(vr::ELEMENTS);
+        if !(1..=40).contains(&n_el) {
+            return Err(format!("boom.elements = {} must be in [1, 40]", n_el));
+        }
+        let length = v.real(vr::BOOM_L);
+        let eye_s = v.real(vr::EYE_S);
+        if eye_s >= length {
+            return Err(format!("geometry.eye_position = {} m must lie on the boom (< boom.length = {} m)", eye_s, length));
+        }
+        let boom = FlexibleBoom::new(length, v.real(vr::BOOM_M), v.real(vr::BOOM_EI), n_el as usize);
+        let nq = boom.dofs();
+        let nb = 1 + nq;
+        let ng = nb + 2;
+        let mut mb = DMatrix::zeros(nb, nb);
+        mb[(0, 0)] = boom.inertia_foot;
+        for i in 0..nq {
+            mb[(0, 1 + i)] = boom.coupling[i];
+            mb[(1 + i, 0)] = boom.coupling[i];
+            for j in 0..nq {
+                mb[(1 + i, 1 + j)] = boom.mass[(i, j)];
+            }
+        }
+        let mb_inv = mb.clone().cholesky().ok_or("boom mass matrix is not positive definite")?.inverse();
+        let rope = ElasticRope { length: v.real(vr::ROPE_L), area: v.real(vr::ROPE_A), youngs_modulus: v.real(vr::ROPE_E), damping: v.real(vr::ROPE_D) };
+        let rtol = v.real(vr::RTOL);
+        // Nominal magnitudes: angles 1 rad, deflections 0.1 m (slopes 0.01), payload 1 m; rates /10.
+        let mut nominal = vec![0.0; 2 * ng];
+        nominal[0] = 1.0;
+        for i in 0..nq {
+            nominal[1 + i] = if i % 2 == 0 { 0.1 } else { 0.01 };
+        }
+        nominal[nb] = 1.0;
+        nominal[nb + 1] = 1.0;
+        for i in 0..ng {
+            nominal[ng + i] = 0.1 * nominal[i];
+        }
+        let eye_shape = boom.shape_at(eye_s);
+        let mut m = CraneMechanics {
+            boom,
+            rope,
+            stop: EndStop { stiffness: v.real(vr::STOP_K), damping: v.real(vr::STOP_D) },
+            base: Vector2::new(v.real(vr::BASE_X), v.real(vr::BASE_Y)),
+            eye_s,
+            eye_d: v.real(vr::EYE_D),
+            eye_shape,
+            payload_mass: v.real(vr::PAYLOAD_M),
+            gravity: v.real(vr::GRAVITY),
+            l_min: v.real(vr::L_MIN),
+            stroke: v.real(vr::STROKE),
+            theta0: v.real(vr::ANGLE0),
+            swing0: v.real(vr::SWING0),
+            mb_inv,
+            mb,
+            nb,
+            ng,
+            initial_force: 0.0,
+            frequencies: Vec::new(),
+            y: DVector::zeros(2 * ng),
+            solver: Rosenbrock23Dyn::new(rtol, &nominal, 0.05),
+            work: Work { qb: DVector::zeros(nb), acc: DVector::zeros(nb), kq: DVector::zeros(nq) },
+        };
+        m.frequencies = m.boom.clamped_frequencies();
+        m.solve_static()?;
+        Ok(m)
+    }
+
+    pub fn boom(&self) -> &FlexibleBoom {
+        &self.boom
+    }
+    pub fn state(&self) -> &DVector<f64> {
+        &self.y
+    }
+    pub fn initial_force(&self) -> f64 {
+        self.initial_force
+    }
+
+    /// Generalised forces on the boom coordinates (into `w.qb`) and the payload force, at
+    /// state `y` under cylinder force `force`. With `static_payload`, the rope carries exactly
+    /// the payload weight vertically (static initialisation).
+    fn forces(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> (MechEval, Vector2<f64>) {
+        let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
+        let th = y[0];
+        let om = y[ng];
+        let q = y.rows(1, nq);
+        let qd = y.rows(ng + 1, nq);
+        let (s, c) = th.sin_cos();
+        let g = self.gravity;
+        // Cylinder eye on the deformed boom.
+        let (wp, dwp) = self.eye_shape.eval(q.as_slice());
+        let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
+        let d = p - self.base;
+        let l = d.norm();
+        let u = d / l;
+        let dl_dth = u.dot(&perp(p));
+        let mut dl_dq = [0.0; 4];
+        let mut ldot = dl_dth * om;
+        for k in 0..4 {
+            if let Some(i) = self.eye_shape.dofs[k] {
+                let dv = rot(s, c, Vector2::new(-self.eye_d * self.eye_shape.dphi[k], self.eye_shape.phi[k]));
+                dl_dq[k] = u.dot(&dv);
+                ldot += dl_dq[k] * qd[i];
+            }
+        }
+        let x = l - self.l_min;
+        let stop = self.stop.force(-x, -ldot) - self.stop.force(x - self.stroke, ldot);
+        let f = force + stop;
+        // Rope between the tip and the payload.
+        let it = self.boom.tip_dof();
+        let wt = q[it];
+        let tip = rot(s, c, Vector2::new(self.boom.length, wt));
+        let e2 = Vector2::new(-s, c);
+        let tip_v = perp(tip) * om + e2 * qd[it];
+        let rl = Vector2::new(y[nb], y[nb + 1]);
+        let vl = Vector2::new(y[ng + nb], y[ng + nb + 1]);
+        let dr = rl - tip;
+        let lr = dr.norm();
+        let e = dr / lr;
+        let lr_dot = e.dot(&(vl - tip_v));
+        let tension = self.rope.tension(lr, lr_dot);
+        let f_tip = e * tension;
+        // Generalised forces on the boom.
+        let fq = self.boom.gravity_vector.dot(&q);
+        w.kq.gemv(1.0, &self.boom.stiffness, &q, 0.0);
+        w.qb[0] = -g * self.boom.first_moment * c + g * s * fq + f * dl_dth + f_tip.dot(&perp(tip));
+        for i in 0..nq {
+            w.qb[1 + i] = -g * c * self.boom.gravity_vector[i] - w.kq[i];
+        }
+        for k in 0..4 {
+            if let Some(i) = self.eye_shape.dofs[k] {
+                w.qb[1 + i] += f * dl_dq[k];
+            }
+        }
+        w.qb[1 + it] += f_tip.dot(&e2);
+        let f_payload = -f_tip + Vector2::new(0.0, -self.payload_mass * g);
+        let ev = MechEval {
+            length: l,
+            velocity: ldot,
+            lever_arm: dl_dth,
+            stop_force: stop,
+            tip,
+            tip_velocity: tip_v,
+            rope_length: lr,
+            rope_force: tension,
+            rope_dir: e,
+            swing_angle: (rl.x - tip.x).atan2(tip.y - rl.y),
+            foot: Vector2::zeros(),
+            angular_acceleration: 0.0,
+        };
+        (ev, f_payload)
+    }
+
+    /// y' = (ġ, M⁻¹Q) into `dy`.
+    fn rhs(&self, y: &DVector<f64>, force: f64, dy: &mut DVector<f64>, w: &mut Work) {
+        let (nb, ng) = (self.nb, self.ng);
+        let (_, fp) = self.forces(y, force, w);
+        w.acc.gemv(1.0, &self.mb_inv, &w.qb, 0.0);
+        for i in 0..ng {
+            dy[i] = y[ng + i];
+        }
+        for i in 0..nb {
+            dy[ng + i] = w.acc[i];
+        }
+        dy[ng + nb] = fp.x / self.payload_mass;
+        dy[ng + nb + 1] = fp.y / self.payload_mass;
+    }
+
+    /// Full evaluation for outputs: accelerations, foot reaction.
+    pub fn evaluate(&self, y: &DVector<f64>, force: f64) -> MechEval {
+        let mut w = self.work.clone();
+        let (mut ev, _) = self.forces(y, force, &mut w);
+        w.acc.gemv(1.0, &self.mb_inv, &w.qb, 0.0);
+        let (ng, nq) = (self.ng, self.nb - 1);
+        let th = y[0];
+        let om = y[ng];
+        let (s, c) = th.sin_cos();
+        let al = w.acc[0];
+        let q = y.rows(1, nq);
+        let f = &self.boom.gravity_vector;
+        let (fq, fqd, fqdd) = (f.dot(&q), f.dot(&y.rows(ng + 1, nq)), f.dot(&w.acc.rows(1, nq)));
+        // Momentum of the boom: ∫μ r ds = R(θ)(S1, fᵀq); m a_G = its second derivative.
+        let rm = rot(s, c, Vector2::new(self.boom.first_moment, fq));
+        let rmd = rot(s, c, Vector2::new(0.0, fqd));
+        let rmdd = rot(s, c, Vector2::new(0.0, fqdd));
+        let ma = -rm * (om * om) + perp(rm) * al + perp(rmd) * (2.0 * om) + rmdd;
+        // Cylinder force on the boom at P, along C→P.
+        let (wp, dwp) = self.eye_shape.eval(q.as_slice());
+        let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
+        let u = (p - self.base).normalize();
+        let f_cyl = u * (force + ev.stop_force);
+        let weight = Vector2::new(0.0, -self.boom.total_mass() * self.gravity);
+        ev.foot = ma - f_cyl - ev.rope_dir * ev.rope_force - weight;
+        ev.angular_acceleration = al;
+        ev
+    }
+
+    /// Total mechanical energy [J] (kinetic + gravity + elastic).
+    pub fn energy(&self, y: &DVector<f64>) -> f64 {
+        let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
+        let vb = y.rows(ng, nb);
+        let kin_b = 0.5 * (vb.transpose() * &self.mb * vb)[0];
+        let vl = Vector2::new(y[ng + nb], y[ng + nb + 1]);
+        let kin_l = 0.5 * self.payload_mass * vl.norm_squared();
+        let q = y.rows(1, nq);
+        let (s, c) = y[0].sin_cos();
+        let g = self.gravity;
+        let pot_b = g * (s * self.boom.first_moment + c * self.boom.gravity_vector.dot(&q));
+        let el = 0.5 * (q.transpose() * &self.boom.stiffness * q)[0];
+        let ev = self.evaluate(y, 0.0);
+        let rope = self.rope.energy(ev.rope_length);
+        let x = ev.length - self.l_min;
+        let pen = (-x).max(0.0) + (x - self.stroke).max(0.0);
+        let stop = 0.5 * self.stop.stiffness * pen * pen;
+        kin_b + kin_l + pot_b + el + rope + stop + self.payload_mass * g * y[nb + 1]
+    }
+
+    /// Static equilibrium at θ0: elastic deflection, rope stretch, payload below the tip and
+    /// the holding cylinder force (fixed-point iteration; the geometric coupling of the
+    /// deflection into the cylinder and rope terms is weak). Then the initial swing.
+    fn solve_static(&mut self) -> Result<(), String> {
+        let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
+        let weight = self.payload_mass * self.gravity;
+        let lr = self.rope.static_length(weight);
+        let k_lu = self.boom.stiffness.clone().lu();
+        let mut y = DVector::zeros(2 * ng);
+        y[0] = self.theta0;
+        let mut w = self.work.clone();
+        let mut force = 0.0;
+        let mut converged = false;
+        for _ in 0..100 {
+            let it = self.boom.tip_dof();
+            let (s, c) = self.theta0.sin_cos();
+            let tip = rot(s, c, Vector2::new(self.boom.length, y[1 + it]));
+            y[nb] = tip.x;
+            y[nb + 1] = tip.y - lr;
+            // Forces with F = 0, then F from the moment balance about A.
+            let (ev0, _) = self.forces(&y, 0.0, &mut w);
+            let f_new = -w.qb[0] / ev0.lever_arm;
+            // Elastic: K q = Q_ext(q) + F ∂l/∂q  (w.qb holds Q_ext − K q for F = 0).
+            let (_, _) = self.forces(&y, f_new, &mut w);
+            let mut rhs = DVector::zeros(nq);
+            for i in 0..nq {
+                rhs[i] = w.qb[1 + i] + w.kq[i];
+            }
+            let q_new = k_lu.solve(&rhs).ok_or("boom stiffness matrix is singular")?;
+            let dq = (&q_new - y.rows(1, nq)).amax();
+            y.rows_mut(1, nq).copy_from(&q_new);
+            let df = (f_new - force).abs();
+            force = f_new;
+            if dq < 1e-14 * (1.0 + q_new.amax()) && df < 1e-12 * force.abs().max(1.0) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return Err("static equilibrium of boom and payload did not converge".into());
+        }
+        let x = self.evaluate(&y, force).length - self.l_min;
+        if x < 0.0 || x > self.stroke {
+            return Err(format!("boom.initial_angle = {} rad puts the cylinder outside its stroke (position {:.3} m, stroke {} m)", self.theta0, x, self.stroke));
+        }
+        // Initial swing: same stretched length, released at rest.
+        let it = self.boom.tip_dof();
+        let (s, c) = self.theta0.sin_cos();
+        let tip = rot(s, c, Vector2::new(self.boom.length, y[1 + it]));
+        y[nb] = tip.x + lr * self.swing0.sin();
+        y[nb + 1] = tip.y - lr * self.swing0.cos();
+        self.y = y;
+        self.initial_force = force;
+        Ok(())
+    }
+
+    fn write_outputs(&self, v: &mut Values, force: f64) {
+        let ev = self.evaluate(&self.y, force);
+        let (nb, ng) = (self.nb, self.ng);
+        v.set_real(vr::VELOCITY, ev.velocity);
+        v.set_real(vr::POSITION, ev.length - self.l_min);
+        v.set_real(vr::LENGTH, ev.length);
+        v.set_real(vr::ANGLE, self.y[0]);
+        v.set_real(vr::ANGULAR_VELOCITY, self.y[ng]);
+        v.set_real(vr::ANGULAR_ACCELERATION, ev.angular_acceleration);
+        v.set_real(vr::TIP_DEFLECTION, self.y[1 + self.boom.tip_dof()]);
+        v.set_real(vr::ROPE_FORCE, ev.rope_force);
+        v.set_real(vr::SWING_ANGLE, ev.swing_angle);
+        v.set_real(vr::FOOT_X, ev.foot.x);
+        v.set_real(vr::FOOT_Y, ev.foot.y);
+        v.set_real(vr::FOOT, ev.foot.norm());
+        v.set_real(vr::TIP_X, ev.tip.x);
+        v.set_real(vr::TIP_Y, ev.tip.y);
+        v.set_real(vr::PAYLOAD_X, self.y[nb]);
+        v.set_real(vr::PAYLOAD_Y, self.y[nb + 1]);
+        v.set_real(vr::LEVER_ARM, ev.lever_arm);
+        v.set_real(vr::ENERGY, self.energy(&self.y));
+        v.set_real(vr::F0, self.initial_force);
+        let fr = &self.frequencies;
+        v.set_real(vr::FREQ1, fr[0]);
+        v.set_real(vr::FREQ2, *fr.get(1).unwrap_or(&f64::NAN));
+        v.set_real(vr::ROPE_K, self.rope.stiffness());
+        v.set_real(vr::PEND_L, self.rope.static_length(self.payload_mass * self.gravity));
+    }
+}
+
+impl Model for CraneMechanics {
+    fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
+        self.solve_static()?;
+        self.solver.h_next = 0.0;
+        let force = v.real(vr::FORCE);
+        self.write_outputs(v, force);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let force = v.real(vr::FORCE);
+        let mut y = self.y.clone();
+        let mut solver = std::mem::replace(&mut self.solver, Rosenbrock23Dyn::new(1.0, &[], 1.0));
+        let empty = Work { qb: DVector::zeros(0), acc: DVector::zeros(0), kq: DVector::zeros(0) };
+        let mut work = std::mem::replace(&mut self.work, empty);
+        let r = {
+            let this = &*self;
+            let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| this.rhs(y, force, dy, &mut work);
+            solver.integrate(&mut f, time, time + step, &mut y)
+        };
+        self.solver = solver;
+        self.work = work;
+        self.y = y;
+        self.write_outputs(v, force);
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.y.as_slice());
+        out.push(self.solver.h_next);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        let n = self.y.len();
+        if d.len() != n + 1 {
+            return Err(format!("mechanics state has {} numbers, expected {}", d.len(), n + 1));
+        }
+        self.y.copy_from_slice(&d[..n]);
+        self.solver.h_next = d[n];
+        Ok(())
+    }
+}
