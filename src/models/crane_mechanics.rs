@@ -230,16 +230,19 @@ impl CraneMechanics {
         let mb_inv = mb.clone().cholesky().ok_or("boom mass matrix is not positive definite")?.inverse();
         let rope = ElasticRope { length: v.real(vr::ROPE_L), area: v.real(vr::ROPE_A), youngs_modulus: v.real(vr::ROPE_E), damping: v.real(vr::ROPE_D) };
         let rtol = v.real(vr::RTOL);
-        // Nominal magnitudes: angles 1 rad, deflections 0.1 m (slopes 0.01), payload 1 m; rates /10.
+        // Nominal magnitudes (absolute tolerance = rel * nominal): angle 1 rad, deflections
+        // 1 m, slopes 0.1, payload position 10 m; rates: 0.1 rad/s, 1 m/s, 0.1 1/s, 1 m/s.
         let mut nominal = vec![0.0; 2 * ng];
         nominal[0] = 1.0;
+        nominal[ng] = 0.1;
         for i in 0..nq {
-            nominal[1 + i] = if i % 2 == 0 { 0.1 } else { 0.01 };
+            let defl = i % 2 == 0;
+            nominal[1 + i] = if defl { 1.0 } else { 0.1 };
+            nominal[ng + 1 + i] = if defl { 1.0 } else { 0.1 };
         }
-        nominal[nb] = 1.0;
-        nominal[nb + 1] = 1.0;
-        for i in 0..ng {
-            nominal[ng + i] = 0.1 * nominal[i];
+        for k in 0..2 {
+            nominal[nb + k] = 10.0;
+            nominal[ng + nb + k] = 1.0;
         }
         let eye_shape = boom.shape_at(eye_s);
         let mut m = CraneMechanics {
@@ -279,6 +282,10 @@ impl CraneMechanics {
     }
     pub fn initial_force(&self) -> f64 {
         self.initial_force
+    }
+    /// Integrator statistics (accepted steps, rejected steps, right-hand-side evaluations).
+    pub fn solver_stats(&self) -> (u64, u64, u64) {
+        (self.solver.n_steps, self.solver.n_rejected, self.solver.n_rhs)
     }
 
     /// Generalised forces on the boom coordinates (into `w.qb`) and the payload force, at
