@@ -427,13 +427,16 @@ impl CraneMechanics {
         kin_b + kin_l + pot_b + el + rope + stop + self.payload_mass * g * y[nb + 1]
     }
 
-    /// Static equilibrium at θ0: elastic deflection, rope stretch, payload below the tip and
-    /// the holding cylinder force (fixed-point iteration; the geometric coupling of the
-    /// deflection into the cylinder and rope terms is weak). Then the initial swing.
+    /// Static equilibrium at θ0: elastic deflection, rope stretch, payload position and the
+    /// holding cylinder force (fixed-point iteration; the geometric coupling of the deflection
+    /// into the cylinder and rope terms is weak). With an initial swing angle φ0 the payload is
+    /// released at rest: the rope then carries m·g·cos φ0 along its direction, and the boom is
+    /// put in equilibrium under that force (so no bending mode is excited at the start).
     fn solve_static(&mut self) -> Result<(), String> {
         let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
-        let weight = self.payload_mass * self.gravity;
-        let lr = self.rope.static_length(weight);
+        let tension = self.payload_mass * self.gravity * self.swing0.cos();
+        let lr = self.rope.static_length(tension);
+        let (sw, cw) = self.swing0.sin_cos();
         let k_lu = self.boom.stiffness.clone().lu();
         let mut y = DVector::zeros(2 * ng);
         y[0] = self.theta0;
@@ -444,8 +447,8 @@ impl CraneMechanics {
             let it = self.boom.tip_dof();
             let (s, c) = self.theta0.sin_cos();
             let tip = rot(s, c, Vector2::new(self.boom.length, y[1 + it]));
-            y[nb] = tip.x;
-            y[nb + 1] = tip.y - lr;
+            y[nb] = tip.x + lr * sw;
+            y[nb + 1] = tip.y - lr * cw;
             // Forces with F = 0, then F from the moment balance about A.
             let (ev0, _) = self.forces(&y, 0.0, &mut w);
             let f_new = -w.qb[0] / ev0.lever_arm;
@@ -472,12 +475,6 @@ impl CraneMechanics {
         if x < 0.0 || x > self.stroke {
             return Err(format!("boom.initial_angle = {} rad puts the cylinder outside its stroke (position {:.3} m, stroke {} m)", self.theta0, x, self.stroke));
         }
-        // Initial swing: same stretched length, released at rest.
-        let it = self.boom.tip_dof();
-        let (s, c) = self.theta0.sin_cos();
-        let tip = rot(s, c, Vector2::new(self.boom.length, y[1 + it]));
-        y[nb] = tip.x + lr * self.swing0.sin();
-        y[nb + 1] = tip.y - lr * self.swing0.cos();
         self.y = y;
         self.initial_force = force;
         Ok(())
