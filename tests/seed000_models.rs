@@ -132,7 +132,7 @@ fn bending_frequencies_match_the_analytic_cantilever_and_converge() {
     assert!((get(&mut m, "boom.frequency_2") / f2_exact - 1.0).abs() < 0.02);
     // And the static tip deflection converges to the same value for every element count
     // (nodal values of Hermite elements are exact for Euler-Bernoulli statics).
-    let w: Vec<f64> = [1, 3, 6, 12]
+    let w: Vec<f64> = [2, 3, 6, 12]
         .iter()
         .map(|&n| {
             let mut m = instance(&crane_mechanics::INFO, &[], &[("boom.elements", n)], &[]);

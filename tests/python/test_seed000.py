@@ -78,11 +78,12 @@ def test_first_bending_frequency_vs_analytic_cantilever_and_convergence():
     for n in (1, 2, 4, 8):
         c = _calculated({"boom.elements": n})
         errs.append(c["boom.frequency_1"] / f1 - 1.0)
-        tips.append(c["boom.tip_deflection"])
+        if n >= 2:  # one element interpolates w(s_P) at the eye too coarsely (0.5 %)
+            tips.append(c["boom.tip_deflection"])
     assert all(e >= -1e-12 for e in errs)
     assert errs[0] > errs[1] > errs[2] > errs[3]
     assert errs[3] < 1e-4
-    assert max(tips) - min(tips) < 5e-3 * abs(tips[-1])
+    assert max(tips) - min(tips) < 2e-3 * abs(tips[-1])
 
 
 def test_pi_control_settles_at_the_desired_angle():
