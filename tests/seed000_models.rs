@@ -147,7 +147,9 @@ fn bending_frequencies_match_the_analytic_cantilever_and_converge() {
 #[test]
 fn mechanics_conserves_energy_under_a_constant_force() {
     // With the rope damping off and a constant cylinder force (potential -F*l), the sum
-    // E_mech - F*l is a constant of motion of the model.
+    // E_mech - F*l is a constant of motion of the model. A constant force is only a weak
+    // support (the boom slowly drifts towards an end stop, whose damping would dissipate), so
+    // the check covers 8 s, 1.3 swing periods, with the piston clear of the stops.
     let mut m = instance(&crane_mechanics::INFO, &[("rope.damping", 0.0), ("payload.initial_swing_angle", 5f64.to_radians())], &[], &[]);
     let f0 = get(&mut m, "cylinder.initial_force");
     set(&mut m, "cylinder.force", f0);
@@ -157,13 +159,15 @@ fn mechanics_conserves_energy_under_a_constant_force() {
     let mut t = 0.0;
     let mut worst: f64 = 0.0;
     let mut swing_seen: f64 = 0.0;
-    for _ in 0..200 {
+    for _ in 0..80 {
         steps(&mut m, &mut t, 100, 1e-3);
         worst = worst.max((e(&mut m) - e0).abs());
         swing_seen = swing_seen.max(get(&mut m, "payload.swing_angle").abs());
+        let x = get(&mut m, "cylinder.position");
+        assert!(x > 0.05 && x < 2.75, "piston at {} m: end stop engaged", x);
     }
     assert!(swing_seen > 4f64.to_radians(), "payload swings");
-    eprintln!("energy drift {} J of {} J", worst, swing);
+    eprintln!("energy drift {} J of {} J; angle {} pos {}", worst, swing, get(&mut m, "boom.angle"), get(&mut m, "cylinder.position"));
     assert!(worst < 1e-5 * swing, "energy drift {} J of a {} J swing", worst, swing);
 }
 
