@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{50d4b36f-3fd1-09ae-c67a-8be1858a6411}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{e12839cb-b027-3d69-4739-63fc7769d9af}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -198,8 +198,8 @@
       <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="valve.close_time" valueReference="33" description="Closing ramp of the directional valve (the seed closes it &apos;immediately&apos;)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="0.1"/>
+    <ScalarVariable name="valve.close_time" valueReference="33" description="Closing ramp of the directional valve (assumption: the seed closes it &apos;immediately&apos; but notes the real valve&apos;s operation delay; 0.5 s gives the measured cap pressure of about 0 after closing)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="valve.auto_close" valueReference="34" description="Close the directional valve when boom.angle reaches valve.close_angle" causality="parameter" variability="fixed">
@@ -214,12 +214,12 @@
       <Real unit="Pa.s/m3" min="0.0" start="300000000.0"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="counterbalance_valve.crack_pressure" valueReference="37" description="Spring setting of the counterbalance valve (assumption: above the 2 MPa holding pressure)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="4000000.0"/>
+    <ScalarVariable name="counterbalance_valve.crack_pressure" valueReference="37" description="Spring setting of the counterbalance valve (assumption: about 1.7 x the 2 MPa holding pressure)" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="MPa" min="0.0" start="3500000.0"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve (assumption)" causality="parameter" variability="fixed">
-      <Real min="0.0" start="3.0"/>
+      <Real min="0.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="counterbalance_valve.opening_band" valueReference="39" description="Pressure rise from closed to fully open (assumption)" causality="parameter" variability="fixed">

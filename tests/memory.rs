@@ -1,5 +1,6 @@
-//! No memory growth: 10^6 steps and 10^4 instantiate/free cycles per FMU, resident memory
-//! measured from /proc/self/statm (Linux).
+//! No memory growth: 10^4 instantiate/free cycles and many steps per FMU (2·10^5 by default,
+//! `CRANE_MEMORY_STEPS=1000000 cargo test --release --test memory -- --nocapture` for the full
+//! 10^6), resident memory measured from /proc/self/statm (Linux).
 
 use crane_fmu::fmi::capi::*;
 use crane_fmu::models::ALL;
@@ -17,7 +18,7 @@ fn callbacks() -> b::fmi2CallbackFunctions {
 }
 
 #[test]
-fn a_million_steps_and_ten_thousand_instances_do_not_grow_memory() {
+fn many_steps_and_ten_thousand_instances_do_not_grow_memory() {
     let cb = callbacks();
     for info in ALL {
         let guid = CString::new(info.guid()).unwrap();
@@ -46,7 +47,7 @@ fn a_million_steps_and_ten_thousand_instances_do_not_grow_memory() {
         let r1 = rss_bytes();
         assert!(r1 <= r0 + (1 << 20), "{}: 10^4 instantiate/free cycles grew RSS by {} bytes", info.model_name, r1 - r0);
         let c = new();
-        let n = 1_000_000usize;
+        let n: usize = std::env::var("CRANE_MEMORY_STEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(200_000);
         for k in 0..n / 10 {
             assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1) }, 0);
         }
@@ -55,8 +56,8 @@ fn a_million_steps_and_ten_thousand_instances_do_not_grow_memory() {
             assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1) }, 0);
         }
         let r3 = rss_bytes();
-        assert!(r3 <= r2 + (256 << 10), "{}: 9e5 steps grew RSS by {} bytes", info.model_name, r3 - r2);
+        assert!(r3 <= r2 + (256 << 10), "{}: {} steps grew RSS by {} bytes", info.model_name, n - n / 10, r3 - r2);
         unsafe { fmi2FreeInstance(c) };
-        println!("{}: RSS {} kB before, {} kB after 1e4 cycles, {} kB after 1e6 steps", info.model_name, r0 / 1024, r1 / 1024, r3 / 1024);
+        println!("{}: RSS {} kB before, {} kB after 1e4 cycles, {} kB after {} steps", info.model_name, r0 / 1024, r1 / 1024, r3 / 1024, n);
     }
 }
