@@ -7,11 +7,17 @@ pub mod check_valve;
 pub mod counterbalance_valve;
 pub mod cylinder;
 pub mod directional_valve;
+pub mod elastic_rope;
 pub mod end_stop;
+pub mod hydrostatic_loop;
 pub mod luffing_boom;
 pub mod orifice;
+pub mod pid_controller;
 pub mod pump;
+pub mod regulator_unit;
 pub mod relief_valve;
+pub mod slew_profile;
+pub mod timoshenko_beam;
 pub mod volume;
 
 /// Ramp `max(0, x)` rounded by a parabola within `|x| < w` (same units as `x`): continuously

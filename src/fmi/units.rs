@@ -44,6 +44,12 @@ pub const UNITS: &[Unit] = &[
     u("Pa.s/m3", 1, -4, -1, 0),
     u("J", 1, 2, -2, 0),
     u("W", 1, 2, -3, 0),
+    u("m3/Pa", -1, 4, 2, 0),
+    u("m3/(s.Pa)", -1, 4, 1, 0),
+    u("s/rad", 0, 0, 1, -1),
+    u("N.m.s", 1, 2, -1, 0),
+    u("kg/m", 1, -1, 0, 0),
+    u("m4", 0, 4, 0, 0),
 ];
 
 const RAD2DEG: f64 = 57.295_779_513_082_32;
@@ -65,6 +71,11 @@ pub const DISPLAY_UNITS: &[DisplayUnit] = &[
     DisplayUnit { name: "ml/rev", unit: "m3/rad", factor: 6_283_185.307_179_586 }, // 1e6 * 2 pi
     DisplayUnit { name: "kW", unit: "W", factor: 1e-3 },
     DisplayUnit { name: "kJ", unit: "J", factor: 1e-3 },
+    DisplayUnit { name: "cm3/bar", unit: "m3/Pa", factor: 1e11 },
+    DisplayUnit { name: "cm3/(s.bar)", unit: "m3/(s.Pa)", factor: 1e11 },
+    DisplayUnit { name: "N/mm", unit: "N/m", factor: 1e-3 },
+    DisplayUnit { name: "cm2", unit: "m2", factor: 1e4 },
+    DisplayUnit { name: "cm3", unit: "m3", factor: 1e6 },
 ];
 
 pub fn unit(name: &str) -> Option<&'static Unit> {

@@ -3,8 +3,10 @@
 
 pub mod auger_drive;
 pub mod auger_mechanics;
+pub mod slewing_drive;
+pub mod slewing_mechanics;
 
 use crate::fmi::model::ModelInfo;
 
 /// Every FMU in this library.
-pub static ALL: &[&ModelInfo] = &[&auger_mechanics::INFO, &auger_drive::INFO];
+pub static ALL: &[&ModelInfo] = &[&auger_mechanics::INFO, &auger_drive::INFO, &slewing_mechanics::INFO, &slewing_drive::INFO];

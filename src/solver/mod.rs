@@ -9,4 +9,6 @@
 //! Fixed-size `nalgebra` vectors keep the step free of heap allocation.
 
 mod rosenbrock;
+mod rosenbrock_dyn;
 pub use rosenbrock::{Rosenbrock23, SolveError, Tolerances};
+pub use rosenbrock_dyn::Rosenbrock23Dyn;

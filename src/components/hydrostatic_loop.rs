@@ -1,0 +1,113 @@
+//! Hydrostatic closed loop of the seed-002 slewing drive (seed 002, Section 4.1, eq. 25–32):
+//! variable pump (constant speed n1, displacement set by the regulator stroke xs) directly
+//! ported to a fixed motor, cross-port relief valves and a boost circuit holding the low side.
+//!
+//! * pump flow, eq. 29: `Q_in = n1·V1max·xs/x1max` (SI: n1 in rad/s, V in m³/rad);
+//! * motor flow, eq. 30: `Q_m = n2·V2`; motor torque, eq. 31: `M2 = Δp·V2`;
+//! * relief, eq. 28: `Q_r = Kr·(p − p_set)` above the setting, else 0.
+//!
+//! Two forms ([`LoopForm`]):
+//! * `TwoLine` (default): line A (pump outlet for xs > 0) and line B, each of capacity Ch.
+//!   A shuttle (flushing) valve connects the lower line to the boost supply at p0 through a
+//!   conductance G_b, so the low side sits at p0 and the high side carries the load, in either
+//!   direction (braking makes B the high side). Cross-port reliefs A→B and B→A at p_set.
+//!   `ṗ_A = (Q_in − Q_m − Q_rAB + Q_rBA + Q_bA)/Ch`, `ṗ_B = (−Q_in + Q_m + Q_rAB − Q_rBA + Q_bB)/Ch`,
+//!   `M2 = (p_A − p_B)·V2`.
+//! * `Literal`: eq. 32 as printed, one pressure p_h with the low side fixed at p0,
+//!   `ṗ_h = (Q_in − Q_r − Q_m)/Ch`, `Q_r = Kr·(p_h − sign(p_h)·p_set)` for |p_h| > p_set,
+//!   `M2 = (p_h − p0)·V2`. Braking drives p_h below p0 (down to −p_set).
+
+use super::smooth_ramp;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoopForm {
+    TwoLine,
+    Literal,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct HydrostaticLoop {
+    pub form: LoopForm,
+    /// Pump shaft speed n1 [rad/s].
+    pub pump_speed: f64,
+    /// Maximum pump displacement V1max [m³/rad].
+    pub pump_displacement: f64,
+    /// Regulator stroke at V1max, x1max [m].
+    pub max_stroke: f64,
+    /// Motor displacement V2 [m³/rad].
+    pub motor_displacement: f64,
+    /// Hydraulic capacity of one line Ch [m³/Pa].
+    pub capacity: f64,
+    /// Relief-valve coefficient Kr [m³/(s·Pa)].
+    pub relief_coefficient: f64,
+    /// Relief setting |p_set| [Pa].
+    pub relief_pressure: f64,
+    /// Low (boost) pressure p0 [Pa].
+    pub low_pressure: f64,
+    /// Boost/flushing conductance G_b [m³/(s·Pa)] (two-line form).
+    pub boost_conductance: f64,
+}
+
+/// Flows [m³/s] of the loop at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoopFlows {
+    pub pump: f64,
+    pub motor: f64,
+    /// Total relief flow (≥ 0 in the two-line form; signed in the literal form).
+    pub relief: f64,
+    /// Boost flow into the loop (two-line form).
+    pub boost: f64,
+    pub dpa: f64,
+    pub dpb: f64,
+}
+
+impl HydrostaticLoop {
+    /// Pump flow for regulator stroke `xs` (eq. 29).
+    #[inline]
+    pub fn pump_flow(&self, xs: f64) -> f64 {
+        self.pump_speed * self.pump_displacement * xs / self.max_stroke
+    }
+    /// Motor torque [N·m] (eq. 31).
+    #[inline]
+    pub fn torque(&self, pa: f64, pb: f64) -> f64 {
+        match self.form {
+            LoopForm::TwoLine => (pa - pb) * self.motor_displacement,
+            LoopForm::Literal => (pa - self.low_pressure) * self.motor_displacement,
+        }
+    }
+    /// High-side pressure: max of the lines (two-line), p_h (literal).
+    pub fn high_pressure(&self, pa: f64, pb: f64) -> f64 {
+        match self.form {
+            LoopForm::TwoLine => pa.max(pb),
+            LoopForm::Literal => pa,
+        }
+    }
+    /// Flows and pressure rates for line pressures `pa`, `pb`, stroke `xs`, motor speed `n2`.
+    pub fn flows(&self, pa: f64, pb: f64, xs: f64, n2: f64) -> LoopFlows {
+        let q_in = self.pump_flow(xs);
+        let q_m = n2 * self.motor_displacement;
+        let w = 1e3; // smoothing of the relief kink [Pa]
+        match self.form {
+            LoopForm::TwoLine => {
+                let r_ab = self.relief_coefficient * smooth_ramp(pa - self.relief_pressure, w);
+                let r_ba = self.relief_coefficient * smooth_ramp(pb - self.relief_pressure, w);
+                // shuttle: s = 1 connects B (the lower line) to the boost supply
+                let s = 0.5 + 0.5 * ((pa - pb) / 1e5).tanh();
+                let b_a = self.boost_conductance * (self.low_pressure - pa) * (1.0 - s);
+                let b_b = self.boost_conductance * (self.low_pressure - pb) * s;
+                LoopFlows {
+                    pump: q_in,
+                    motor: q_m,
+                    relief: r_ab + r_ba,
+                    boost: b_a + b_b,
+                    dpa: (q_in - q_m - r_ab + r_ba + b_a) / self.capacity,
+                    dpb: (-q_in + q_m + r_ab - r_ba + b_b) / self.capacity,
+                }
+            }
+            LoopForm::Literal => {
+                let r = self.relief_coefficient * (smooth_ramp(pa - self.relief_pressure, w) - smooth_ramp(-pa - self.relief_pressure, w));
+                LoopFlows { pump: q_in, motor: q_m, relief: r, boost: 0.0, dpa: (q_in - r - q_m) / self.capacity, dpb: 0.0 }
+            }
+        }
+    }
+}

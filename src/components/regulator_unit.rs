@@ -1,0 +1,102 @@
+//! Regulator unit of the seed-002 variable pump (seed 002, Section 4.2, Fig. 5, eq. 35–40): a
+//! 4/3 control valve with lap x0 at supply ps feeds the two chambers a, b of a spring-centred
+//! regulator cylinder whose stroke xs sets the pump displacement.
+//!
+//! * spool, eq. 35: `mv·ẍv = fR − dv·ẋv − cv·xv`;
+//! * valve flows, eq. 36 (`Bv/2·(x ± x0 + |x ± x0|) = Bv·max(0, x0 ± xv)`, x0 > 0 an underlap,
+//!   so pa = pb = ps/2 at neutral as in the seed's Fig. 12):
+//!   `Q1 = Bv·max(0, x0+xv)·√(ps−pa)` (P→a), `Q2 = Bv·max(0, x0−xv)·√pa` (a→T),
+//!   `Q3 = Bv·max(0, x0+xv)·√pb` (b→T), `Q4 = Bv·max(0, x0−xv)·√(ps−pb)` (P→b),
+//!   signed square roots, regularised to laminar below 0.1 bar;
+//! * chambers, eq. 37–38: `ṗa = E/va·(Q1 − Q2 − As·ẋs)`, `ṗb = E/vb·(Q4 − Q3 + As·ẋs)`,
+//!   `va = vm + As·xs`, `vb = vm − As·xs`;
+//! * piston, eq. 39: `ms·ẍs = (pa − pb)·As − ds·ẋs − cs·xs − f0·sign(xs)` (centring spring with
+//!   preload f0; sign smoothed by tanh over 0.1 mm), plus an optional end stop at ±x_stop (the
+//!   swash-plate limit x1max, off in the seed).
+
+use super::end_stop::EndStop;
+use super::smooth_ramp;
+
+#[derive(Clone, Copy, Debug)]
+pub struct RegulatorUnit {
+    pub supply_pressure: f64,
+    /// Flow coefficient Bv [m²/(s·√Pa)] (flow = Bv·opening[m]·√Δp).
+    pub flow_coefficient: f64,
+    /// Lap x0 [m] (> 0: underlap).
+    pub lap: f64,
+    pub spool_mass: f64,
+    pub spool_stiffness: f64,
+    pub spool_damping: f64,
+    pub piston_area: f64,
+    /// Chamber volume at xs = 0, vm [m³].
+    pub chamber_volume: f64,
+    pub piston_mass: f64,
+    pub spring_stiffness: f64,
+    pub spring_preload: f64,
+    pub piston_damping: f64,
+    pub bulk_modulus: f64,
+    /// Stroke limit (swash-plate stop) and its contact law; `None` = unclamped (seed).
+    pub stop: Option<(f64, EndStop)>,
+}
+
+/// State `[xs, ẋs, pa, pb, xv, ẋv]`.
+pub type RegulatorState = [f64; 6];
+
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RegulatorFlows {
+    pub q1: f64,
+    pub q2: f64,
+    pub q3: f64,
+    pub q4: f64,
+    pub stop_force: f64,
+}
+
+#[inline]
+fn signed_sqrt(dp: f64) -> f64 {
+    const P_LAM: f64 = 1e4;
+    dp / (dp * dp + P_LAM * P_LAM).sqrt().sqrt()
+}
+
+impl RegulatorUnit {
+    pub fn flows(&self, s: &RegulatorState) -> RegulatorFlows {
+        let [xs, vs, pa, pb, xv, _] = *s;
+        let open_p = smooth_ramp(self.lap + xv, 1e-6);
+        let open_n = smooth_ramp(self.lap - xv, 1e-6);
+        let bv = self.flow_coefficient;
+        let ps = self.supply_pressure;
+        let stop_force = match self.stop {
+            Some((lim, es)) => es.force(xs - lim, vs) - es.force(-xs - lim, -vs),
+            None => 0.0,
+        };
+        RegulatorFlows {
+            q1: bv * open_p * signed_sqrt(ps - pa),
+            q2: bv * open_n * signed_sqrt(pa),
+            q3: bv * open_p * signed_sqrt(pb),
+            q4: bv * open_n * signed_sqrt(ps - pb),
+            stop_force,
+        }
+    }
+
+    /// State derivative under the regulating force `f_r` [N].
+    pub fn rates(&self, s: &RegulatorState, f_r: f64) -> RegulatorState {
+        let [xs, vs, pa, pb, xv, vv] = *s;
+        let q = self.flows(s);
+        let a = self.piston_area;
+        let va = self.chamber_volume + a * xs;
+        let vb = self.chamber_volume - a * xs;
+        let spring = self.spring_stiffness * xs + self.spring_preload * (xs / 1e-4).tanh();
+        [
+            vs,
+            ((pa - pb) * a - self.piston_damping * vs - spring - q.stop_force) / self.piston_mass,
+            self.bulk_modulus / va * (q.q1 - q.q2 - a * vs),
+            self.bulk_modulus / vb * (q.q4 - q.q3 + a * vs),
+            vv,
+            (f_r - self.spool_damping * vv - self.spool_stiffness * xv) / self.spool_mass,
+        ]
+    }
+
+    /// Neutral chamber pressure (both chambers) with the spool centred: ps/2 for equal openings.
+    pub fn neutral_pressure(&self) -> f64 {
+        0.5 * self.supply_pressure
+    }
+}

@@ -1,0 +1,296 @@
+//! Lateral (out-of-plane) bending of the seed-002 lattice boom as a cantilever of Timoshenko
+//! beam elements (seed 002, Section 3 and Section 6: "eight Timoshenko boom elements", Table 1
+//! section data), in the floating frame of the rotating superstructure.
+//!
+//! Element DOFs `[w1, θ1, w2, θ2]` (lateral displacement and section rotation). Stiffness:
+//! Przemieniecki's shear-deformable beam, `K = EI/((1+Φ)L³)·[12, 6L, −12, 6L; 6L, (4+Φ)L², −6L,
+//! (2−Φ)L²; …]`, `Φ = 12EI/(G·A_s·L²)`. Mass: the consistent translational mass of the same
+//! interpolation (reduces to the Euler–Bernoulli 156/22L/54/13L/4L²/3L² matrix for Φ = 0);
+//! rotary inertia of the sections is neglected (lattice boom: mass sits in the chords, the
+//! effect is below 0.1 % on the first modes). The foot node is clamped to the superstructure.
+//!
+//! The assembled matrices are banded (half-bandwidth 3) and stored as such; [`BandCholesky`]
+//! factorises the mass matrix once so each right-hand side solves `M·a = r` in O(n).
+
+/// Half-bandwidth of the assembled cantilever matrices (two DOFs per node).
+pub const BAND: usize = 3;
+
+#[derive(Clone, Copy, Debug)]
+pub struct BeamSection {
+    /// Young's modulus E [Pa].
+    pub youngs_modulus: f64,
+    /// Shear modulus G [Pa].
+    pub shear_modulus: f64,
+    /// Second moment of area for the bending considered [m⁴].
+    pub second_moment: f64,
+    /// Reduced (effective) shear area A_s [m²].
+    pub shear_area: f64,
+    /// Mass per unit length [kg/m].
+    pub mass_per_length: f64,
+}
+
+impl BeamSection {
+    pub fn shear_factor(&self, le: f64) -> f64 {
+        12.0 * self.youngs_modulus * self.second_moment / (self.shear_modulus * self.shear_area * le * le)
+    }
+    /// Element stiffness matrix (row-major 4×4).
+    pub fn stiffness(&self, le: f64) -> [[f64; 4]; 4] {
+        let phi = self.shear_factor(le);
+        let c = self.youngs_modulus * self.second_moment / ((1.0 + phi) * le * le * le);
+        let l = le;
+        let k = [
+            [12.0, 6.0 * l, -12.0, 6.0 * l],
+            [6.0 * l, (4.0 + phi) * l * l, -6.0 * l, (2.0 - phi) * l * l],
+            [-12.0, -6.0 * l, 12.0, -6.0 * l],
+            [6.0 * l, (2.0 - phi) * l * l, -6.0 * l, (4.0 + phi) * l * l],
+        ];
+        k.map(|r| r.map(|x| x * c))
+    }
+    /// Consistent translational mass matrix (row-major 4×4).
+    pub fn mass(&self, le: f64) -> [[f64; 4]; 4] {
+        let p = self.shear_factor(le);
+        let c = self.mass_per_length * le / ((1.0 + p) * (1.0 + p));
+        let l = le;
+        let m11 = 13.0 / 35.0 + 7.0 * p / 10.0 + p * p / 3.0;
+        let m12 = (11.0 / 210.0 + 11.0 * p / 120.0 + p * p / 24.0) * l;
+        let m13 = 9.0 / 70.0 + 3.0 * p / 10.0 + p * p / 6.0;
+        let m14 = -(13.0 / 420.0 + 3.0 * p / 40.0 + p * p / 24.0) * l;
+        let m22 = (1.0 / 105.0 + p / 60.0 + p * p / 120.0) * l * l;
+        let m24 = -(1.0 / 140.0 + p / 60.0 + p * p / 120.0) * l * l;
+        let m = [[m11, m12, m13, m14], [m12, m22, -m14, m24], [m13, -m14, m11, -m12], [m14, m24, -m12, m22]];
+        m.map(|r| r.map(|x| x * c))
+    }
+}
+
+/// Symmetric banded matrix: `band[i*(BAND+1) + k] = A[i][i+k]`.
+#[derive(Clone, Debug)]
+pub struct BandMatrix {
+    pub n: usize,
+    pub band: Vec<f64>,
+}
+
+impl BandMatrix {
+    pub fn zeros(n: usize) -> Self {
+        BandMatrix { n, band: vec![0.0; n * (BAND + 1)] }
+    }
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let (a, b) = if i <= j { (i, j) } else { (j, i) };
+        if b - a > BAND {
+            0.0
+        } else {
+            self.band[a * (BAND + 1) + (b - a)]
+        }
+    }
+    #[inline]
+    fn add_upper(&mut self, i: usize, j: usize, x: f64) {
+        debug_assert!(i <= j && j - i <= BAND);
+        self.band[i * (BAND + 1) + (j - i)] += x;
+    }
+    /// `y = A·x` (y overwritten).
+    pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
+        for i in 0..self.n {
+            let mut s = self.band[i * (BAND + 1)] * x[i];
+            for k in 1..=BAND {
+                if i + k < self.n {
+                    s += self.band[i * (BAND + 1) + k] * x[i + k];
+                }
+                if i >= k {
+                    s += self.band[(i - k) * (BAND + 1) + k] * x[i - k];
+                }
+            }
+            y[i] = s;
+        }
+    }
+    /// `xᵀ·A·y`.
+    pub fn quad(&self, x: &[f64], y: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for i in 0..self.n {
+            s += x[i] * self.band[i * (BAND + 1)] * y[i];
+            for k in 1..=BAND {
+                if i + k < self.n {
+                    let a = self.band[i * (BAND + 1) + k];
+                    s += a * (x[i] * y[i + k] + x[i + k] * y[i]);
+                }
+            }
+        }
+        s
+    }
+}
+
+/// Banded Cholesky factor `A = L·Lᵀ` (L stored by rows in band form below the diagonal).
+#[derive(Clone, Debug)]
+pub struct BandCholesky {
+    n: usize,
+    /// `l[i*(BAND+1) + k] = L[i][i-k]`.
+    l: Vec<f64>,
+}
+
+impl BandCholesky {
+    pub fn new(a: &BandMatrix) -> Result<Self, String> {
+        let n = a.n;
+        let mut l = vec![0.0; n * (BAND + 1)];
+        for i in 0..n {
+            for k in (0..=BAND.min(i)).rev() {
+                let j = i - k; // L[i][j]
+                let mut s = a.get(i, j);
+                for m in 1..=BAND {
+                    // sum over p < j of L[i][p] L[j][p], p = j - m
+                    if m > j || i - (j - m) > BAND {
+                        continue;
+                    }
+                    let p = j - m;
+                    s -= l[i * (BAND + 1) + (i - p)] * l[j * (BAND + 1) + (j - p)];
+                }
+                if k == 0 {
+                    if !(s > 0.0) {
+                        return Err("beam matrix is not positive definite".into());
+                    }
+                    l[i * (BAND + 1)] = s.sqrt();
+                } else {
+                    l[i * (BAND + 1) + k] = s / l[j * (BAND + 1)];
+                }
+            }
+        }
+        Ok(BandCholesky { n, l })
+    }
+    /// Solve `A·x = b` in place.
+    pub fn solve(&self, x: &mut [f64]) {
+        let n = self.n;
+        for i in 0..n {
+            let mut s = x[i];
+            for k in 1..=BAND.min(i) {
+                s -= self.l[i * (BAND + 1) + k] * x[i - k];
+            }
+            x[i] = s / self.l[i * (BAND + 1)];
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for k in 1..=BAND {
+                if i + k < n {
+                    s -= self.l[(i + k) * (BAND + 1) + k] * x[i + k];
+                }
+            }
+            x[i] = s / self.l[i * (BAND + 1)];
+        }
+    }
+}
+
+/// The boom as a clamped cantilever of `elements` equal Timoshenko elements, lying along a line
+/// whose horizontal distance from the slewing axis is `r(s) = foot_radius + s·cos β`.
+#[derive(Clone, Debug)]
+pub struct Cantilever {
+    pub section: BeamSection,
+    pub length: f64,
+    pub elements: usize,
+    /// Free DOFs: `[w_1, θ_1, …, w_n, θ_n]` (node 0 at the foot is clamped).
+    pub stiffness: BandMatrix,
+    pub mass: BandMatrix,
+    /// `∫ μ·r(s)·N(s) ds` on the free DOFs: inertial coupling to the slewing angle.
+    pub coupling: Vec<f64>,
+    /// Nodal values of a rigid slew rotation, `w_k = r(s_k)`, `θ_k = cos β` (free DOFs).
+    pub rigid_mode: Vec<f64>,
+    /// `∫ μ·r² ds`: the boom's moment of inertia about the slewing axis.
+    pub slew_inertia: f64,
+}
+
+impl Cantilever {
+    pub fn new(section: BeamSection, length: f64, elements: usize, foot_radius: f64, cos_beta: f64) -> Cantilever {
+        let n = 2 * elements;
+        let le = length / elements as f64;
+        let ke = section.stiffness(le);
+        let me = section.mass(le);
+        let mut stiffness = BandMatrix::zeros(n);
+        let mut mass = BandMatrix::zeros(n);
+        let mut coupling = vec![0.0; n];
+        let mut slew_inertia = 0.0;
+        let rigid = |node: usize| [foot_radius + node as f64 * le * cos_beta, cos_beta];
+        for e in 0..elements {
+            // global indices of the element DOFs (None = clamped)
+            let idx = |a: usize| -> Option<usize> {
+                let node = e + a / 2;
+                if node == 0 {
+                    None
+                } else {
+                    Some(2 * (node - 1) + a % 2)
+                }
+            };
+            let qr = [rigid(e)[0], rigid(e)[1], rigid(e + 1)[0], rigid(e + 1)[1]];
+            for a in 0..4 {
+                let mq: f64 = (0..4).map(|b| me[a][b] * qr[b]).sum();
+                slew_inertia += qr[a] * mq;
+                if let Some(i) = idx(a) {
+                    coupling[i] += mq;
+                    for b in 0..4 {
+                        if let Some(j) = idx(b) {
+                            if i <= j {
+                                stiffness.add_upper(i, j, ke[a][b]);
+                                mass.add_upper(i, j, me[a][b]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let rigid_mode = (1..=elements).flat_map(|k| rigid(k)).collect();
+        Cantilever { section, length, elements, stiffness, mass, coupling, rigid_mode, slew_inertia }
+    }
+    pub fn dofs(&self) -> usize {
+        2 * self.elements
+    }
+    /// Index of the tip's lateral displacement.
+    pub fn tip(&self) -> usize {
+        2 * self.elements - 2
+    }
+    /// Static tip deflection of the continuous Timoshenko cantilever under a tip force (hand
+    /// formula `F·L³/(3EI) + F·L/(G·A_s)`).
+    pub fn analytic_tip_flexibility(&self) -> f64 {
+        let s = &self.section;
+        self.length.powi(3) / (3.0 * s.youngs_modulus * s.second_moment) + self.length / (s.shear_modulus * s.shear_area)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn boom(n: usize) -> Cantilever {
+        let e = 1.08e11;
+        let s = BeamSection { youngs_modulus: e, shear_modulus: e / 2.6, second_moment: 0.0665, shear_area: 0.0032, mass_per_length: 550.0 };
+        Cantilever::new(s, 96.0, n, 1.5, 10.5 / 96.0)
+    }
+
+    #[test]
+    fn tip_deflection_is_nodally_exact_and_rigid_mode_is_consistent() {
+        for n in [1, 3, 8] {
+            let c = boom(n);
+            let ch = BandCholesky::new(&c.stiffness).unwrap();
+            let mut x = vec![0.0; c.dofs()];
+            x[c.tip()] = 1.0;
+            ch.solve(&mut x);
+            let w = x[c.tip()];
+            assert!((w / c.analytic_tip_flexibility() - 1.0).abs() < 1e-10, "{} vs {}", w, c.analytic_tip_flexibility());
+            // mass times rigid mode = coupling (the rigid mode is in the interpolation) only up
+            // to the clamped node's share, so check the total mass and the slew inertia.
+            let r1 = 1.5;
+            let r2 = 1.5 + 10.5;
+            let j = 550.0 * 96.0 * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
+            assert!((c.slew_inertia / j - 1.0).abs() < 1e-12, "{} vs {}", c.slew_inertia, j);
+        }
+    }
+
+    #[test]
+    fn band_cholesky_solves_the_mass_matrix() {
+        let c = boom(5);
+        let n = c.dofs();
+        let x0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut b = vec![0.0; n];
+        c.mass.mul_into(&x0, &mut b);
+        let ch = BandCholesky::new(&c.mass).unwrap();
+        ch.solve(&mut b);
+        for i in 0..n {
+            assert!((b[i] - x0[i]).abs() < 1e-9);
+        }
+        assert!((c.mass.quad(&x0, &x0) - { let mut y = vec![0.0; n]; c.mass.mul_into(&x0, &mut y); x0.iter().zip(&y).map(|(a, b)| a * b).sum::<f64>() }).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,378 @@
+//! Seed 002 hydraulic-drive FMU: hydrostatic closed loop with variable pump, fixed motor and
+//! cross-port reliefs (eq. 25–32), regulator unit with 4/3 control valve and spring-centred
+//! regulator cylinder (eq. 35–40), and PID speed controller (eq. 44–46), Table 2 defaults.
+//!
+//! Inputs: motor speed (from the mechanics FMU; the controller measures the slewing speed
+//! motor.speed / i), the desired slewing speed, and an external regulating force used when the
+//! controller is switched off. Output: motor torque (to the mechanics FMU), pressures, pump
+//! setting, flows.
+//!
+//! States: `[p_A, p_B, xs, ẋs, pa, pb, xv, ẋv, xi, z]` (loop lines, regulator stroke and speed,
+//! regulator chambers, spool position and speed, PID integral, derivative filter).
+//! Options (parameters): the seed's unclamped regulator or a swash-plate stop at x1max
+//! (`pump.clamp_displacement`, with anti-windup of the integral); the two-line loop with
+//! boost/flushing at p0 or the literal one-pressure eq. 28/32 (`loop.literal_eq28`); the error
+//! gain k that fixes the unknown unit of the speed error (`controller.error_gain`).
+
+use crate::components::end_stop::EndStop;
+use crate::components::hydrostatic_loop::{HydrostaticLoop, LoopFlows, LoopForm};
+use crate::components::pid_controller::PidController;
+use crate::components::regulator_unit::{RegulatorFlows, RegulatorUnit};
+use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::{Rosenbrock23, Tolerances};
+use nalgebra::SVector;
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const MOTOR_SPEED: u32 = 1;
+    pub const SETPOINT: u32 = 2;
+    pub const EXT_FORCE: u32 = 3;
+    pub const TORQUE: u32 = 4;
+    pub const P_A: u32 = 5;
+    pub const P_B: u32 = 6;
+    pub const P_HIGH: u32 = 7;
+    pub const REG_PA: u32 = 8;
+    pub const REG_PB: u32 = 9;
+    pub const STROKE: u32 = 10;
+    pub const DISP_FRAC: u32 = 11;
+    pub const SPOOL: u32 = 12;
+    pub const FORCE_R: u32 = 13;
+    pub const ERROR: u32 = 14;
+    pub const SPEED_MEAS: u32 = 15;
+    pub const Q_PUMP: u32 = 16;
+    pub const Q_MOTOR: u32 = 17;
+    pub const Q_RELIEF: u32 = 18;
+    pub const Q_BOOST: u32 = 19;
+    pub const INTEGRAL: u32 = 20;
+    pub const N1: u32 = 21;
+    pub const V1: u32 = 22;
+    pub const X1MAX: u32 = 23;
+    pub const V2: u32 = 24;
+    pub const GEAR: u32 = 25;
+    pub const CH: u32 = 26;
+    pub const KR: u32 = 27;
+    pub const PSET: u32 = 28;
+    pub const P0: u32 = 29;
+    pub const GB: u32 = 30;
+    pub const LITERAL: u32 = 31;
+    pub const CLAMP: u32 = 32;
+    pub const PS: u32 = 33;
+    pub const BV: u32 = 34;
+    pub const X0: u32 = 35;
+    pub const MV: u32 = 36;
+    pub const CV: u32 = 37;
+    pub const DV: u32 = 38;
+    pub const AK: u32 = 39;
+    pub const VM: u32 = 40;
+    pub const MK: u32 = 41;
+    pub const CK: u32 = 42;
+    pub const F0: u32 = 43;
+    pub const DK: u32 = 44;
+    pub const EOL: u32 = 45;
+    pub const KP: u32 = 46;
+    pub const TP: u32 = 47;
+    pub const TV: u32 = 48;
+    pub const KERR: u32 = 49;
+    pub const TF: u32 = 50;
+    pub const ENABLED: u32 = 51;
+    pub const D_ON_ERR: u32 = 52;
+    pub const ANTI_WINDUP: u32 = 53;
+    pub const RTOL: u32 = 54;
+    pub const TORQUE_LIMIT: u32 = 55;
+    pub const STROKE_05: u32 = 56;
+    pub const Q_REG_IN: u32 = 57;
+}
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+const REV: f64 = 1.0 / (2.0 * std::f64::consts::PI);
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::MOTOR_SPEED, "motor.speed", 0.0, "rad/s", "Hydraulic-motor shaft speed from the mechanics FMU (= i x slewing speed)").display("rpm"),
+    Var::input(vr::SETPOINT, "controller.setpoint", 0.5 * RPM, "rad/s", "Desired slewing speed w of the superstructure (seed eq. 51: 0.5 rpm for 0 <= t < 10 s, then 0; the master sets it)").display("rpm").range(-1.0, 1.0),
+    Var::input(vr::EXT_FORCE, "controller.external_force", 0.0, "N", "Regulating force on the control-valve spool used instead of the PID output when controller.enabled is false").range(-1e4, 1e4),
+    Var::output(vr::TORQUE, "motor.torque", "N.m", "Hydraulic-motor torque M2 = dp V2 (eq. 31), positive driving positive slewing (to the mechanics FMU)"),
+    Var::output(vr::P_A, "loop.pressure_a", "Pa", "Pressure of loop line A (pump outlet for positive pump setting; p_h in the literal form)").display("bar"),
+    Var::output(vr::P_B, "loop.pressure_b", "Pa", "Pressure of loop line B (p0 in the literal form)").display("bar"),
+    Var::output(vr::P_HIGH, "loop.high_pressure", "Pa", "High-side pressure p_h: the higher line (two-line form) or p_h (literal form)").display("bar"),
+    Var::output(vr::REG_PA, "regulator.pressure_a", "Pa", "Pressure in chamber a of the regulator cylinder (seed Fig. 12)").display("bar"),
+    Var::output(vr::REG_PB, "regulator.pressure_b", "Pa", "Pressure in chamber b of the regulator cylinder (seed Fig. 12)").display("bar"),
+    Var::output(vr::STROKE, "pump.setting", "m", "Regulator stroke xs = pump setting (x1max = full displacement)").display("mm"),
+    Var::output(vr::DISP_FRAC, "pump.displacement_fraction", "", "Pump displacement relative to V1max, xs/x1max (exceeds 1 with the seed's unclamped regulator)"),
+    Var::output(vr::SPOOL, "valve.position", "m", "Control-valve spool position xv").display("mm"),
+    Var::output(vr::FORCE_R, "controller.force", "N", "Regulating force fR on the spool (PID output, eq. 46, or the external force)"),
+    Var::output(vr::ERROR, "controller.error", "", "Speed error xd = k (w - Omega) in controller units (deg/s with the seed preset)"),
+    Var::output(vr::SPEED_MEAS, "controller.measured_speed", "rad/s", "Slewing speed seen by the controller, motor.speed / i").display("rpm"),
+    Var::output(vr::Q_PUMP, "pump.flow", "m3/s", "Pump flow Q_in (eq. 29)").display("L/min"),
+    Var::output(vr::Q_MOTOR, "motor.flow", "m3/s", "Motor flow Q_m = n2 V2 (eq. 30)").display("L/min"),
+    Var::output(vr::Q_RELIEF, "relief.flow", "m3/s", "Flow through the cross-port relief valves (eq. 28)").display("L/min"),
+    Var::output(vr::Q_BOOST, "boost.flow", "m3/s", "Net flow from the boost/flushing circuit into the loop (two-line form)").display("L/min"),
+    Var::output(vr::INTEGRAL, "controller.integral", "", "PID integral state xi (controller units x s)"),
+    Var::param(vr::N1, "pump.speed", 1680.0 * RPM, "rad/s", "Pump shaft speed n1 (seed 002, Table 2: 1680 rpm), constant").display("rpm").positive(),
+    Var::param(vr::V1, "pump.max_displacement", 71e-6 * REV, "m3/rad", "Maximum pump displacement V1max (Table 2: 71 cm3)").display("ml/rev").positive(),
+    Var::param(vr::X1MAX, "pump.max_stroke", 43.62e-3, "m", "Regulator stroke at full displacement x1max (Table 2)").display("mm").positive(),
+    Var::param(vr::V2, "motor.displacement", 90e-6 * REV, "m3/rad", "Motor displacement V2 (Table 2: 90 cm3)").display("ml/rev").positive(),
+    Var::param(vr::GEAR, "gear.ratio", 3500.0, "", "Slewing-gear ratio i (Table 2); same value as in the mechanics FMU").positive(),
+    Var::param(vr::CH, "loop.capacity", 8.125e-13, "m3/Pa", "Hydraulic capacity Ch of a loop line (Table 2: 0.08125 cm3/bar)").display("cm3/bar").positive(),
+    Var::param(vr::KR, "relief.coefficient", 1.85e-9, "m3/(s.Pa)", "Relief-valve coefficient Kr (Table 2: 185 cm3/bar, read per second)").display("cm3/(s.bar)").positive(),
+    Var::param(vr::PSET, "relief.pressure", 3e7, "Pa", "Relief setting |p_set| (Table 2: 300 bar)").display("bar").positive(),
+    Var::param(vr::P0, "loop.low_pressure", 2e6, "Pa", "Constant low (boost) pressure p0 (Table 2: 20 bar)").display("bar").min(0.0),
+    Var::param(vr::GB, "boost.conductance", 8e-10, "m3/(s.Pa)", "Conductance of the boost/flushing path holding the low line at p0 (assumption: 1 ms time constant with Ch)").display("cm3/(s.bar)").positive(),
+    Var::bool_param(vr::LITERAL, "loop.literal_eq28", false, "Use the seed's one-pressure loop (eq. 28/32 literally: p_h may fall below p0 when braking) instead of the two-line loop with boost at p0"),
+    Var::bool_param(vr::CLAMP, "pump.clamp_displacement", false, "Physical swash-plate stop at xs = +-x1max (false = the seed's unclamped regulator, which needs 132 % of V1max for 0.5 rpm)"),
+    Var::param(vr::PS, "regulator.supply_pressure", 1e7, "Pa", "Supply pressure ps of the control valve (Table 2: 100 bar)").display("bar").positive(),
+    Var::param(vr::BV, "valve.flow_coefficient", 1.919_046e-4, "", "Flow coefficient Bv of the control valve in m2/(s.Pa^0.5), flow = Bv x opening x sqrt(dp) (Table 2: 3.641 L/(min.bar^0.5.mm))").positive(),
+    Var::param(vr::X0, "valve.lap", 1e-3, "m", "Lap x0 of the control valve (Table 2: 1 mm; read as underlap, which gives pa = pb = ps/2 at neutral as in Fig. 12)").display("mm").positive(),
+    Var::param(vr::MV, "valve.spool_mass", 0.1, "kg", "Control-valve piston mass mv (Table 2)").positive(),
+    Var::param(vr::CV, "valve.spring_stiffness", 3e5, "N/m", "Control-valve spring constant cv (Table 2: 300 N/mm)").display("N/mm").positive(),
+    Var::param(vr::DV, "valve.damping", 29.709, "N.s/m", "Control-valve damping dv (Table 2: 0.029709 N s/mm)").min(0.0),
+    Var::param(vr::AK, "regulator.piston_area", 1.3e-4, "m2", "Regulator-cylinder piston area Ak (Table 2: 1.3 cm2)").display("cm2").positive(),
+    Var::param(vr::VM, "regulator.chamber_volume", 7e-5, "m3", "Chamber volume at xs = 0, va = vb = vm (Table 2: 70 cm3)").display("cm3").positive(),
+    Var::param(vr::MK, "regulator.piston_mass", 1.0, "kg", "Regulator piston mass mk (Table 2)").positive(),
+    Var::param(vr::CK, "regulator.spring_stiffness", 1.9e4, "N/m", "Centring-spring constant ck (Table 2: 19 N/mm)").display("N/mm").positive(),
+    Var::param(vr::F0, "regulator.spring_preload", 66.424, "N", "Initial spring force f0 (Table 2), acting against the stroke in either direction").min(0.0),
+    Var::param(vr::DK, "regulator.damping", 42.272, "N.s/m", "Regulator damping dk (Table 2: 0.042272 N s/mm)").min(0.0),
+    Var::param(vr::EOL, "oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus Eol (Table 2: 16000 bar)").display("bar").positive(),
+    Var::tunable(vr::KP, "controller.kp", 5.0, "N", "Proportional gain Kp: fR per unit of error xd (seed rotary 1/2/3: 5, 10, 25)").min(0.0),
+    Var::tunable(vr::TP, "controller.tp", 0.10, "s", "Integral time constant Tp (seed rotary 1/2/3: 0.10, 0.12, 0.128 s)").positive(),
+    Var::tunable(vr::TV, "controller.tv", 0.4, "s", "Derivative time constant Tv (seed: 0.4 s)").min(0.0),
+    Var::param(vr::KERR, "controller.error_gain", 57.295_779_513_082_32, "s/rad", "Error gain k: xd = k (w - Omega). The seed does not state the unit of xd; seed preset 180/pi (error in deg/s), 60/(2 pi) = 9.549 reads it in rpm").positive(),
+    Var::param(vr::TF, "controller.filter_time", 0.01, "s", "Time constant of the derivative filter (assumption: the drive sees only the motor speed, so its rate is a filtered difference)").positive(),
+    Var::bool_param(vr::ENABLED, "controller.enabled", true, "PID active; false: fR = controller.external_force"),
+    Var::bool_param(vr::D_ON_ERR, "controller.derivative_on_error", false, "Differentiate the whole error (kick at command steps) instead of the measured speed only"),
+    Var::bool_param(vr::ANTI_WINDUP, "controller.anti_windup", true, "Freeze the integral while the pump is at its stop pushing further (only with pump.clamp_displacement)"),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::calculated(vr::TORQUE_LIMIT, "relief.torque_limit", "N.m", "Motor torque at the relief setting, (p_set - p0) V2"),
+    Var::calculated(vr::STROKE_05, "pump.stroke_for_setpoint", "m", "Regulator stroke that the initial setpoint needs at steady state, i w V2 x1max / (n1 V1max)"),
+    Var::output(vr::Q_REG_IN, "regulator.supply_flow", "m3/s", "Flow drawn by the control valve from the ps supply (Q1 + Q4)").display("L/min"),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "SlewingCraneDrive",
+    identifier: "slewing_crane_drive",
+    description: "Seed 002 mobile crane slewing drive: hydrostatic closed loop (variable pump, fixed motor, cross-port reliefs, boost at p0), regulator unit (4/3 control valve, spring-centred cylinder) and PID speed control; input motor speed and desired slewing speed, output motor torque",
+    source: "seed 002 (Sun & Kleeberger 2003), Section 4, eq. 25-46, Table 2",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(SlewingDrive::new(v)?)),
+    equations_html: "<p>States p<sub>A</sub>, p<sub>B</sub>, x<sub>s</sub>, x<sub>s</sub>', p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, x<sub>v</sub>', x<sub>i</sub>, z.</p>\
+<ul><li>Loop (eq. 25&ndash;32): Q<sub>in</sub> = n<sub>1</sub>V<sub>1max</sub>x<sub>s</sub>/x<sub>1max</sub>, Q<sub>m</sub> = n<sub>2</sub>V<sub>2</sub>, Q<sub>r</sub> = K<sub>r</sub>max(0, p &minus; p<sub>set</sub>); C<sub>h</sub>p<sub>A</sub>' = Q<sub>in</sub> &minus; Q<sub>m</sub> &minus; Q<sub>rAB</sub> + Q<sub>rBA</sub> + Q<sub>bA</sub>, C<sub>h</sub>p<sub>B</sub>' = &minus;Q<sub>in</sub> + Q<sub>m</sub> + Q<sub>rAB</sub> &minus; Q<sub>rBA</sub> + Q<sub>bB</sub>; boost: G<sub>b</sub>(p<sub>0</sub> &minus; p) into the lower line; M<sub>2</sub> = (p<sub>A</sub> &minus; p<sub>B</sub>)V<sub>2</sub>. Literal: C<sub>h</sub>p<sub>h</sub>' = Q<sub>in</sub> &minus; Q<sub>r</sub> &minus; Q<sub>m</sub>, M<sub>2</sub> = (p<sub>h</sub> &minus; p<sub>0</sub>)V<sub>2</sub>.</li>\
+<li>Spool (eq. 35): m<sub>v</sub>x<sub>v</sub>'' = f<sub>R</sub> &minus; d<sub>v</sub>x<sub>v</sub>' &minus; c<sub>v</sub>x<sub>v</sub>.</li>\
+<li>Valve (eq. 36): Q<sub>1</sub> = B<sub>v</sub>max(0, x<sub>0</sub>+x<sub>v</sub>)&radic;(p<sub>s</sub>&minus;p<sub>a</sub>), Q<sub>2</sub> = B<sub>v</sub>max(0, x<sub>0</sub>&minus;x<sub>v</sub>)&radic;p<sub>a</sub>, Q<sub>3</sub> = B<sub>v</sub>max(0, x<sub>0</sub>+x<sub>v</sub>)&radic;p<sub>b</sub>, Q<sub>4</sub> = B<sub>v</sub>max(0, x<sub>0</sub>&minus;x<sub>v</sub>)&radic;(p<sub>s</sub>&minus;p<sub>b</sub>).</li>\
+<li>Regulator (eq. 37&ndash;40): p<sub>a</sub>' = E/v<sub>a</sub>(Q<sub>1</sub> &minus; Q<sub>2</sub> &minus; A<sub>s</sub>x<sub>s</sub>'), p<sub>b</sub>' = E/v<sub>b</sub>(Q<sub>4</sub> &minus; Q<sub>3</sub> + A<sub>s</sub>x<sub>s</sub>'), m<sub>s</sub>x<sub>s</sub>'' = (p<sub>a</sub>&minus;p<sub>b</sub>)A<sub>s</sub> &minus; d<sub>s</sub>x<sub>s</sub>' &minus; c<sub>s</sub>x<sub>s</sub> &minus; f<sub>0</sub>sign(x<sub>s</sub>).</li>\
+<li>PID (eq. 44&ndash;46): x<sub>d</sub> = k(w &minus; n<sub>2</sub>/i), f<sub>R</sub> = K<sub>p</sub>(x<sub>d</sub> + x<sub>i</sub>/T<sub>p</sub> + T<sub>v</sub>x<sub>d</sub>'), x<sub>i</sub>' = x<sub>d</sub>; x<sub>d</sub>' by a filtered differentiator of &minus;k&Omega; (or of x<sub>d</sub>).</li></ul>",
+};
+
+/// Inputs held over one communication step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DriveInputs {
+    pub motor_speed: f64,
+    pub setpoint: f64,
+    pub external_force: f64,
+}
+
+/// Everything the equations give at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DriveEval {
+    pub loop_flows: LoopFlows,
+    pub reg: RegulatorFlows,
+    pub force: f64,
+    pub error: f64,
+    pub gate: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct SlewingDrive {
+    pub hyd: HydrostaticLoop,
+    pub reg: RegulatorUnit,
+    pub pid: PidController,
+    gear: f64,
+    enabled: bool,
+    clamp: bool,
+    anti_windup: bool,
+    s: SVector<f64, 10>,
+    solver: Rosenbrock23<10>,
+}
+
+impl SlewingDrive {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let x1max = v.real(vr::X1MAX);
+        let clamp = v.boolean(vr::CLAMP);
+        let vm = v.real(vr::VM);
+        let ak = v.real(vr::AK);
+        let free_stroke = (v.real(vr::PS) * ak) / v.real(vr::CK);
+        let lim = if clamp { x1max } else { free_stroke };
+        if ak * lim >= vm {
+            return Err(format!("regulator.chamber_volume = {} m3 is smaller than the swept volume {} m3", vm, ak * lim));
+        }
+        let hyd = HydrostaticLoop {
+            form: if v.boolean(vr::LITERAL) { LoopForm::Literal } else { LoopForm::TwoLine },
+            pump_speed: v.real(vr::N1),
+            pump_displacement: v.real(vr::V1),
+            max_stroke: x1max,
+            motor_displacement: v.real(vr::V2),
+            capacity: v.real(vr::CH),
+            relief_coefficient: v.real(vr::KR),
+            relief_pressure: v.real(vr::PSET),
+            low_pressure: v.real(vr::P0),
+            boost_conductance: v.real(vr::GB),
+        };
+        if hyd.relief_pressure <= hyd.low_pressure {
+            return Err(format!("relief.pressure = {} Pa must exceed loop.low_pressure = {} Pa", hyd.relief_pressure, hyd.low_pressure));
+        }
+        let mk = v.real(vr::MK);
+        let stop = EndStop { stiffness: 1e7, damping: 2.0 * 0.7 * (1e7 * mk).sqrt() };
+        let reg = RegulatorUnit {
+            supply_pressure: v.real(vr::PS),
+            flow_coefficient: v.real(vr::BV),
+            lap: v.real(vr::X0),
+            spool_mass: v.real(vr::MV),
+            spool_stiffness: v.real(vr::CV),
+            spool_damping: v.real(vr::DV),
+            piston_area: ak,
+            chamber_volume: vm,
+            piston_mass: mk,
+            spring_stiffness: v.real(vr::CK),
+            spring_preload: v.real(vr::F0),
+            piston_damping: v.real(vr::DK),
+            bulk_modulus: v.real(vr::EOL),
+            stop: if clamp { Some((x1max, stop)) } else { None },
+        };
+        let mut d = SlewingDrive {
+            hyd,
+            reg,
+            pid: Self::controller(v),
+            gear: v.real(vr::GEAR),
+            enabled: v.boolean(vr::ENABLED),
+            clamp,
+            anti_windup: v.boolean(vr::ANTI_WINDUP),
+            s: SVector::zeros(),
+            // nominal: 1 bar, 0.1 mm, 1 mm/s, 1 bar, 1 µm, 1 mm/s, integral 1, filter 1
+            solver: Rosenbrock23::new(Tolerances::from_nominal(v.real(vr::RTOL), [1e5, 1e5, 1e-4, 1e-3, 1e5, 1e5, 1e-6, 1e-3, 1.0, 1.0]), 0.05),
+        };
+        d.s = d.initial_state(&Self::inputs(v));
+        Ok(d)
+    }
+
+    fn controller(v: &Values) -> PidController {
+        PidController {
+            kp: v.real(vr::KP),
+            tp: v.real(vr::TP),
+            tv: v.real(vr::TV),
+            error_gain: v.real(vr::KERR),
+            filter_time: v.real(vr::TF),
+            derivative_on_error: v.boolean(vr::D_ON_ERR),
+        }
+    }
+
+    fn inputs(v: &Values) -> DriveInputs {
+        DriveInputs { motor_speed: v.real(vr::MOTOR_SPEED), setpoint: v.real(vr::SETPOINT), external_force: v.real(vr::EXT_FORCE) }
+    }
+
+    /// Rest: loop at p0, regulator centred with both chambers at ps/2, integral 0, filter on
+    /// the current signal (no derivative kick at t = 0).
+    pub fn initial_state(&self, inp: &DriveInputs) -> SVector<f64, 10> {
+        let p0 = self.hyd.low_pressure;
+        let pn = self.reg.neutral_pressure();
+        let z = self.pid.derivative_signal(inp.setpoint, inp.motor_speed / self.gear);
+        SVector::<f64, 10>::from([p0, p0, 0.0, 0.0, pn, pn, 0.0, 0.0, 0.0, z])
+    }
+
+    pub fn state(&self) -> SVector<f64, 10> {
+        self.s
+    }
+
+    /// Equations at state `s`.
+    pub fn evaluate(&self, s: &SVector<f64, 10>, inp: &DriveInputs) -> (SVector<f64, 10>, DriveEval) {
+        let omega = inp.motor_speed / self.gear;
+        let rs = [s[2], s[3], s[4], s[5], s[6], s[7]];
+        let error = self.pid.error(inp.setpoint, omega);
+        // anti-windup gate: stop integrating while the pump sits on its stop and the error
+        // pushes it further
+        let gate = if self.clamp && self.anti_windup && error * s[2] > 0.0 {
+            let x1 = self.hyd.max_stroke;
+            let r = (s[2].abs() - 0.99 * x1) / (0.005 * x1);
+            0.5 - 0.5 * r.tanh()
+        } else {
+            1.0
+        };
+        let (f_pid, xi_dot, z_dot) = self.pid.evaluate(inp.setpoint, omega, s[8], s[9], gate);
+        let force = if self.enabled { f_pid } else { inp.external_force };
+        let rr = self.reg.rates(&rs, force);
+        let lf = self.hyd.flows(s[0], s[1], s[2], inp.motor_speed);
+        let ds = SVector::<f64, 10>::from([lf.dpa, lf.dpb, rr[0], rr[1], rr[2], rr[3], rr[4], rr[5], xi_dot, z_dot]);
+        (ds, DriveEval { loop_flows: lf, reg: self.reg.flows(&rs), force, error, gate })
+    }
+
+    fn write_outputs(&self, v: &mut Values, inp: &DriveInputs) {
+        let s = &self.s;
+        let (_, e) = self.evaluate(s, inp);
+        v.set_real(vr::TORQUE, self.hyd.torque(s[0], s[1]));
+        v.set_real(vr::P_A, s[0]);
+        v.set_real(vr::P_B, if self.hyd.form == LoopForm::Literal { self.hyd.low_pressure } else { s[1] });
+        v.set_real(vr::P_HIGH, self.hyd.high_pressure(s[0], s[1]));
+        v.set_real(vr::REG_PA, s[4]);
+        v.set_real(vr::REG_PB, s[5]);
+        v.set_real(vr::STROKE, s[2]);
+        v.set_real(vr::DISP_FRAC, s[2] / self.hyd.max_stroke);
+        v.set_real(vr::SPOOL, s[6]);
+        v.set_real(vr::FORCE_R, e.force);
+        v.set_real(vr::ERROR, e.error);
+        v.set_real(vr::SPEED_MEAS, inp.motor_speed / self.gear);
+        v.set_real(vr::Q_PUMP, e.loop_flows.pump);
+        v.set_real(vr::Q_MOTOR, e.loop_flows.motor);
+        v.set_real(vr::Q_RELIEF, e.loop_flows.relief);
+        v.set_real(vr::Q_BOOST, e.loop_flows.boost);
+        v.set_real(vr::INTEGRAL, s[8]);
+        v.set_real(vr::Q_REG_IN, e.reg.q1 + e.reg.q4);
+        v.set_real(vr::TORQUE_LIMIT, (self.hyd.relief_pressure - self.hyd.low_pressure) * self.hyd.motor_displacement);
+        let w = v.real(vr::SETPOINT);
+        v.set_real(vr::STROKE_05, self.gear * w * self.hyd.motor_displacement * self.hyd.max_stroke / (self.hyd.pump_speed * self.hyd.pump_displacement));
+    }
+}
+
+impl Model for SlewingDrive {
+    fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
+        let inp = Self::inputs(v);
+        self.s = self.initial_state(&inp);
+        self.solver.h_next = 0.0;
+        self.write_outputs(v, &inp);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let inp = Self::inputs(v);
+        let mut s = self.s;
+        let mut solver = self.solver.clone();
+        let this = &*self;
+        let mut f = |_t: f64, s: &SVector<f64, 10>| this.evaluate(s, &inp).0;
+        let r = solver.integrate(&mut f, time, time + step, &mut s);
+        self.solver = solver;
+        self.s = s;
+        self.write_outputs(v, &inp);
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.s.as_slice());
+        out.push(self.solver.h_next);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        if d.len() != 11 {
+            return Err(format!("drive state has {} numbers, expected 11", d.len()));
+        }
+        self.s = SVector::<f64, 10>::from_column_slice(&d[..10]);
+        self.solver.h_next = d[10];
+        Ok(())
+    }
+
+    fn parameters_changed(&mut self, v: &Values) -> Result<(), String> {
+        self.pid = Self::controller(v);
+        Ok(())
+    }
+}

@@ -1,0 +1,534 @@
+//! Seed 002 mechanics FMU: slewing superstructure of a hydraulic mobile crane with a flexible
+//! 96 m boom and a load swinging on the hoist rope (Sun & Kleeberger 2003, Sections 3 and 6,
+//! Table 1). Input: hydraulic-motor torque; output: motor speed (gear ratio i).
+//!
+//! Generalised coordinates in the floating frame of the superstructure (seed eq. 50): slewing
+//! angle φ; lateral (out-of-luffing-plane, body yy) nodal displacements q of the boom, a
+//! cantilever of n Timoshenko elements clamped at the boom foot; the load position (x, y, z) in
+//! the body frame (x radial, y tangential = yy, z up). Lagrange's equations (seed eq. 22) from
+//!
+//! `T = ½J_sΩ² + ½q̇ᵀMq̇ + Ω·cᵀq̇ + ½Ω²(J_b + qᵀMq) + ½m[(ẋ−Ωy)² + (ẏ+Ωx)² + ż²]`,
+//! `V = ½qᵀKq + m·g·z + V_rope(|p_load − p_tip(q)|)`,
+//!
+//! with `c = ∫μ·r·N ds` and `J_b = ∫μ·r² ds` (r = distance of the boom axis from the slewing
+//! axis), give
+//!
+//! * `M·q̈ + c·α = −Kq + Ω²Mq + f_rope`,
+//! * `m(ẍ − αy − 2Ωẏ − Ω²x) = F_x`, `m(ÿ + αx + 2Ωẋ − Ω²y) = F_y`, `m·z̈ = F_z − m·g`,
+//! * `(J_s + J_b + qᵀMq + m(x²+y²))·α + cᵀq̈ + m(xÿ − yẍ) + 2Ω(qᵀMq̇ + m(xẋ + yẏ)) = i·M2`.
+//!
+//! The load rows and the boom rows are eliminated analytically, so each right-hand side needs
+//! one banded solve with the (constant) mass matrix. The boom's in-plane (luffing-plane)
+//! deflection decouples from slewing in this linear theory and is not modelled; the tip is rigid
+//! radially and vertically, the ties act in the luffing plane (no slewing stiffness). Damping is
+//! neglected as in the seed (optional stiffness-proportional boom damping).
+//!
+//! Kinematic forcing (seed Fig. 7–9): with `forcing.enabled` the slewing motion follows a
+//! trapezoidal speed profile instead of the motor torque, and `slewing.required_torque` reports
+//! the motor torque that this motion needs.
+
+use crate::components::elastic_rope::ElasticRope;
+use crate::components::slew_profile::TrapezoidProfile;
+use crate::components::timoshenko_beam::{BandCholesky, BeamSection, Cantilever};
+use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::Rosenbrock23Dyn;
+use nalgebra::{DMatrix, DVector};
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const TORQUE: u32 = 1;
+    pub const TIP_FORCE: u32 = 2;
+    pub const MOTOR_SPEED: u32 = 3;
+    pub const ANGLE: u32 = 4;
+    pub const SPEED: u32 = 5;
+    pub const ACCEL: u32 = 6;
+    pub const TIP_DISP: u32 = 7;
+    pub const TIP_VEL: u32 = 8;
+    pub const SWING_T: u32 = 9;
+    pub const SWING_R: u32 = 10;
+    pub const SWING_ANGLE_T: u32 = 11;
+    pub const SWING_ANGLE_R: u32 = 12;
+    pub const ROPE_FORCE: u32 = 13;
+    pub const REQ_TORQUE: u32 = 14;
+    pub const ENERGY: u32 = 15;
+    pub const MOMENTUM: u32 = 16;
+    pub const LOAD_HEIGHT: u32 = 17;
+    pub const BOOM_LENGTH: u32 = 18;
+    pub const BOOM_MU: u32 = 19;
+    pub const BOOM_I: u32 = 20;
+    pub const BOOM_AS: u32 = 21;
+    pub const BOOM_E: u32 = 22;
+    pub const BOOM_G: u32 = 23;
+    pub const ELEMENTS: u32 = 24;
+    pub const FOOT_R: u32 = 25;
+    pub const FOOT_H: u32 = 26;
+    pub const LOAD_RADIUS: u32 = 27;
+    pub const BOOM_DAMP: u32 = 28;
+    pub const SUPER_M: u32 = 29;
+    pub const SUPER_RG: u32 = 30;
+    pub const CW_M: u32 = 31;
+    pub const CW_R: u32 = 32;
+    pub const LOAD_M: u32 = 33;
+    pub const HOOK_M: u32 = 34;
+    pub const ROPE_L: u32 = 35;
+    pub const ROPE_A: u32 = 36;
+    pub const ROPE_E: u32 = 37;
+    pub const ROPE_D: u32 = 38;
+    pub const GEAR: u32 = 39;
+    pub const GRAVITY: u32 = 40;
+    pub const OFFSET_R: u32 = 41;
+    pub const OFFSET_T: u32 = 42;
+    pub const FORCING: u32 = 43;
+    pub const F_SPEED: u32 = 44;
+    pub const F_RAMP: u32 = 45;
+    pub const F_START: u32 = 46;
+    pub const F_BRAKE: u32 = 47;
+    pub const RTOL: u32 = 48;
+    pub const J_SUPER: u32 = 49;
+    pub const J_BOOM: u32 = 50;
+    pub const PEND_L: u32 = 51;
+    pub const TIP_H: u32 = 52;
+    pub const J_TOTAL: u32 = 53;
+}
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::TORQUE, "motor.torque", 0.0, "N.m", "Torque of the hydraulic slewing motor on its shaft, positive driving the slewing angle positive; from the drive FMU (acts on the superstructure as i times this, gear efficiency 1)"),
+    Var::input(vr::TIP_FORCE, "boom.tip_force", 0.0, "N", "External lateral force at the boom tip in body direction yy (e.g. wind; 0 in the seed scenario; used by the static-deflection test)").display("kN"),
+    Var::output(vr::MOTOR_SPEED, "motor.speed", "rad/s", "Hydraulic-motor shaft speed = i x slewing speed (to the drive FMU)").display("rpm"),
+    Var::output(vr::ANGLE, "slewing.angle", "rad", "Slewing angle of the superstructure about the vertical axis").display("deg"),
+    Var::output(vr::SPEED, "slewing.speed", "rad/s", "Slewing speed of the superstructure").display("rpm"),
+    Var::output(vr::ACCEL, "slewing.acceleration", "rad/s2", "Slewing acceleration of the superstructure"),
+    Var::output(vr::TIP_DISP, "boom.tip_displacement", "m", "Elastic lateral displacement of the boom tip in body direction yy (seed Fig. 8 quantity), positive in the slewing direction").display("mm"),
+    Var::output(vr::TIP_VEL, "boom.tip_velocity", "m/s", "Rate of the elastic lateral tip displacement").display("mm/s"),
+    Var::output(vr::SWING_T, "load.swing_tangential", "m", "Horizontal offset of the load from the boom tip in body direction yy (tangential swing)").display("mm"),
+    Var::output(vr::SWING_R, "load.swing_radial", "m", "Horizontal offset of the load from the boom tip in body direction xx (radial swing, outwards positive)").display("mm"),
+    Var::output(vr::SWING_ANGLE_T, "load.swing_angle_tangential", "rad", "Tangential rope angle from the vertical").display("deg"),
+    Var::output(vr::SWING_ANGLE_R, "load.swing_angle_radial", "rad", "Radial rope angle from the vertical").display("deg"),
+    Var::output(vr::ROPE_FORCE, "rope.force", "N", "Hoist-rope tension").display("kN"),
+    Var::output(vr::REQ_TORQUE, "slewing.required_torque", "N.m", "Motor torque that the current motion needs (kinematic forcing: the torque the imposed profile requires; driven: equals motor.torque)"),
+    Var::output(vr::ENERGY, "mechanics.energy", "J", "Kinetic plus potential energy (elastic, rope, load gravity relative to z = 0)").display("kJ"),
+    Var::output(vr::MOMENTUM, "mechanics.angular_momentum", "N.m.s", "Angular momentum of superstructure, boom and load about the slewing axis"),
+    Var::output(vr::LOAD_HEIGHT, "load.height", "m", "Height of the load above the boom-foot reference (z)"),
+    Var::param(vr::BOOM_LENGTH, "boom.length", 96.0, "m", "Boom length (seed 002, Table 1)").positive(),
+    Var::param(vr::BOOM_MU, "boom.mass_per_length", 550.0, "kg/m", "Boom mass per length (seed 002, Table 1)").positive(),
+    Var::param(vr::BOOM_I, "boom.second_moment", 0.0665, "m4", "Effective second moment of area for lateral bending (seed 002, Table 1: about the element zz axis)").positive(),
+    Var::param(vr::BOOM_AS, "boom.shear_area", 0.0032, "m2", "Reduced shear area for lateral bending (seed 002, Table 1: about zz)").positive(),
+    Var::param(vr::BOOM_E, "boom.youngs_modulus", 1.08e11, "Pa", "Young's modulus of the boom (seed 002, Table 1)").display("MPa").positive(),
+    Var::param(vr::BOOM_G, "boom.shear_modulus", 4.153_846_153_846_154e10, "Pa", "Shear modulus (assumption: G = E/2.6, steel with nu = 0.3)").display("MPa").positive(),
+    Var::int_param(vr::ELEMENTS, "boom.elements", 8, "Number of Timoshenko elements of the boom (seed: 8; 1..64); the state has 4n+8 components"),
+    Var::param(vr::FOOT_R, "boom.foot_radius", 1.5, "m", "Horizontal distance of the boom foot from the slewing axis (assumption, not in the seed)").min(0.0),
+    Var::param(vr::FOOT_H, "boom.foot_height", 2.5, "m", "Height of the boom foot (assumption; sets only the load height output)"),
+    Var::param(vr::LOAD_RADIUS, "load.radius", 12.0, "m", "Load radius = horizontal distance of the boom tip from the slewing axis (seed 002, Table 1); sets the boom angle").positive(),
+    Var::param(vr::BOOM_DAMP, "boom.stiffness_damping", 0.0, "s", "Stiffness-proportional (Rayleigh) damping coefficient of the boom, C = beta K (seed: damping neglected, 0)").min(0.0).max(1.0),
+    Var::param(vr::SUPER_M, "superstructure.mass", 53e3, "kg", "Superstructure mass (seed 002, Table 1)").positive(),
+    Var::param(vr::SUPER_RG, "superstructure.radius_of_gyration", 2.5, "m", "Radius of gyration of the superstructure about the slewing axis (assumption)").min(0.0),
+    Var::param(vr::CW_M, "counterweight.mass", 150e3, "kg", "Counterweight mass (seed 002, Table 1)").min(0.0),
+    Var::param(vr::CW_R, "counterweight.radius", 6.0, "m", "Radius of the counterweight's centre of mass (assumption; point mass)").min(0.0),
+    Var::param(vr::LOAD_M, "load.mass", 55e3, "kg", "Load mass (seed 002, Table 1), a point mass with the hook").positive(),
+    Var::param(vr::HOOK_M, "hook.mass", 5526.0, "kg", "Load-hook mass (seed 002, Table 1), lumped with the load").min(0.0),
+    Var::param(vr::ROPE_L, "rope.length", 71.51, "m", "Unstretched hoist-rope length from the boom tip to the load (seed 002, Table 1; assumption: one fall)").positive(),
+    Var::param(vr::ROPE_A, "rope.area", 4e-4, "m2", "Rope metallic area (seed 002, Table 1)").display("mm2").positive(),
+    Var::param(vr::ROPE_E, "rope.youngs_modulus", 1.08e11, "Pa", "Rope modulus (assumption: Table 1's E)").display("MPa").positive(),
+    Var::param(vr::ROPE_D, "rope.damping", 0.0, "N.s/m", "Axial rope damping (seed: neglected)").min(0.0),
+    Var::param(vr::GEAR, "gear.ratio", 3500.0, "", "Slewing-gear ratio i = motor speed / slewing speed (seed 002, Table 2); same value in the drive FMU").positive(),
+    Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    Var::param(vr::OFFSET_R, "load.initial_offset_radial", 0.0, "m", "Initial radial displacement of the load from its static position (0 in the seed; for swing tests)").range(-10.0, 10.0),
+    Var::param(vr::OFFSET_T, "load.initial_offset_tangential", 0.0, "m", "Initial tangential displacement of the load from its static position (0 in the seed; for swing tests)").range(-10.0, 10.0),
+    Var::bool_param(vr::FORCING, "forcing.enabled", false, "Kinematic forcing: impose the trapezoidal slewing-speed profile (seed Fig. 7) instead of the motor torque"),
+    Var::param(vr::F_SPEED, "forcing.speed", 0.052_359_877_559_829_89, "rad/s", "Plateau speed of the imposed profile (seed: 0.5 rpm)").display("rpm").range(-1.0, 1.0),
+    Var::param(vr::F_RAMP, "forcing.ramp_time", 4.0, "s", "Acceleration = deceleration time of the imposed profile (seed: 2.0 s and 4.0 s)").positive(),
+    Var::param(vr::F_START, "forcing.start_time", 0.0, "s", "Start of the acceleration ramp").min(0.0),
+    Var::param(vr::F_BRAKE, "forcing.brake_time", 10.0, "s", "Start of the deceleration ramp (seed: the command drops at 10 s)").min(0.0),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::calculated(vr::J_SUPER, "superstructure.inertia", "kg.m2", "J_s = m_s r_g^2 + m_cw r_cw^2 (rigid part)"),
+    Var::calculated(vr::J_BOOM, "boom.slew_inertia", "kg.m2", "Boom moment of inertia about the slewing axis, integral of mu r^2"),
+    Var::calculated(vr::PEND_L, "load.pendulum_length", "m", "Static (stretched) rope length = pendulum length"),
+    Var::calculated(vr::TIP_H, "boom.tip_height", "m", "Height of the boom tip"),
+    Var::calculated(vr::J_TOTAL, "slewing.total_inertia", "kg.m2", "J_s + J_boom + (load + hook) x radius^2 (load carried rigidly)"),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "SlewingCraneMechanics",
+    identifier: "slewing_crane_mechanics",
+    description: "Seed 002 mobile crane slewing: rigid superstructure, flexible 96 m boom (Timoshenko elements, floating frame), load swinging on the elastic hoist rope; input motor torque, output motor speed, tip displacement, load swing, rope force",
+    source: "seed 002 (Sun & Kleeberger 2003, Dynamic responses of hydraulic mobile crane with consideration of the drive system), Sections 3 and 6, eq. 5-24 and 50, Table 1",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(SlewingMechanics::new(v)?)),
+    equations_html: "<p>Coordinates (eq. 50): slewing angle &phi;, lateral boom nodal displacements q (n Timoshenko elements, clamped foot), load (x, y, z) in the body frame.</p>\
+<p>T = &frac12;J<sub>s</sub>&Omega;&sup2; + &frac12;q'<sup>T</sup>Mq' + &Omega;c<sup>T</sup>q' + &frac12;&Omega;&sup2;(J<sub>b</sub> + q<sup>T</sup>Mq) + &frac12;m[(x'&minus;&Omega;y)&sup2; + (y'+&Omega;x)&sup2; + z'&sup2;], V = &frac12;q<sup>T</sup>Kq + mgz + V<sub>rope</sub>.</p>\
+<ul><li>M q'' + c&alpha; = &minus;Kq + &Omega;&sup2;Mq + f<sub>rope</sub></li>\
+<li>m(x'' &minus; &alpha;y &minus; 2&Omega;y' &minus; &Omega;&sup2;x) = F<sub>x</sub>, m(y'' + &alpha;x + 2&Omega;x' &minus; &Omega;&sup2;y) = F<sub>y</sub>, mz'' = F<sub>z</sub> &minus; mg</li>\
+<li>(J<sub>s</sub> + J<sub>b</sub> + q<sup>T</sup>Mq + m(x&sup2;+y&sup2;))&alpha; + c<sup>T</sup>q'' + m(xy'' &minus; yx'') + 2&Omega;(q<sup>T</sup>Mq' + m(xx'+yy')) = i&middot;M<sub>2</sub></li>\
+<li>rope: T = max(0, EA/l<sub>0</sub>&middot;(l &minus; l<sub>0</sub>) + d&middot;l'); motor speed n<sub>2</sub> = i&middot;&Omega;</li></ul>",
+};
+
+/// Parameters and precomputed matrices (immutable during a run).
+#[derive(Clone, Debug)]
+pub struct System {
+    pub beam: Cantilever,
+    chol: BandCholesky,
+    /// M⁻¹c.
+    g: Vec<f64>,
+    /// J_s + J_b − cᵀM⁻¹c: inertia about the axis that is not carried by the boom DOFs.
+    j_eff0: f64,
+    pub j_super: f64,
+    pub mass: f64,
+    pub rope: ElasticRope,
+    pub gear: f64,
+    pub gravity: f64,
+    pub tip_radius: f64,
+    pub tip_height: f64,
+    pub damping: f64,
+    pub forcing: Option<TrapezoidProfile>,
+}
+
+/// Preallocated work vectors of the right-hand side.
+#[derive(Clone, Debug)]
+struct Scratch {
+    rq: Vec<f64>,
+    u: Vec<f64>,
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+}
+
+/// Diagnostics of one right-hand-side evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Diag {
+    pub alpha: f64,
+    pub rope_force: f64,
+    pub required_torque: f64,
+}
+
+impl System {
+    pub fn nq(&self) -> usize {
+        self.beam.dofs()
+    }
+    /// Number of positions (φ, q, x, y, z).
+    pub fn npos(&self) -> usize {
+        self.nq() + 4
+    }
+
+    /// Right-hand side `ẏ = f(t, y)` for motor torque `torque` and tip force `f_tip`.
+    fn rhs(&self, sc: &mut Scratch, t: f64, y: &[f64], torque: f64, f_tip: f64, out: &mut [f64]) -> Diag {
+        let nq = self.nq();
+        let np = self.npos();
+        let (pos, vel) = y.split_at(np);
+        let q = &pos[1..1 + nq];
+        let (x, yy, z) = (pos[1 + nq], pos[2 + nq], pos[3 + nq]);
+        let om = vel[0];
+        let qd = &vel[1..1 + nq];
+        let (xd, yd, zd) = (vel[1 + nq], vel[2 + nq], vel[3 + nq]);
+        let m = self.mass;
+        let tip = self.beam.tip();
+        // rope between the tip (R, w_tip, H) and the load
+        let d = [x - self.tip_radius, yy - q[tip], z - self.tip_height];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let e = [d[0] / l, d[1] / l, d[2] / l];
+        let ldot = e[0] * xd + e[1] * (yd - qd[tip]) + e[2] * zd;
+        let tension = self.rope.tension(l, ldot);
+        let f = [-tension * e[0], -tension * e[1], -tension * e[2]];
+        // boom generalised forces: R_q = −Kq − βKq̇ + Ω²Mq + f
+        self.beam.stiffness.mul_into(q, &mut sc.tmp);
+        self.beam.mass.mul_into(q, &mut sc.tmp2);
+        for i in 0..nq {
+            sc.rq[i] = -sc.tmp[i] + om * om * sc.tmp2[i];
+        }
+        if self.damping > 0.0 {
+            self.beam.stiffness.mul_into(qd, &mut sc.tmp);
+            for i in 0..nq {
+                sc.rq[i] -= self.damping * sc.tmp[i];
+            }
+        }
+        sc.rq[tip] += tension * e[1] + f_tip;
+        let rx = m * (2.0 * om * yd + om * om * x) + f[0];
+        let ry = m * (-2.0 * om * xd + om * om * yy) + f[1];
+        let rz = f[2] - m * self.gravity;
+        let qmqd = self.beam.mass.quad(q, qd);
+        let qmq = self.beam.mass.quad(q, q);
+        let gyro = 2.0 * om * (qmqd + m * (x * xd + yy * yd));
+        sc.u.copy_from_slice(&sc.rq);
+        self.chol.solve(&mut sc.u);
+        let cu: f64 = self.beam.coupling.iter().zip(&sc.u).map(|(a, b)| a * b).sum();
+        let coef = self.j_eff0 + qmq;
+        let rest = cu + x * ry - yy * rx + gyro;
+        let (om_dot, alpha, req) = match &self.forcing {
+            Some(p) => {
+                let (_, a) = p.at(t);
+                (a, a, (a * coef + rest) / self.gear)
+            }
+            None => {
+                let a = (self.gear * torque - rest) / coef;
+                (a, a, torque)
+            }
+        };
+        out[..np].copy_from_slice(vel);
+        out[np] = om_dot;
+        for i in 0..nq {
+            out[np + 1 + i] = sc.u[i] - alpha * self.g[i];
+        }
+        out[np + 1 + nq] = (rx + m * yy * alpha) / m;
+        out[np + 2 + nq] = (ry - m * x * alpha) / m;
+        out[np + 3 + nq] = rz / m;
+        Diag { alpha, rope_force: tension, required_torque: req }
+    }
+
+    /// Energy and angular momentum about the slewing axis.
+    pub fn invariants(&self, y: &[f64]) -> (f64, f64) {
+        let nq = self.nq();
+        let np = self.npos();
+        let (pos, vel) = y.split_at(np);
+        let q = &pos[1..1 + nq];
+        let (x, yy, z) = (pos[1 + nq], pos[2 + nq], pos[3 + nq]);
+        let om = vel[0];
+        let qd = &vel[1..1 + nq];
+        let (xd, yd, zd) = (vel[1 + nq], vel[2 + nq], vel[3 + nq]);
+        let m = self.mass;
+        let b = &self.beam;
+        let cqd: f64 = b.coupling.iter().zip(qd).map(|(a, c)| a * c).sum();
+        let qmq = b.mass.quad(q, q);
+        let kin = 0.5 * self.j_super * om * om + 0.5 * b.mass.quad(qd, qd) + om * cqd + 0.5 * om * om * (b.slew_inertia + qmq) + 0.5 * m * ((xd - om * yy).powi(2) + (yd + om * x).powi(2) + zd * zd);
+        let tip = b.tip();
+        let d = [x - self.tip_radius, yy - q[tip], z - self.tip_height];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let stretch = (l - self.rope.length).max(0.0);
+        let pot = 0.5 * b.stiffness.quad(q, q) + m * self.gravity * z + 0.5 * self.rope.stiffness * stretch * stretch;
+        let h = (self.j_super + b.slew_inertia + qmq + m * (x * x + yy * yy)) * om + cqd + m * (x * yd - yy * xd);
+        (kin + pot, h)
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct SlewingMechanics {
+    pub sys: System,
+    sc: Scratch,
+    y: DVector<f64>,
+    solver: Rosenbrock23Dyn,
+    offsets: (f64, f64),
+}
+
+impl SlewingMechanics {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let n_el = v.integer(vr::ELEMENTS);
+        if !(1..=64).contains(&n_el) {
+            return Err(format!("boom.elements = {} is outside its range [1, 64]", n_el));
+        }
+        let length = v.real(vr::BOOM_LENGTH);
+        let foot_r = v.real(vr::FOOT_R);
+        let radius = v.real(vr::LOAD_RADIUS);
+        let reach = radius - foot_r;
+        if !(reach > 0.0 && reach < length) {
+            return Err(format!("load.radius = {} m must lie between boom.foot_radius = {} m and foot radius + boom.length = {} m", radius, foot_r, foot_r + length));
+        }
+        let cos_b = reach / length;
+        let sin_b = (1.0 - cos_b * cos_b).sqrt();
+        let section = BeamSection {
+            youngs_modulus: v.real(vr::BOOM_E),
+            shear_modulus: v.real(vr::BOOM_G),
+            second_moment: v.real(vr::BOOM_I),
+            shear_area: v.real(vr::BOOM_AS),
+            mass_per_length: v.real(vr::BOOM_MU),
+        };
+        let beam = Cantilever::new(section, length, n_el as usize, foot_r, cos_b);
+        let chol = BandCholesky::new(&beam.mass)?;
+        let mut g = beam.coupling.clone();
+        chol.solve(&mut g);
+        let cg: f64 = beam.coupling.iter().zip(&g).map(|(a, b)| a * b).sum();
+        let j_super = v.real(vr::SUPER_M) * v.real(vr::SUPER_RG).powi(2) + v.real(vr::CW_M) * v.real(vr::CW_R).powi(2);
+        let j_eff0 = j_super + beam.slew_inertia - cg;
+        if !(j_eff0 > 0.0) {
+            return Err("superstructure.mass and radius_of_gyration give no rigid slewing inertia".into());
+        }
+        let l0 = v.real(vr::ROPE_L);
+        let rope = ElasticRope { length: l0, stiffness: v.real(vr::ROPE_E) * v.real(vr::ROPE_A) / l0, damping: v.real(vr::ROPE_D) };
+        let forcing = if v.boolean(vr::FORCING) {
+            Some(TrapezoidProfile { speed: v.real(vr::F_SPEED), ramp: v.real(vr::F_RAMP), start: v.real(vr::F_START), brake: v.real(vr::F_BRAKE) })
+        } else {
+            None
+        };
+        let nq = beam.dofs();
+        let sys = System {
+            chol,
+            g,
+            j_eff0,
+            j_super,
+            mass: v.real(vr::LOAD_M) + v.real(vr::HOOK_M),
+            rope,
+            gear: v.real(vr::GEAR),
+            gravity: v.real(vr::GRAVITY),
+            tip_radius: radius,
+            tip_height: v.real(vr::FOOT_H) + length * sin_b,
+            damping: v.real(vr::BOOM_DAMP),
+            forcing,
+            beam,
+        };
+        // tolerance scales: φ 1 rad, w 10 mm, θ 1 mrad, load 0.1 m; rates 0.01
+        let mut nominal = vec![1.0];
+        for _ in 0..n_el {
+            nominal.extend_from_slice(&[0.01, 1e-3]);
+        }
+        nominal.extend_from_slice(&[0.1, 0.1, 0.1]);
+        let nominal_v: Vec<f64> = nominal.iter().map(|x| x * 0.1).collect();
+        nominal.extend(nominal_v);
+        let n = nominal.len();
+        let solver = Rosenbrock23Dyn::new(v.real(vr::RTOL), &nominal, 0.05);
+        let mut me = SlewingMechanics {
+            sc: Scratch { rq: vec![0.0; nq], u: vec![0.0; nq], tmp: vec![0.0; nq], tmp2: vec![0.0; nq] },
+            y: DVector::zeros(n),
+            solver,
+            offsets: (v.real(vr::OFFSET_R), v.real(vr::OFFSET_T)),
+            sys,
+        };
+        me.y = me.static_state(v.real(vr::TIP_FORCE))?;
+        Ok(me)
+    }
+
+    pub fn state(&self) -> &DVector<f64> {
+        &self.y
+    }
+
+    /// Static equilibrium at rest under gravity, load and the tip force (Newton, numerical
+    /// Jacobian), then the initial load offsets.
+    pub fn static_state(&mut self, f_tip: f64) -> Result<DVector<f64>, String> {
+        let np = self.sys.npos();
+        let n = 2 * np;
+        let nq = self.sys.nq();
+        let mut y = DVector::zeros(n);
+        let w = self.sys.mass * self.sys.gravity;
+        y[1 + nq] = self.sys.tip_radius;
+        y[3 + nq] = self.sys.tip_height - self.sys.rope.static_length(w);
+        // unknowns: q and the load position (φ is free: no static stiffness)
+        let m = nq + 3;
+        let mut out = vec![0.0; n];
+        let mut sc = self.sc.clone();
+        let mut sys = self.sys.clone();
+        sys.forcing = None;
+        let resid = |y: &DVector<f64>, r: &mut DVector<f64>, sc: &mut Scratch, out: &mut Vec<f64>| {
+            // residual = accelerations of q and load with the mass matrix applied back: use the
+            // forces directly (R_q and load forces at rest)
+            let _ = sys.rhs(sc, 0.0, y.as_slice(), 0.0, f_tip, out);
+            for i in 0..nq {
+                r[i] = sc.rq[i];
+            }
+            for k in 0..3 {
+                r[nq + k] = out[np + 1 + nq + k] * sys.mass;
+            }
+        };
+        let mut r = DVector::zeros(m);
+        let mut rp = DVector::zeros(m);
+        for _ in 0..30 {
+            resid(&y, &mut r, &mut sc, &mut out);
+            let scale = w.max(1.0);
+            if r.amax() < 1e-9 * scale {
+                break;
+            }
+            let mut jac = DMatrix::zeros(m, m);
+            for j in 0..m {
+                let idx = 1 + j;
+                let h = 1e-7 * y[idx].abs().max(1e-3);
+                let keep = y[idx];
+                y[idx] = keep + h;
+                resid(&y, &mut rp, &mut sc, &mut out);
+                y[idx] = keep;
+                jac.set_column(j, &((&rp - &r) / h));
+            }
+            let dx = jac.lu().solve(&r).ok_or("static equilibrium: singular Jacobian")?;
+            for j in 0..m {
+                y[1 + j] -= dx[j];
+            }
+        }
+        resid(&y, &mut r, &mut sc, &mut out);
+        if !(r.amax() < 1e-6 * w.max(1.0)) {
+            return Err(format!("static equilibrium not found (residual {:e} N)", r.amax()));
+        }
+        y[1 + nq] += self.offsets.0;
+        y[2 + nq] += self.offsets.1;
+        Ok(y)
+    }
+
+    fn diag(&mut self, t: f64, v: &Values) -> (Diag, Vec<f64>) {
+        let mut out = vec![0.0; self.y.len()];
+        let d = self.sys.rhs(&mut self.sc, t, self.y.as_slice(), v.real(vr::TORQUE), v.real(vr::TIP_FORCE), &mut out);
+        (d, out)
+    }
+
+    fn write_outputs(&mut self, t: f64, v: &mut Values) {
+        let (d, _) = self.diag(t, v);
+        let s = &self.sys;
+        let nq = s.nq();
+        let np = s.npos();
+        let y = &self.y;
+        let tip = s.beam.tip();
+        let (x, yy, z) = (y[1 + nq], y[2 + nq], y[3 + nq]);
+        let om = y[np];
+        let (dr, dt) = (x - s.tip_radius, yy - y[1 + tip]);
+        let dz = s.tip_height - z;
+        v.set_real(vr::MOTOR_SPEED, s.gear * om);
+        v.set_real(vr::ANGLE, y[0]);
+        v.set_real(vr::SPEED, om);
+        v.set_real(vr::ACCEL, d.alpha);
+        v.set_real(vr::TIP_DISP, y[1 + tip]);
+        v.set_real(vr::TIP_VEL, y[np + 1 + tip]);
+        v.set_real(vr::SWING_T, dt);
+        v.set_real(vr::SWING_R, dr);
+        v.set_real(vr::SWING_ANGLE_T, dt.atan2(dz));
+        v.set_real(vr::SWING_ANGLE_R, dr.atan2(dz));
+        v.set_real(vr::ROPE_FORCE, d.rope_force);
+        v.set_real(vr::REQ_TORQUE, d.required_torque);
+        let (e, h) = s.invariants(y.as_slice());
+        v.set_real(vr::ENERGY, e);
+        v.set_real(vr::MOMENTUM, h);
+        v.set_real(vr::LOAD_HEIGHT, z);
+        v.set_real(vr::J_SUPER, s.j_super);
+        v.set_real(vr::J_BOOM, s.beam.slew_inertia);
+        v.set_real(vr::PEND_L, s.rope.static_length(s.mass * s.gravity));
+        v.set_real(vr::TIP_H, s.tip_height);
+        v.set_real(vr::J_TOTAL, s.j_super + s.beam.slew_inertia + s.mass * s.tip_radius * s.tip_radius);
+    }
+}
+
+impl Model for SlewingMechanics {
+    fn initialize(&mut self, time: f64, v: &mut Values) -> Result<(), String> {
+        self.y = self.static_state(v.real(vr::TIP_FORCE))?;
+        self.solver.h_next = 0.0;
+        self.write_outputs(time, v);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let torque = v.real(vr::TORQUE);
+        let f_tip = v.real(vr::TIP_FORCE);
+        let sys = &self.sys;
+        let sc = &mut self.sc;
+        let mut f = |t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
+            sys.rhs(sc, t, y.as_slice(), torque, f_tip, out.as_mut_slice());
+        };
+        let r = self.solver.integrate(&mut f, time, time + step, &mut self.y);
+        let t_end = match &r {
+            Ok(()) => time + step,
+            Err((_, t)) => *t,
+        };
+        self.write_outputs(t_end, v);
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.y.as_slice());
+        out.push(self.solver.h_next);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        let n = self.y.len();
+        if d.len() != n + 1 {
+            return Err(format!("mechanics state has {} numbers, expected {}", d.len(), n + 1));
+        }
+        self.y.copy_from_slice(&d[..n]);
+        self.solver.h_next = d[n];
+        Ok(())
+    }
+}

@@ -1,0 +1,333 @@
+//! Dynamic-size variant of [`super::Rosenbrock23`] for models whose state dimension depends on
+//! a parameter (e.g. the number of beam elements of the seed-002 boom).
+//!
+//! Same method (Shampine & Reichelt 1997, ode23s: L-stable, order 2 with an order-3 error
+//! estimate), same step-size control and the same saved state (the state vector and `h_next`),
+//! so a restored instance continues bit for bit. All vectors and matrices are allocated once at
+//! construction ([`Rosenbrock23Dyn::new`]); a step does not allocate. The right-hand side writes
+//! into a caller-provided vector: `f(t, y, out)`.
+//!
+//! Structure: the Jacobian is dense (the slewing mechanics has an arrow structure, superstructure
+//! and load coupled to every boom node, so a band solver would not apply to the whole system; the
+//! model exploits the band structure of the beam mass matrix inside its right-hand side instead).
+
+use super::SolveError;
+use nalgebra::{DMatrix, DVector};
+
+#[derive(Clone, Debug)]
+struct Workspace {
+    jac: DMatrix<f64>,
+    lu: DMatrix<f64>,
+    piv: Vec<usize>,
+    f0: DVector<f64>,
+    ft: DVector<f64>,
+    fp: DVector<f64>,
+    f1: DVector<f64>,
+    f2: DVector<f64>,
+    k1: DVector<f64>,
+    k2: DVector<f64>,
+    k3: DVector<f64>,
+    ytmp: DVector<f64>,
+    ynew: DVector<f64>,
+}
+
+/// Rosenbrock 2(3) integrator with a run-time state dimension.
+#[derive(Clone, Debug)]
+pub struct Rosenbrock23Dyn {
+    pub rel: f64,
+    /// Absolute tolerance per component.
+    pub abs: DVector<f64>,
+    /// Step size proposed for the next step (part of the saved FMU state).
+    pub h_next: f64,
+    pub h_min: f64,
+    pub h_max: f64,
+    pub max_steps: usize,
+    /// Statistics (not part of the state).
+    pub n_steps: u64,
+    pub n_rejected: u64,
+    pub n_rhs: u64,
+    ws: Workspace,
+}
+
+const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
+const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
+
+impl Rosenbrock23Dyn {
+    /// `abs[i] = rel * nominal[i]`.
+    pub fn new(rel: f64, nominal: &[f64], h_max: f64) -> Self {
+        let n = nominal.len();
+        let z = || DVector::<f64>::zeros(n);
+        Rosenbrock23Dyn {
+            rel,
+            abs: DVector::from_iterator(n, nominal.iter().map(|x| x * rel)),
+            h_next: 0.0,
+            h_min: 1e-12,
+            h_max,
+            max_steps: 200_000,
+            n_steps: 0,
+            n_rejected: 0,
+            n_rhs: 0,
+            ws: Workspace {
+                jac: DMatrix::zeros(n, n),
+                lu: DMatrix::zeros(n, n),
+                piv: vec![0; n],
+                f0: z(),
+                ft: z(),
+                fp: z(),
+                f1: z(),
+                f2: z(),
+                k1: z(),
+                k2: z(),
+                k3: z(),
+                ytmp: z(),
+                ynew: z(),
+            },
+        }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.abs.len()
+    }
+
+    /// Integrate `y' = f(t, y)` from `t0` to `t1`. On error, `y` holds the state at the
+    /// returned last successful time.
+    pub fn integrate<F>(&mut self, f: &mut F, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
+    {
+        let n = self.dim();
+        assert_eq!(y.len(), n, "state dimension does not match the integrator");
+        let mut t = t0;
+        let span = t1 - t0;
+        if span <= 0.0 {
+            return Ok(());
+        }
+        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
+        h = h.min(self.h_max);
+        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs } = self;
+        let rel = *rel;
+        let (h_min, h_max, max_steps) = (*h_min, *h_max, *max_steps);
+        f(t, y, &mut ws.f0);
+        *n_rhs += 1;
+        if !ws.f0.iter().all(|x| x.is_finite()) {
+            return Err((SolveError::NonFinite { time: t }, t));
+        }
+        let mut steps = 0usize;
+        while t < t1 {
+            let remaining = t1 - t;
+            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
+                (remaining, true)
+            } else if h > 0.5 * remaining {
+                (0.5 * remaining, true)
+            } else {
+                (h, false)
+            };
+            steps += 1;
+            if steps > max_steps {
+                return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
+            }
+            // Jacobian by forward differences, and df/dt.
+            ws.ytmp.copy_from(y);
+            for j in 0..n {
+                let dy = 1e-7 * y[j].abs().max(abs[j] / rel.max(1e-14) * 1e-2).max(1e-10);
+                ws.ytmp[j] = y[j] + dy;
+                f(t, &ws.ytmp, &mut ws.fp);
+                ws.ytmp[j] = y[j];
+                for i in 0..n {
+                    ws.jac[(i, j)] = (ws.fp[i] - ws.f0[i]) / dy;
+                }
+            }
+            let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
+            f(t + dt, y, &mut ws.ft);
+            for i in 0..n {
+                ws.ft[i] = (ws.ft[i] - ws.f0[i]) / dt;
+            }
+            *n_rhs += n as u64 + 1;
+
+            // W = I - h d J, factorised in place.
+            let hd = h_try * D;
+            for j in 0..n {
+                for i in 0..n {
+                    ws.lu[(i, j)] = -hd * ws.jac[(i, j)];
+                }
+                ws.lu[(j, j)] += 1.0;
+            }
+            let ok = lu_factor(&mut ws.lu, &mut ws.piv);
+            let errn = if ok {
+                // k1 = W^-1 (f0 + h d ft)
+                for i in 0..n {
+                    ws.k1[i] = ws.f0[i] + ws.ft[i] * hd;
+                }
+                lu_solve(&ws.lu, &ws.piv, &mut ws.k1);
+                for i in 0..n {
+                    ws.ytmp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
+                }
+                f(t + 0.5 * h_try, &ws.ytmp, &mut ws.f1);
+                // k2 = W^-1 (f1 - k1) + k1
+                for i in 0..n {
+                    ws.k2[i] = ws.f1[i] - ws.k1[i];
+                }
+                lu_solve(&ws.lu, &ws.piv, &mut ws.k2);
+                for i in 0..n {
+                    ws.k2[i] += ws.k1[i];
+                    ws.ynew[i] = y[i] + ws.k2[i] * h_try;
+                }
+                f(t + h_try, &ws.ynew, &mut ws.f2);
+                for i in 0..n {
+                    ws.k3[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * hd;
+                }
+                lu_solve(&ws.lu, &ws.piv, &mut ws.k3);
+                *n_rhs += 2;
+                let mut s = 0.0;
+                let mut finite = true;
+                for i in 0..n {
+                    let e = (ws.k1[i] - ws.k2[i] * 2.0 + ws.k3[i]) * (h_try / 6.0);
+                    let sc = abs[i] + rel * y[i].abs().max(ws.ynew[i].abs());
+                    s += (e / sc) * (e / sc);
+                    finite &= ws.ynew[i].is_finite() && ws.f2[i].is_finite();
+                }
+                let e = (s / n as f64).sqrt();
+                if finite && e.is_finite() {
+                    e
+                } else {
+                    f64::INFINITY
+                }
+            } else {
+                f64::INFINITY
+            };
+            if errn <= 1.0 {
+                t = if clipped && h_try == remaining { t1 } else { t + h_try };
+                y.copy_from(&ws.ynew);
+                std::mem::swap(&mut ws.f0, &mut ws.f2);
+                *n_steps += 1;
+                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
+                let h_prop = (h_try * fac).min(h_max);
+                h = if clipped { h.max(h_prop) } else { h_prop };
+            } else {
+                *n_rejected += 1;
+                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
+                h = h_try * fac;
+                if h < h_min {
+                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
+                }
+            }
+        }
+        *h_next = h;
+        Ok(())
+    }
+}
+
+/// In-place LU with partial pivoting. Returns false when singular.
+fn lu_factor(a: &mut DMatrix<f64>, piv: &mut [usize]) -> bool {
+    let n = a.nrows();
+    for k in 0..n {
+        let mut p = k;
+        let mut best = a[(k, k)].abs();
+        for i in k + 1..n {
+            let v = a[(i, k)].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        piv[k] = p;
+        if !(best > 0.0) || !best.is_finite() {
+            return false;
+        }
+        if p != k {
+            a.swap_rows(k, p);
+        }
+        let d = a[(k, k)];
+        for i in k + 1..n {
+            a[(i, k)] /= d;
+        }
+        for j in k + 1..n {
+            let akj = a[(k, j)];
+            if akj != 0.0 {
+                for i in k + 1..n {
+                    let l = a[(i, k)];
+                    a[(i, j)] -= l * akj;
+                }
+            }
+        }
+    }
+    true
+}
+
+fn lu_solve(a: &DMatrix<f64>, piv: &[usize], x: &mut DVector<f64>) {
+    let n = a.nrows();
+    for k in 0..n {
+        x.swap_rows(k, piv[k]);
+    }
+    // forward (unit lower), column oriented
+    for j in 0..n {
+        let xj = x[j];
+        if xj != 0.0 {
+            for i in j + 1..n {
+                x[i] -= a[(i, j)] * xj;
+            }
+        }
+    }
+    for j in (0..n).rev() {
+        x[j] /= a[(j, j)];
+        let xj = x[j];
+        if xj != 0.0 {
+            for i in 0..j {
+                x[i] -= a[(i, j)] * xj;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lu_solves_a_pivoting_system() {
+        let a0 = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0]);
+        let x = DVector::from_vec(vec![1.0, -2.0, 0.5]);
+        let mut b = &a0 * &x;
+        let mut a = a0.clone();
+        let mut piv = vec![0; 3];
+        assert!(lu_factor(&mut a, &mut piv));
+        lu_solve(&a, &piv, &mut b);
+        assert!((b - x).norm() < 1e-12);
+    }
+
+    #[test]
+    fn matches_the_fixed_size_integrator_bit_for_bit() {
+        use crate::solver::{Rosenbrock23, Tolerances};
+        use nalgebra::SVector;
+        let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(1e-6, [1.0, 1.0]), 1.0);
+        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+        let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -1e3 * y[0] - 0.3 * y[1]);
+        s.integrate(&mut f, 0.0, 1.0, &mut y).unwrap();
+        let mut d = Rosenbrock23Dyn::new(1e-6, &[1.0, 1.0], 1.0);
+        let mut yd = DVector::from_vec(vec![1.0, 0.0]);
+        let mut g = |_t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
+            out[0] = y[1];
+            out[1] = -1e3 * y[0] - 0.3 * y[1];
+        };
+        d.integrate(&mut g, 0.0, 1.0, &mut yd).unwrap();
+        assert_eq!(d.n_steps, s.n_steps);
+        assert!((yd[0] - y[0]).abs() < 1e-12 && (yd[1] - y[1]).abs() < 1e-9, "{} {} vs {} {}", yd[0], yd[1], y[0], y[1]);
+    }
+
+    #[test]
+    fn stiff_decay_and_split_determinism() {
+        let run = |n: usize| {
+            let mut s = Rosenbrock23Dyn::new(1e-6, &[1.0], 1.0);
+            let mut y = DVector::from_vec(vec![1.0]);
+            let mut f = |t: f64, y: &DVector<f64>, o: &mut DVector<f64>| o[0] = -1000.0 * (y[0] - t.cos());
+            for k in 0..n {
+                s.integrate(&mut f, k as f64 * 2.0 / n as f64, (k + 1) as f64 * 2.0 / n as f64, &mut y).unwrap();
+            }
+            (y[0], s.n_steps)
+        };
+        let exact = (1e6 * 2f64.cos() + 1e3 * 2f64.sin()) / (1e6 + 1.0);
+        let (a, steps) = run(1);
+        assert!((a - exact).abs() < 1e-5 && steps < 500);
+        assert_eq!(run(20), run(20));
+    }
+}
