@@ -171,7 +171,7 @@ fn run(i: &mut Instance, t0: f64, n: usize, h: f64) -> Vec<Vec<f64>> {
 /// Drive a model with a plausible input so its states move.
 fn excite(i: &mut Instance) {
     let info = i.info;
-    for (name, x) in [("cylinder.force", 3.2e5), ("cylinder.velocity", 0.01)] {
+    for (name, x) in [("cylinder.force", 3.2e5), ("cylinder.velocity", 0.01), ("motor.torque", 200.0), ("motor.speed", 10.0)] {
         if let Some(v) = info.var_by_name(name).filter(|v| v.causality == Causality::Input) {
             assert_eq!(i.set_real(&[v.vr], &[x]), Status::Ok);
         }

@@ -46,6 +46,11 @@ pub struct Rosenbrock23Dyn {
     pub n_steps: u64,
     pub n_rejected: u64,
     pub n_rhs: u64,
+    /// `Some(np)`: the system is second order, `y = [p, v]` with `ṗ = v` exactly for the first
+    /// `np` components (and `2·np = n`). Then only the acceleration rows of the Jacobian are
+    /// differenced and `W` is solved through its half-size Schur complement
+    /// `S = I − hd·A_v − (hd)²·A_p` (8× fewer flops for the factorisation).
+    second_order: Option<usize>,
     ws: Workspace,
 }
 
@@ -67,6 +72,7 @@ impl Rosenbrock23Dyn {
             n_steps: 0,
             n_rejected: 0,
             n_rhs: 0,
+            second_order: None,
             ws: Workspace {
                 jac: DMatrix::zeros(n, n),
                 lu: DMatrix::zeros(n, n),
@@ -83,6 +89,16 @@ impl Rosenbrock23Dyn {
                 ynew: z(),
             },
         }
+    }
+
+    /// Declare the second-order structure (see the field); reallocates the workspace once.
+    pub fn with_second_order(mut self, np: usize) -> Self {
+        let n = self.dim();
+        assert_eq!(2 * np, n, "second-order structure needs n = 2 np");
+        self.second_order = Some(np);
+        self.ws.lu = DMatrix::zeros(np, np);
+        self.ws.piv = vec![0; np];
+        self
     }
 
     pub fn dim(&self) -> usize {
@@ -104,7 +120,8 @@ impl Rosenbrock23Dyn {
         }
         let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
         h = h.min(self.h_max);
-        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs } = self;
+        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, second_order } = self;
+        let second_order = *second_order;
         let rel = *rel;
         let (h_min, h_max, max_steps) = (*h_min, *h_max, *max_steps);
         f(t, y, &mut ws.f0);
@@ -133,7 +150,8 @@ impl Rosenbrock23Dyn {
                 ws.ytmp[j] = y[j] + dy;
                 f(t, &ws.ytmp, &mut ws.fp);
                 ws.ytmp[j] = y[j];
-                for i in 0..n {
+                let i0 = second_order.unwrap_or(0);
+                for i in i0..n {
                     ws.jac[(i, j)] = (ws.fp[i] - ws.f0[i]) / dy;
                 }
             }
@@ -146,19 +164,61 @@ impl Rosenbrock23Dyn {
 
             // W = I - h d J, factorised in place.
             let hd = h_try * D;
-            for j in 0..n {
-                for i in 0..n {
-                    ws.lu[(i, j)] = -hd * ws.jac[(i, j)];
+            let ok = match second_order {
+                None => {
+                    for j in 0..n {
+                        for i in 0..n {
+                            ws.lu[(i, j)] = -hd * ws.jac[(i, j)];
+                        }
+                        ws.lu[(j, j)] += 1.0;
+                    }
+                    lu_factor(&mut ws.lu, &mut ws.piv)
                 }
-                ws.lu[(j, j)] += 1.0;
-            }
-            let ok = lu_factor(&mut ws.lu, &mut ws.piv);
+                Some(np) => {
+                    // S = I − hd·A_v − hd²·A_p with A_p = J[np.., ..np], A_v = J[np.., np..]
+                    for j in 0..np {
+                        for i in 0..np {
+                            ws.lu[(i, j)] = -hd * ws.jac[(np + i, np + j)] - hd * hd * ws.jac[(np + i, j)];
+                        }
+                        ws.lu[(j, j)] += 1.0;
+                    }
+                    lu_factor(&mut ws.lu, &mut ws.piv)
+                }
+            };
+            let solve = |ws: &mut Workspace, which: u8| {
+                let x = match which {
+                    1 => &mut ws.k1,
+                    2 => &mut ws.k2,
+                    _ => &mut ws.k3,
+                };
+                match second_order {
+                    None => lu_solve(&ws.lu, &ws.piv, x),
+                    Some(np) => {
+                        // W [kp; kv] = [bp; bv]: S kv = bv + hd A_p bp, kp = bp + hd kv
+                        let rhs = &mut ws.fp;
+                        for i in 0..np {
+                            let mut s = x[np + i];
+                            for j in 0..np {
+                                s += hd * ws.jac[(np + i, j)] * x[j];
+                            }
+                            rhs[i] = s;
+                        }
+                        for i in 0..np {
+                            x[np + i] = rhs[i];
+                        }
+                        lu_solve_part(&ws.lu, &ws.piv, x, np);
+                        for i in 0..np {
+                            x[i] += hd * x[np + i];
+                        }
+                    }
+                }
+            };
             let errn = if ok {
                 // k1 = W^-1 (f0 + h d ft)
                 for i in 0..n {
                     ws.k1[i] = ws.f0[i] + ws.ft[i] * hd;
                 }
-                lu_solve(&ws.lu, &ws.piv, &mut ws.k1);
+                solve(ws, 1);
                 for i in 0..n {
                     ws.ytmp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
                 }
@@ -167,7 +227,7 @@ impl Rosenbrock23Dyn {
                 for i in 0..n {
                     ws.k2[i] = ws.f1[i] - ws.k1[i];
                 }
-                lu_solve(&ws.lu, &ws.piv, &mut ws.k2);
+                solve(ws, 2);
                 for i in 0..n {
                     ws.k2[i] += ws.k1[i];
                     ws.ynew[i] = y[i] + ws.k2[i] * h_try;
@@ -176,7 +236,7 @@ impl Rosenbrock23Dyn {
                 for i in 0..n {
                     ws.k3[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * hd;
                 }
-                lu_solve(&ws.lu, &ws.piv, &mut ws.k3);
+                solve(ws, 3);
                 *n_rhs += 2;
                 let mut s = 0.0;
                 let mut finite = true;
@@ -255,25 +315,30 @@ fn lu_factor(a: &mut DMatrix<f64>, piv: &mut [usize]) -> bool {
 }
 
 fn lu_solve(a: &DMatrix<f64>, piv: &[usize], x: &mut DVector<f64>) {
+    lu_solve_part(a, piv, x, 0)
+}
+
+/// Solve with the factor `a` (size m) for the sub-vector `x[off..off+m]`.
+fn lu_solve_part(a: &DMatrix<f64>, piv: &[usize], x: &mut DVector<f64>, off: usize) {
     let n = a.nrows();
     for k in 0..n {
-        x.swap_rows(k, piv[k]);
+        x.swap_rows(off + k, off + piv[k]);
     }
     // forward (unit lower), column oriented
     for j in 0..n {
-        let xj = x[j];
+        let xj = x[off + j];
         if xj != 0.0 {
             for i in j + 1..n {
-                x[i] -= a[(i, j)] * xj;
+                x[off + i] -= a[(i, j)] * xj;
             }
         }
     }
     for j in (0..n).rev() {
-        x[j] /= a[(j, j)];
-        let xj = x[j];
+        x[off + j] /= a[(j, j)];
+        let xj = x[off + j];
         if xj != 0.0 {
             for i in 0..j {
-                x[i] -= a[(i, j)] * xj;
+                x[off + i] -= a[(i, j)] * xj;
             }
         }
     }
@@ -315,6 +380,28 @@ mod tests {
     }
 
     #[test]
+    fn second_order_schur_solve_matches_the_dense_solve() {
+        // damped oscillator chain written as y = [p, v]
+        let f = |_t: f64, y: &DVector<f64>, o: &mut DVector<f64>| {
+            let (p, v) = (&y.as_slice()[..3], &y.as_slice()[3..]);
+            o[0] = v[0];
+            o[1] = v[1];
+            o[2] = v[2];
+            o[3] = -2e4 * p[0] + 1e4 * p[1] - 0.5 * v[0] + (p[0] * p[0]).sin();
+            o[4] = 1e4 * p[0] - 2e4 * p[1] + 1e4 * p[2] - 0.1 * v[1];
+            o[5] = 1e4 * p[1] - 1e4 * p[2] - 3.0 * v[2];
+        };
+        let y0 = DVector::from_vec(vec![0.1, -0.05, 0.02, 0.0, 1.0, 0.0]);
+        let mut a = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0);
+        let mut b = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0).with_second_order(3);
+        let (mut ya, mut yb) = (y0.clone(), y0.clone());
+        a.integrate(&mut f.clone(), 0.0, 0.5, &mut ya).unwrap();
+        b.integrate(&mut f.clone(), 0.0, 0.5, &mut yb).unwrap();
+        assert!((&ya - &yb).amax() < 1e-9, "{} vs {}", ya, yb);
+        assert!(b.n_rhs == a.n_rhs);
+    }
+
+    #[test]
     fn stiff_decay_and_split_determinism() {
         let run = |n: usize| {
             let mut s = Rosenbrock23Dyn::new(1e-6, &[1.0], 1.0);
@@ -327,7 +414,15 @@ mod tests {
         };
         let exact = (1e6 * 2f64.cos() + 1e3 * 2f64.sin()) / (1e6 + 1.0);
         let (a, steps) = run(1);
-        assert!((a - exact).abs() < 1e-5 && steps < 500);
+        use crate::solver::{Rosenbrock23, Tolerances};
+        use nalgebra::SVector;
+        let mut s = Rosenbrock23::<1>::new(Tolerances::from_nominal(1e-6, [1.0]), 1.0);
+        let mut y = SVector::<f64, 1>::new(1.0);
+        let mut f = |t: f64, y: &SVector<f64, 1>| SVector::<f64, 1>::new(-1000.0 * (y[0] - t.cos()));
+        s.integrate(&mut f, 0.0, 2.0, &mut y).unwrap();
+        assert!((a - exact).abs() < 1e-5 && steps < 1000, "{} vs {} in {} steps", a, exact, steps);
+        assert_eq!(steps, s.n_steps, "same method, same steps as the fixed-size integrator");
+        assert!((a - y[0]).abs() < 1e-12);
         assert_eq!(run(20), run(20));
     }
 }

@@ -1,0 +1,325 @@
+//! Seed-002 models through the FMI layer (Rust side): static deflection and modal frequencies
+//! against hand formulas, momentum and energy balances, loop continuity, relief limits, and the
+//! seed's closed-loop slewing scenario.
+
+use crane_fmu::fmi::instance::{Instance, Logger, Status};
+use crane_fmu::fmi::model::ModelInfo;
+use crane_fmu::models::{slewing_drive, slewing_mechanics};
+use std::f64::consts::PI;
+
+const RPM: f64 = PI / 30.0;
+
+#[derive(Default, Clone, Copy)]
+struct P<'a> {
+    reals: &'a [(&'a str, f64)],
+    bools: &'a [(&'a str, bool)],
+    ints: &'a [(&'a str, i32)],
+}
+
+fn init(info: &'static ModelInfo, p: P) -> Instance {
+    let mut i = Instance::new(info, "t", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
+    i.setup_experiment(None, 0.0, None);
+    for (n, x) in p.reals {
+        let v = info.var_by_name(n).unwrap();
+        assert_eq!(i.set_real(&[v.vr], &[*x]), Status::Ok, "{}", n);
+    }
+    for (n, x) in p.bools {
+        let v = info.var_by_name(n).unwrap();
+        assert_eq!(i.set_boolean(&[v.vr], &[*x]), Status::Ok, "{}", n);
+    }
+    for (n, x) in p.ints {
+        let v = info.var_by_name(n).unwrap();
+        assert_eq!(i.set_integer(&[v.vr], &[*x]), Status::Ok, "{}", n);
+    }
+    i.enter_initialization_mode();
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    i
+}
+
+fn get(i: &mut Instance, name: &str) -> f64 {
+    let v = i.info.var_by_name(name).unwrap_or_else(|| panic!("no variable {}", name));
+    let mut y = [0.0];
+    assert_eq!(i.get_real(&[v.vr], &mut y), Status::Ok);
+    y[0]
+}
+
+fn set(i: &mut Instance, name: &str, x: f64) {
+    let v = i.info.var_by_name(name).unwrap();
+    assert!(i.set_real(&[v.vr], &[x]) <= Status::Warning, "{}", name);
+}
+
+/// Period of an oscillation from its upward zero crossings about the mean (linear interpolation).
+fn period(t: &[f64], x: &[f64]) -> f64 {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let mut cross = vec![];
+    for k in 1..x.len() {
+        let (a, b) = (x[k - 1] - mean, x[k] - mean);
+        if a < 0.0 && b >= 0.0 {
+            cross.push(t[k - 1] + (t[k] - t[k - 1]) * (-a) / (b - a));
+        }
+    }
+    assert!(cross.len() >= 3, "too few zero crossings: {}", cross.len());
+    (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64
+}
+
+/// Free run of the mechanics alone, recording `name` every `h`.
+fn free_run(m: &mut Instance, name: &str, t_end: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut ts, mut xs) = (vec![], vec![]);
+    let mut t = 0.0;
+    while t < t_end - 1e-9 {
+        assert_eq!(m.do_step(t, h), Status::Ok);
+        t += h;
+        ts.push(t);
+        xs.push(get(m, name));
+    }
+    (ts, xs)
+}
+
+#[test]
+fn static_tip_deflection_matches_the_timoshenko_cantilever_for_any_element_count() {
+    // Lateral tip force F: w = F L^3/(3 E I) + F L/(G A_s) (the elements are nodally exact).
+    let (e, i, g, a_s, l, f): (f64, f64, f64, f64, f64, f64) = (1.08e11, 0.0665, 1.08e11 / 2.6, 0.0032, 96.0, 1e4);
+    let hand = f * l.powi(3) / (3.0 * e * i) + f * l / (g * a_s);
+    for n in [1, 3, 8] {
+        let mut m = init(&slewing_mechanics::INFO, P { reals: &[("boom.tip_force", f)], ints: &[("boom.elements", n)], ..Default::default() });
+        let w = get(&mut m, "boom.tip_displacement");
+        assert!((w / hand - 1.0).abs() < 1e-6, "n = {}: {} vs hand {}", n, w, hand);
+        // the load hangs straight under the displaced tip, rope force = weight
+        assert!(get(&mut m, "load.swing_tangential").abs() < 1e-6);
+        assert!((get(&mut m, "rope.force") / ((55e3 + 5526.0) * 9.81) - 1.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn radial_pendulum_period_matches_sqrt_l_over_g() {
+    let mut m = init(&slewing_mechanics::INFO, P { reals: &[("load.initial_offset_radial", 0.5)], ..Default::default() });
+    let l = get(&mut m, "load.pendulum_length");
+    // static stretch m g / (E A / l0) on top of the 71.51 m rope
+    let hand_l = 71.51 + (55e3 + 5526.0) * 9.81 / (1.08e11 * 4e-4 / 71.51);
+    assert!((l - hand_l).abs() < 1e-9);
+    let (t, x) = free_run(&mut m, "load.swing_radial", 60.0, 0.02);
+    let tp = period(&t, &x);
+    let hand = 2.0 * PI * (l / 9.81).sqrt();
+    assert!((tp / hand - 1.0).abs() < 0.005, "period {} s vs 2 pi sqrt(l/g) = {} s", tp, hand);
+    // the superstructure stays at rest (radial swing does not couple to slewing)
+    assert!(get(&mut m, "slewing.speed").abs() < 1e-9);
+}
+
+#[test]
+fn tangential_swing_with_a_stiff_boom_matches_the_two_body_frequency() {
+    // Rigid boom, free superstructure: w^2 = g/l * (J + m R^2)/J with J = J_s + J_boom.
+    let mut m = init(&slewing_mechanics::INFO, P { reals: &[("load.initial_offset_tangential", 0.5), ("boom.youngs_modulus", 1e14), ("boom.shear_modulus", 1e14)], ..Default::default() });
+    let j = get(&mut m, "superstructure.inertia") + get(&mut m, "boom.slew_inertia");
+    let l = get(&mut m, "load.pendulum_length");
+    let mr2 = (55e3 + 5526.0) * 144.0;
+    let hand = 2.0 * PI / ((9.81 / l) * (j + mr2) / j).sqrt();
+    let h0 = get(&mut m, "mechanics.angular_momentum");
+    let (t, x) = free_run(&mut m, "load.swing_tangential", 60.0, 0.02);
+    let tp = period(&t, &x);
+    assert!((tp / hand - 1.0).abs() < 0.01, "period {} s vs hand {} s", tp, hand);
+    // without a motor torque the angular momentum about the axis is conserved
+    let h1 = get(&mut m, "mechanics.angular_momentum");
+    assert!((h1 - h0).abs() < 1e-6 * mr2 * 1e-2, "H {} -> {}", h0, h1);
+    assert!(get(&mut m, "slewing.speed").abs() > 1e-4, "the superstructure must recoil");
+}
+
+#[test]
+fn first_boom_mode_matches_the_euler_bernoulli_cantilever_and_converges_from_above() {
+    // Nearly massless load, clamped superstructure (huge inertia), shear rigid: the classical
+    // f1 = 1.8751^2/(2 pi) sqrt(E I/(mu L^4)).
+    let hand = 1.875_104_068_711_961f64.powi(2) / (2.0 * PI) * (1.08e11 * 0.0665 / (550.0 * 96f64.powi(4))).sqrt();
+    let mut prev = f64::INFINITY;
+    for n in [2, 4, 8] {
+        let reals = [("load.mass", 1.0), ("hook.mass", 0.0), ("superstructure.radius_of_gyration", 1e5), ("boom.shear_area", 1e3), ("boom.tip_force", 1e4)];
+        let mut m = init(&slewing_mechanics::INFO, P { reals: &reals, ints: &[("boom.elements", n)], ..Default::default() });
+        set(&mut m, "boom.tip_force", 0.0); // release from the static deflection
+        let (t, x) = free_run(&mut m, "boom.tip_displacement", 25.0, 0.01);
+        let f = 1.0 / period(&t, &x);
+        eprintln!("n = {}: f1 = {:.5} Hz (hand {:.5} Hz)", n, f, hand);
+        assert!((f / hand - 1.0).abs() < 0.02, "n = {}: {} Hz vs {} Hz", n, f, hand);
+        assert!(f < prev * (1.0 + 1e-4), "consistent mass: frequencies fall towards the exact value");
+        prev = f;
+    }
+    assert!((prev / hand - 1.0).abs() < 0.002);
+}
+
+#[test]
+fn torque_impulse_equals_angular_momentum_and_work_equals_energy() {
+    let mut m = init(&slewing_mechanics::INFO, P::default());
+    let (h0, e0) = (get(&mut m, "mechanics.angular_momentum"), get(&mut m, "mechanics.energy"));
+    let (mut t, h, i) = (0.0, 2e-3, 3500.0);
+    let (mut impulse, mut work) = (0.0, 0.0);
+    for k in 0..5000 {
+        let tq = if k < 2000 { 300.0 } else if k < 3000 { -300.0 } else { 0.0 };
+        set(&mut m, "motor.torque", tq);
+        let w0 = get(&mut m, "motor.speed");
+        assert_eq!(m.do_step(t, h), Status::Ok);
+        t += h;
+        impulse += i * tq * h;
+        work += tq * 0.5 * (w0 + get(&mut m, "motor.speed")) * h;
+    }
+    let dh = get(&mut m, "mechanics.angular_momentum") - h0;
+    assert!((dh / impulse - 1.0).abs() < 1e-6, "dH {} vs impulse {}", dh, impulse);
+    let de = get(&mut m, "mechanics.energy") - e0;
+    // trapezoidal work and the small Rayleigh damping (first mode 0.07 %): within 1 %
+    assert!(de <= work * 1.0001 && de > 0.99 * work, "dE {} vs work {}", de, work);
+    // rigid-load estimate of the speed after the first 4 s
+    assert!(get(&mut m, "slewing.total_inertia") > 1.7e7 && get(&mut m, "slewing.total_inertia") < 1.75e7);
+}
+
+#[test]
+fn drive_with_a_fixed_spool_force_settles_at_the_hand_calculated_regulator_state() {
+    // fR = 150 N -> xv = fR/cv = 0.5 mm. Chamber balance Q1 = Q2 (underlap x0 = 1 mm):
+    // pa/(ps - pa) = ((x0 + xv)/(x0 - xv))^2 = 9 -> pa = 90 bar, pb = 10 bar; piston:
+    // (pa - pb) As = cs xs + f0 -> xs = 51.24 mm. The motor turns at the speed that swallows the
+    // pump flow, so the loop lines stay at p0 and no torque is needed (continuity).
+    let (ps, x0, xv, a_s, cs, f0): (f64, f64, f64, f64, f64, f64) = (1e7, 1e-3, 150.0 / 3e5, 1.3e-4, 1.9e4, 66.424);
+    let r = ((x0 + xv) / (x0 - xv)).powi(2);
+    let (pa, pb) = (ps * r / (1.0 + r), ps / (1.0 + r));
+    let xs = ((pa - pb) * a_s - f0) / cs;
+    let qp = 1680.0 * RPM * 71e-6 / (2.0 * PI) * xs / 43.62e-3;
+    let n2 = qp / (90e-6 / (2.0 * PI));
+    let mut d = init(&slewing_drive::INFO, P { bools: &[("controller.enabled", false)], ..Default::default() });
+    set(&mut d, "controller.external_force", 150.0);
+    // an ideal flow-matching load: the motor swallows the pump flow of the last step
+    let mut t = 0.0;
+    for _ in 0..500 {
+        let q = get(&mut d, "pump.flow");
+        set(&mut d, "motor.speed", q / (90e-6 / (2.0 * PI)));
+        assert_eq!(d.do_step(t, 1e-2), Status::Ok);
+        t += 1e-2;
+    }
+    assert!((get(&mut d, "motor.flow") / (n2 * 90e-6 / (2.0 * PI)) - 1.0).abs() < 0.002);
+    assert!((get(&mut d, "valve.position") / xv - 1.0).abs() < 1e-6);
+    assert!((get(&mut d, "regulator.pressure_a") - pa).abs() < 0.05e5, "pa {} vs {}", get(&mut d, "regulator.pressure_a"), pa);
+    assert!((get(&mut d, "regulator.pressure_b") - pb).abs() < 0.05e5, "pb {} vs {}", get(&mut d, "regulator.pressure_b"), pb);
+    assert!((get(&mut d, "pump.setting") / xs - 1.0).abs() < 0.002, "xs {} vs {}", get(&mut d, "pump.setting"), xs);
+    let (q_pump, q_motor) = (get(&mut d, "pump.flow"), get(&mut d, "motor.flow"));
+    assert!((q_pump / q_motor - 1.0).abs() < 0.01, "continuity: pump {} vs motor {}", q_pump, q_motor);
+    assert!(get(&mut d, "relief.flow").abs() < 1e-12, "no relief flow below 300 bar");
+    // the loop holds whatever oil the start-up transient trapped (no leakage): below the relief
+    assert!(get(&mut d, "loop.high_pressure") < 3e7);
+    let ta = (get(&mut d, "loop.pressure_a") - get(&mut d, "loop.pressure_b")) * 90e-6 / (2.0 * PI);
+    assert!((get(&mut d, "motor.torque") - ta).abs() < 1e-9, "eq. 31");
+}
+
+#[test]
+fn locked_motor_pressure_sits_at_the_relief_and_the_literal_form_brakes_beyond_it() {
+    // Pump stroked by a fixed spool force against a locked motor: the pump flow goes over the
+    // relief, torque = +-(p_set + Q/Kr - p0) V2 (two-line) or -(p_set + Q/Kr + p0) V2 reversed in
+    // the literal form (p_h falls below p0: the seed's eq. 28 read literally).
+    let v2 = 90e-6 / (2.0 * PI);
+    for (literal, f, sign) in [(false, 150.0, 1.0), (false, -150.0, -1.0), (true, -150.0, -1.0)] {
+        let mut d = init(&slewing_drive::INFO, P { bools: &[("controller.enabled", false), ("loop.literal_eq28", literal)], ..Default::default() });
+        set(&mut d, "controller.external_force", f);
+        let mut t = 0.0;
+        for _ in 0..300 {
+            assert_eq!(d.do_step(t, 1e-2), Status::Ok);
+            t += 1e-2;
+        }
+        let qp = get(&mut d, "pump.flow");
+        assert!((get(&mut d, "relief.flow").abs() / qp.abs() - 1.0).abs() < 1e-3, "relief takes the pump flow: {} vs {}", get(&mut d, "relief.flow"), qp);
+        let p_relief = 3e7 + qp.abs() / 1.85e-9;
+        let hand = if literal { (sign * p_relief - 2e6) * v2 } else { sign * (p_relief - 2e6) * v2 };
+        let tq = get(&mut d, "motor.torque");
+        assert!((tq / hand - 1.0).abs() < 1e-3, "literal = {}, fR = {}: {} vs {}", literal, f, tq, hand);
+    }
+    let d = init(&slewing_drive::INFO, P::default());
+    let mut d = d;
+    assert!((get(&mut d, "relief.torque_limit") - 401.07).abs() < 0.01);
+}
+
+struct Run {
+    t: Vec<f64>,
+    speed: Vec<f64>,
+    torque: Vec<f64>,
+    tip: Vec<f64>,
+    pa: Vec<f64>,
+    pb: Vec<f64>,
+    relief: Vec<f64>,
+    h: Vec<f64>,
+    qp: Vec<f64>,
+    qm: Vec<f64>,
+}
+
+/// Gauss-Seidel co-simulation as python/cranemaster.py does it; command w for t < 10 s.
+fn cosim(w: f64, drive: P, t_end: f64) -> Run {
+    let mut m = init(&slewing_mechanics::INFO, P::default());
+    let mut d = init(&slewing_drive::INFO, drive);
+    let h = 2e-3;
+    let mut r = Run { t: vec![], speed: vec![], torque: vec![], tip: vec![], pa: vec![], pb: vec![], relief: vec![], h: vec![], qp: vec![], qm: vec![] };
+    let mut t = 0.0;
+    for _ in 0..(t_end / h).round() as usize {
+        set(&mut d, "controller.setpoint", if t < 10.0 { w } else { 0.0 });
+        let tq = get(&mut d, "motor.torque");
+        set(&mut m, "motor.torque", tq);
+        assert_eq!(m.do_step(t, h), Status::Ok);
+        let sp = get(&mut m, "motor.speed");
+        set(&mut d, "motor.speed", sp);
+        assert_eq!(d.do_step(t, h), Status::Ok);
+        t += h;
+        r.t.push(t);
+        r.speed.push(get(&mut m, "slewing.speed"));
+        r.torque.push(tq);
+        r.tip.push(get(&mut m, "boom.tip_displacement"));
+        r.pa.push(get(&mut d, "regulator.pressure_a"));
+        r.pb.push(get(&mut d, "regulator.pressure_b"));
+        r.relief.push(get(&mut d, "relief.flow"));
+        r.h.push(get(&mut m, "mechanics.angular_momentum"));
+        r.qp.push(get(&mut d, "pump.flow"));
+        r.qm.push(get(&mut d, "motor.flow"));
+    }
+    r
+}
+
+#[test]
+fn seed_scenario_rotary_1_reaches_speed_brakes_to_rest_with_symmetric_regulator_pressures() {
+    let w = 0.5 * RPM;
+    let r = cosim(w, P::default(), 25.0);
+    let rise = r.t.iter().zip(&r.speed).find(|(_, s)| **s >= 0.95 * w).map(|x| *x.0).expect("never reached 95 %");
+    let stop = r.t.iter().zip(&r.speed).find(|(t, s)| **t > 10.0 && **s <= 0.05 * w).map(|x| *x.0).expect("never stopped");
+    eprintln!("rotary 1: 95 % at {:.2} s (seed ~4.0 s), 5 % at {:.2} s (seed ~14.0 s)", rise, stop);
+    // feasibility study (issue): ~4.4 s with the deg/s reading of the error
+    assert!(rise > 3.5 && rise < 5.5, "rise {}", rise);
+    assert!(stop > 11.5 && stop < 15.0, "stop {}", stop);
+    // settled within 2 % before braking and at rest afterwards (only pendulum ripple)
+    let at = |tt: f64| r.speed[r.t.iter().position(|t| *t >= tt).unwrap()];
+    assert!((at(9.9) / w - 1.0).abs() < 0.02, "speed at 9.9 s = {} rpm", at(9.9) / RPM);
+    let late: f64 = r.t.iter().zip(&r.speed).filter(|(t, _)| **t > 20.0).map(|(_, s)| s.abs()).fold(0.0, f64::max);
+    assert!(late < 0.02 * w, "after braking |speed| <= {} rpm", late / RPM);
+    // regulator chambers mirror each other about ps/2 = 50 bar (seed Fig. 12)
+    let asym = r.pa.iter().zip(&r.pb).map(|(a, b)| (a + b - 1e7).abs()).fold(0.0, f64::max);
+    assert!(asym < 2e5, "pa + pb deviates from 100 bar by {} bar", asym / 1e5);
+    let spread = r.pa.iter().zip(&r.pb).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(spread > 50e5, "the regulator actually works (pa - pb up to {} bar)", spread / 1e5);
+    // torque capped by the relief (401 N m plus the Kr override)
+    let tmax = r.torque.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    assert!(tmax < 401.07 * 1.05, "max torque {}", tmax);
+    // the largest tip displacement occurs after the brake command (seed Fig. 8)
+    let (k, _) = r.tip.iter().enumerate().fold((0, 0.0), |a, (k, x)| if x.abs() > a.1 { (k, x.abs()) } else { a });
+    assert!(r.t[k] > 10.0, "peak tip displacement at {} s", r.t[k]);
+    // steady slewing (t = 8..10 s): mean pump flow = mean motor flow, no relief flow
+    let sel: Vec<usize> = (0..r.t.len()).filter(|k| r.t[*k] > 8.0 && r.t[*k] <= 10.0).collect();
+    let mean = |x: &Vec<f64>| sel.iter().map(|k| x[*k]).sum::<f64>() / sel.len() as f64;
+    assert!((mean(&r.qp) / mean(&r.qm) - 1.0).abs() < 0.01, "continuity {} vs {}", mean(&r.qp), mean(&r.qm));
+    assert!(sel.iter().all(|k| r.relief[*k] == 0.0));
+    // angular momentum follows the torque impulse (sign of the coupling)
+    let imp: f64 = r.torque.iter().map(|x| x * 3500.0 * 2e-3).sum();
+    let dh = r.h.last().unwrap() - 0.0;
+    assert!((dh - imp).abs() < 0.02 * imp.abs().max(3500.0 * 100.0), "dH {} vs impulse {}", dh, imp);
+}
+
+#[test]
+fn rotary_3_starts_at_the_relief_limit_and_clamped_pump_tops_out_near_0_38_rpm() {
+    let w = 0.5 * RPM;
+    let r = cosim(w, P { reals: &[("controller.kp", 25.0), ("controller.tp", 0.128)], ..Default::default() }, 12.0);
+    let tmax = r.torque.iter().cloned().fold(0.0, f64::max);
+    assert!(tmax > 0.97 * 401.07 && tmax < 1.05 * 401.07, "start-up torque {} at the relief limit", tmax);
+    assert!(r.relief.iter().cloned().fold(0.0, f64::max) > 0.0);
+    // with the swash-plate stop the crane cannot exceed 119.3/157.5 x 0.5 rpm
+    let r = cosim(w, P { bools: &[("pump.clamp_displacement", true)], ..Default::default() }, 10.0);
+    let top = 0.5 * 71.0 * 1680.0 / (90.0 * 1750.0);
+    let vmax = r.speed.iter().cloned().fold(0.0, f64::max) / RPM;
+    eprintln!("clamped: max speed {:.4} rpm (kinematic limit {:.4} rpm)", vmax, top);
+    assert!(vmax < top * 1.05 && vmax > top * 0.9, "{} vs {}", vmax, top);
+}
