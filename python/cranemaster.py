@@ -125,11 +125,13 @@ def connections(a: Slave, b: Slave):
 
 def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme: str = "gauss-seidel",
                mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
-               record_every: float | None = None, stop_when=None):
+               record_every: float | None = None, stop_when=None, inputs_at=None):
     """Run the pair from 0 to stop_time with communication step `step`.
 
     scheme: "jacobi" (both step on the values of the last communication point) or
     "gauss-seidel" (mechanics first; the drive then sees the new piston motion).
+    inputs_at: optional callable t -> dict of drive input values set before each step
+    (e.g. the seed-002 speed command that drops to 0 at t = 10 s).
     """
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech]
@@ -166,6 +168,8 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     record(0.0)
     t = 0.0
     for k in range(n_steps):
+        if inputs_at is not None:
+            drive.set_by_name(inputs_at(t))
         if scheme == "jacobi":
             um = drive.get(d2m)
             ud = mech.get(m2d)
@@ -183,5 +187,30 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             record(t)
         if stop_when is not None and stop_when(rows[-1]):
             break
+    data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
+    return Result(np.array(times), data)
+
+
+def simulate_single(slave: Slave, stop_time: float, step: float, params: dict | None = None,
+                    inputs: dict | None = None, record_every: float | None = None):
+    """Run one FMU alone (e.g. the seed-002 mechanics under kinematic forcing)."""
+    slave.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
+    if params:
+        slave.set_by_name(params)
+    if inputs:
+        slave.set_by_name(inputs)
+    slave.fmu.enterInitializationMode()
+    slave.fmu.exitInitializationMode()
+    names = [n for n in slave.outputs if slave.vars[n].type == "Real"]
+    n_steps = int(round(stop_time / step))
+    every = max(1, int(round((record_every or step) / step)))
+    times, rows = [0.0], [slave.get(names)]
+    t = 0.0
+    for k in range(n_steps):
+        slave.fmu.doStep(t, step)
+        t = (k + 1) * step
+        if (k + 1) % every == 0 or k == n_steps - 1:
+            times.append(t)
+            rows.append(slave.get(names))
     data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
     return Result(np.array(times), data)
