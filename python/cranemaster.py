@@ -160,7 +160,7 @@ def initial_value_connections(a: Slave, b: Slave):
 
 def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme: str = "gauss-seidel",
                mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
-               record_every: float | None = None, stop_when=None, drive_input_fn=None):
+               record_every: float | None = None, stop_when=None, drive_input_fn=None, inputs_at=None):
     """Run the pair from 0 to stop_time with communication step `step`.
 
     scheme:
@@ -173,10 +173,13 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
                       the drive gets v(t) with dv/dt = (v(t+h) - v(t))/h: exact linear
                       interpolation of the piston motion over the step.
     drive_input_fn: optional t -> dict of drive inputs (e.g. a desired-angle profile), applied at
-    t = 0 and before every drive step with the values at the start of the step.
+    t = 0 and before every drive step with the values at the start of the step
+    (`inputs_at` is the same, e.g. the seed-002 speed command that drops to 0 at t = 10 s).
     Calculated parameters of one FMU that are parameters of the other (same name) are copied
     during initialisation mode, before the outputs are exchanged.
     """
+    if drive_input_fn is None:
+        drive_input_fn = inputs_at
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech]
     d2m = [n for (s, d, n) in con if s is drive]
@@ -267,5 +270,30 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             record(t)
         if stop_when is not None and stop_when(rows[-1]):
             break
+    data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
+    return Result(np.array(times), data)
+
+
+def simulate_single(slave: Slave, stop_time: float, step: float, params: dict | None = None,
+                    inputs: dict | None = None, record_every: float | None = None):
+    """Run one FMU alone (e.g. the seed-002 mechanics under kinematic forcing)."""
+    slave.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
+    if params:
+        slave.set_by_name(params)
+    if inputs:
+        slave.set_by_name(inputs)
+    slave.fmu.enterInitializationMode()
+    slave.fmu.exitInitializationMode()
+    names = [n for n in slave.outputs if slave.vars[n].type == "Real"]
+    n_steps = int(round(stop_time / step))
+    every = max(1, int(round((record_every or step) / step)))
+    times, rows = [0.0], [slave.get(names)]
+    t = 0.0
+    for k in range(n_steps):
+        slave.fmu.doStep(t, step)
+        t = (k + 1) * step
+        if (k + 1) % every == 0 or k == n_steps - 1:
+            times.append(t)
+            rows.append(slave.get(names))
     data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
     return Result(np.array(times), data)

@@ -13,10 +13,16 @@ pub mod flexible_boom;
 pub mod luffing_boom;
 pub mod orifice;
 pub mod pi_controller;
+pub mod hydrostatic_loop;
+pub mod pid_controller;
 pub mod pump;
+pub mod regulator_unit;
 pub mod relief_valve;
+pub mod rope_spring;
 pub mod servo_valve;
 pub mod spool_actuator;
+pub mod slew_profile;
+pub mod timoshenko_beam;
 pub mod volume;
 
 /// Ramp `max(0, x)` rounded by a parabola within `|x| < w` (same units as `x`): continuously

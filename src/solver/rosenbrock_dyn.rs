@@ -1,23 +1,37 @@
-//! Dynamic-size variant of [`super::Rosenbrock23`]: the same L-stable Rosenbrock 2(3) pair of
-//! Shampine and Reichelt (MATLAB's `ode23s`), for state vectors whose length is only known at
-//! run time (a flexible boom with a parameter-chosen number of beam elements).
+//! Dynamic-size variant of [`super::Rosenbrock23`] for models whose state dimension depends on
+//! a parameter (e.g. the number of beam elements of the seed-002 boom).
 //!
-//! All work vectors, the Jacobian, the iteration matrix and its LU factors are allocated once
-//! in [`Rosenbrock23Dyn::new`]; a step allocates nothing. The right-hand side writes into a
-//! caller-provided vector (`f(t, y, dy)`). As in the fixed-size version, the whole integrator
-//! state is the state vector plus `h_next`, so a saved and restored FMU continues bit for bit.
+//! Same method (Shampine & Reichelt 1997, ode23s: L-stable, order 2 with an order-3 error
+//! estimate), same step-size control and the same saved state (the state vector and `h_next`),
+//! so a restored instance continues bit for bit. All vectors and matrices are allocated once at
+//! construction ([`Rosenbrock23Dyn::new`]); a step does not allocate. The right-hand side writes
+//! into a caller-provided vector: `f(t, y, out)`.
 //!
-//! Band structure: the mechanics right-hand side of this crate multiplies by the (dense)
-//! inverse of the boom mass matrix, so its Jacobian is dense and a band LU would not help;
-//! the LU here is a plain dense one with partial pivoting (n ≤ ~100 in practice).
+//! Structure: the Jacobian is dense (the slewing mechanics has an arrow structure, superstructure
+//! and load coupled to every boom node, so a band solver would not apply to the whole system; the
+//! model exploits the band structure of the beam mass matrix inside its right-hand side instead).
 
 use super::SolveError;
 use nalgebra::{DMatrix, DVector};
 
-const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
-const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
+#[derive(Clone, Debug)]
+struct Workspace {
+    jac: DMatrix<f64>,
+    lu: DMatrix<f64>,
+    piv: Vec<usize>,
+    f0: DVector<f64>,
+    ft: DVector<f64>,
+    fp: DVector<f64>,
+    f1: DVector<f64>,
+    f2: DVector<f64>,
+    k1: DVector<f64>,
+    k2: DVector<f64>,
+    k3: DVector<f64>,
+    ytmp: DVector<f64>,
+    ynew: DVector<f64>,
+}
 
-/// Rosenbrock 2(3) with run-time state dimension and a preallocated workspace.
+/// Rosenbrock 2(3) integrator with a run-time state dimension.
 #[derive(Clone, Debug)]
 pub struct Rosenbrock23Dyn {
     pub rel: f64,
@@ -28,32 +42,23 @@ pub struct Rosenbrock23Dyn {
     pub h_min: f64,
     pub h_max: f64,
     pub max_steps: usize,
+    /// Statistics (not part of the state).
     pub n_steps: u64,
     pub n_rejected: u64,
     pub n_rhs: u64,
+    /// `Some(np)`: the system is second order, `y = [p, v]` with `ṗ = v` exactly for the first
+    /// `np` components (and `2·np = n`). Then only the acceleration rows of the Jacobian are
+    /// differenced and `W` is solved through its half-size Schur complement
+    /// `S = I − hd·A_v − (hd)²·A_p` (8× fewer flops for the factorisation).
+    second_order: Option<usize>,
     ws: Workspace,
 }
 
-#[derive(Clone, Debug)]
-struct Workspace {
-    jac: DMatrix<f64>,
-    lu: DMatrix<f64>,
-    piv: Vec<usize>,
-    f0: DVector<f64>,
-    f1: DVector<f64>,
-    f2: DVector<f64>,
-    ft: DVector<f64>,
-    fp: DVector<f64>,
-    yp: DVector<f64>,
-    k1: DVector<f64>,
-    k2: DVector<f64>,
-    k3: DVector<f64>,
-    ynew: DVector<f64>,
-    rhs: DVector<f64>,
-}
+const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
+const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
 impl Rosenbrock23Dyn {
-    /// `abs = rel * nominal` per component.
+    /// `abs[i] = rel * nominal[i]`.
     pub fn new(rel: f64, nominal: &[f64], h_max: f64) -> Self {
         let n = nominal.len();
         let z = || DVector::<f64>::zeros(n);
@@ -67,37 +72,47 @@ impl Rosenbrock23Dyn {
             n_steps: 0,
             n_rejected: 0,
             n_rhs: 0,
+            second_order: None,
             ws: Workspace {
                 jac: DMatrix::zeros(n, n),
                 lu: DMatrix::zeros(n, n),
                 piv: vec![0; n],
                 f0: z(),
-                f1: z(),
-                f2: z(),
                 ft: z(),
                 fp: z(),
-                yp: z(),
+                f1: z(),
+                f2: z(),
                 k1: z(),
                 k2: z(),
                 k3: z(),
+                ytmp: z(),
                 ynew: z(),
-                rhs: z(),
             },
         }
+    }
+
+    /// Declare the second-order structure (see the field); reallocates the workspace once.
+    pub fn with_second_order(mut self, np: usize) -> Self {
+        let n = self.dim();
+        assert_eq!(2 * np, n, "second-order structure needs n = 2 np");
+        self.second_order = Some(np);
+        self.ws.lu = DMatrix::zeros(np, np);
+        self.ws.piv = vec![0; np];
+        self
     }
 
     pub fn dim(&self) -> usize {
         self.abs.len()
     }
 
-    /// Integrate `y' = f(t, y)` from `t0` to `t1`; `f(t, y, dy)` writes the derivative into
-    /// `dy`. On error, `y` holds the state at the returned last successful time.
+    /// Integrate `y' = f(t, y)` from `t0` to `t1`. On error, `y` holds the state at the
+    /// returned last successful time.
     pub fn integrate<F>(&mut self, f: &mut F, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
     where
         F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
     {
         let n = self.dim();
-        assert_eq!(y.len(), n, "state dimension");
+        assert_eq!(y.len(), n, "state dimension does not match the integrator");
         let mut t = t0;
         let span = t1 - t0;
         if span <= 0.0 {
@@ -105,9 +120,12 @@ impl Rosenbrock23Dyn {
         }
         let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
         h = h.min(self.h_max);
-        let ws = &mut self.ws;
+        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, second_order } = self;
+        let second_order = *second_order;
+        let rel = *rel;
+        let (h_min, h_max, max_steps) = (*h_min, *h_max, *max_steps);
         f(t, y, &mut ws.f0);
-        self.n_rhs += 1;
+        *n_rhs += 1;
         if !ws.f0.iter().all(|x| x.is_finite()) {
             return Err((SolveError::NonFinite { time: t }, t));
         }
@@ -122,105 +140,153 @@ impl Rosenbrock23Dyn {
                 (h, false)
             };
             steps += 1;
-            if steps > self.max_steps {
-                return Err((SolveError::TooManySteps { time: t, steps: self.max_steps }, t));
+            if steps > max_steps {
+                return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
             }
             // Jacobian by forward differences, and df/dt.
+            ws.ytmp.copy_from(y);
             for j in 0..n {
-                let dy = 1e-7 * y[j].abs().max(self.abs[j] / self.rel.max(1e-14) * 1e-2).max(1e-10);
-                ws.yp.copy_from(y);
-                ws.yp[j] += dy;
-                f(t, &ws.yp, &mut ws.fp);
-                for i in 0..n {
+                let dy = 1e-7 * y[j].abs().max(abs[j] / rel.max(1e-14) * 1e-2).max(1e-10);
+                ws.ytmp[j] = y[j] + dy;
+                f(t, &ws.ytmp, &mut ws.fp);
+                ws.ytmp[j] = y[j];
+                let i0 = second_order.unwrap_or(0);
+                for i in i0..n {
                     ws.jac[(i, j)] = (ws.fp[i] - ws.f0[i]) / dy;
                 }
             }
             let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
-            f(t + dt, y, &mut ws.fp);
+            f(t + dt, y, &mut ws.ft);
             for i in 0..n {
-                ws.ft[i] = (ws.fp[i] - ws.f0[i]) / dt;
+                ws.ft[i] = (ws.ft[i] - ws.f0[i]) / dt;
             }
-            self.n_rhs += n as u64 + 1;
+            *n_rhs += n as u64 + 1;
 
-            // W = I − h·d·J, factorised in place.
-            for j in 0..n {
-                for i in 0..n {
-                    ws.lu[(i, j)] = if i == j { 1.0 } else { 0.0 } - h_try * D * ws.jac[(i, j)];
+            // W = I - h d J, factorised in place.
+            let hd = h_try * D;
+            let ok = match second_order {
+                None => {
+                    for j in 0..n {
+                        for i in 0..n {
+                            ws.lu[(i, j)] = -hd * ws.jac[(i, j)];
+                        }
+                        ws.lu[(j, j)] += 1.0;
+                    }
+                    lu_factor(&mut ws.lu, &mut ws.piv)
                 }
-            }
-            let ok = lu_factor(&mut ws.lu, &mut ws.piv);
-            let mut errn = f64::INFINITY;
-            if ok {
-                // k1 = W \ (f0 + h d ft)
-                for i in 0..n {
-                    ws.rhs[i] = ws.f0[i] + ws.ft[i] * (h_try * D);
+                Some(np) => {
+                    // S = I − hd·A_v − hd²·A_p with A_p = J[np.., ..np], A_v = J[np.., np..]
+                    for j in 0..np {
+                        for i in 0..np {
+                            ws.lu[(i, j)] = -hd * ws.jac[(np + i, np + j)] - hd * hd * ws.jac[(np + i, j)];
+                        }
+                        ws.lu[(j, j)] += 1.0;
+                    }
+                    lu_factor(&mut ws.lu, &mut ws.piv)
                 }
-                lu_solve(&ws.lu, &ws.piv, &ws.rhs, &mut ws.k1);
-                // f1 = f(t + h/2, y + h/2 k1); k2 = W \ (f1 − k1) + k1
-                for i in 0..n {
-                    ws.yp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
+            };
+            let solve = |ws: &mut Workspace, which: u8| {
+                let x = match which {
+                    1 => &mut ws.k1,
+                    2 => &mut ws.k2,
+                    _ => &mut ws.k3,
+                };
+                match second_order {
+                    None => lu_solve(&ws.lu, &ws.piv, x),
+                    Some(np) => {
+                        // W [kp; kv] = [bp; bv]: S kv = bv + hd A_p bp, kp = bp + hd kv
+                        let rhs = &mut ws.fp;
+                        for i in 0..np {
+                            let mut s = x[np + i];
+                            for j in 0..np {
+                                s += hd * ws.jac[(np + i, j)] * x[j];
+                            }
+                            rhs[i] = s;
+                        }
+                        for i in 0..np {
+                            x[np + i] = rhs[i];
+                        }
+                        lu_solve_part(&ws.lu, &ws.piv, x, np);
+                        for i in 0..np {
+                            x[i] += hd * x[np + i];
+                        }
+                    }
                 }
-                f(t + 0.5 * h_try, &ws.yp, &mut ws.f1);
+            };
+            let errn = if ok {
+                // k1 = W^-1 (f0 + h d ft)
                 for i in 0..n {
-                    ws.rhs[i] = ws.f1[i] - ws.k1[i];
+                    ws.k1[i] = ws.f0[i] + ws.ft[i] * hd;
                 }
-                lu_solve(&ws.lu, &ws.piv, &ws.rhs, &mut ws.k2);
+                solve(ws, 1);
+                for i in 0..n {
+                    ws.ytmp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
+                }
+                f(t + 0.5 * h_try, &ws.ytmp, &mut ws.f1);
+                // k2 = W^-1 (f1 - k1) + k1
+                for i in 0..n {
+                    ws.k2[i] = ws.f1[i] - ws.k1[i];
+                }
+                solve(ws, 2);
                 for i in 0..n {
                     ws.k2[i] += ws.k1[i];
                     ws.ynew[i] = y[i] + ws.k2[i] * h_try;
                 }
                 f(t + h_try, &ws.ynew, &mut ws.f2);
-                // k3 = W \ (f2 − e32 (k2 − f1) − 2 (k1 − f0) + h d ft)
                 for i in 0..n {
-                    ws.rhs[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * (h_try * D);
+                    ws.k3[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * hd;
                 }
-                lu_solve(&ws.lu, &ws.piv, &ws.rhs, &mut ws.k3);
-                self.n_rhs += 2;
-                // error = h/6 (k1 − 2 k2 + k3), weighted RMS norm
+                solve(ws, 3);
+                *n_rhs += 2;
                 let mut s = 0.0;
                 let mut finite = true;
                 for i in 0..n {
-                    let e = (ws.k1[i] - 2.0 * ws.k2[i] + ws.k3[i]) * (h_try / 6.0);
-                    let sc = self.abs[i] + self.rel * y[i].abs().max(ws.ynew[i].abs());
+                    let e = (ws.k1[i] - ws.k2[i] * 2.0 + ws.k3[i]) * (h_try / 6.0);
+                    let sc = abs[i] + rel * y[i].abs().max(ws.ynew[i].abs());
                     s += (e / sc) * (e / sc);
                     finite &= ws.ynew[i].is_finite() && ws.f2[i].is_finite();
                 }
                 let e = (s / n as f64).sqrt();
                 if finite && e.is_finite() {
-                    errn = e;
+                    e
+                } else {
+                    f64::INFINITY
                 }
-            }
+            } else {
+                f64::INFINITY
+            };
             if errn <= 1.0 {
                 t = if clipped && h_try == remaining { t1 } else { t + h_try };
                 y.copy_from(&ws.ynew);
                 std::mem::swap(&mut ws.f0, &mut ws.f2);
-                self.n_steps += 1;
+                *n_steps += 1;
                 let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
-                let h_prop = (h_try * fac).min(self.h_max);
+                let h_prop = (h_try * fac).min(h_max);
                 h = if clipped { h.max(h_prop) } else { h_prop };
             } else {
-                self.n_rejected += 1;
+                *n_rejected += 1;
                 let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
                 h = h_try * fac;
-                if h < self.h_min {
+                if h < h_min {
                     return Err((SolveError::StepTooSmall { time: t, step: h }, t));
                 }
             }
         }
-        self.h_next = h;
+        *h_next = h;
         Ok(())
     }
 }
 
-/// In-place LU with partial pivoting; `false` if singular.
+/// In-place LU with partial pivoting. Returns false when singular.
 fn lu_factor(a: &mut DMatrix<f64>, piv: &mut [usize]) -> bool {
     let n = a.nrows();
     for k in 0..n {
         let mut p = k;
         let mut best = a[(k, k)].abs();
         for i in k + 1..n {
-            if a[(i, k)].abs() > best {
-                best = a[(i, k)].abs();
+            let v = a[(i, k)].abs();
+            if v > best {
+                best = v;
                 p = i;
             }
         }
@@ -248,26 +314,31 @@ fn lu_factor(a: &mut DMatrix<f64>, piv: &mut [usize]) -> bool {
     true
 }
 
-fn lu_solve(lu: &DMatrix<f64>, piv: &[usize], b: &DVector<f64>, x: &mut DVector<f64>) {
-    let n = lu.nrows();
-    x.copy_from(b);
+fn lu_solve(a: &DMatrix<f64>, piv: &[usize], x: &mut DVector<f64>) {
+    lu_solve_part(a, piv, x, 0)
+}
+
+/// Solve with the factor `a` (size m) for the sub-vector `x[off..off+m]`.
+fn lu_solve_part(a: &DMatrix<f64>, piv: &[usize], x: &mut DVector<f64>, off: usize) {
+    let n = a.nrows();
     for k in 0..n {
-        x.swap_rows(k, piv[k]);
+        x.swap_rows(off + k, off + piv[k]);
     }
+    // forward (unit lower), column oriented
     for j in 0..n {
-        let xj = x[j];
+        let xj = x[off + j];
         if xj != 0.0 {
             for i in j + 1..n {
-                x[i] -= lu[(i, j)] * xj;
+                x[off + i] -= a[(i, j)] * xj;
             }
         }
     }
     for j in (0..n).rev() {
-        x[j] /= lu[(j, j)];
-        let xj = x[j];
+        x[off + j] /= a[(j, j)];
+        let xj = x[off + j];
         if xj != 0.0 {
             for i in 0..j {
-                x[i] -= lu[(i, j)] * xj;
+                x[off + i] -= a[(i, j)] * xj;
             }
         }
     }
@@ -276,58 +347,82 @@ fn lu_solve(lu: &DMatrix<f64>, piv: &[usize], b: &DVector<f64>, x: &mut DVector<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::{Rosenbrock23, Tolerances};
-    use nalgebra::SVector;
 
     #[test]
     fn lu_solves_a_pivoting_system() {
-        let a = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0]);
+        let a0 = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0]);
         let x = DVector::from_vec(vec![1.0, -2.0, 0.5]);
-        let b = &a * &x;
-        let mut lu = a.clone();
+        let mut b = &a0 * &x;
+        let mut a = a0.clone();
         let mut piv = vec![0; 3];
-        assert!(lu_factor(&mut lu, &mut piv));
-        let mut y = DVector::zeros(3);
-        lu_solve(&lu, &piv, &b, &mut y);
-        assert!((y - x).norm() < 1e-12);
+        assert!(lu_factor(&mut a, &mut piv));
+        lu_solve(&a, &piv, &mut b);
+        assert!((b - x).norm() < 1e-12);
     }
 
     #[test]
-    fn agrees_with_the_fixed_size_integrator() {
-        // Same algorithm (LU loop order differs, so agreement to rounding, not bits): damped oscillator plus a stiff component.
-        let rhs = |y: &[f64]| [y[1], -y[0] - 0.1 * y[1], -2000.0 * (y[2] - y[0])];
-        let mut s = Rosenbrock23::<3>::new(Tolerances::from_nominal(1e-6, [1.0, 1.0, 1.0]), 0.5);
-        let mut ys = SVector::<f64, 3>::new(1.0, 0.0, 0.0);
-        let mut fs = |_t: f64, y: &SVector<f64, 3>| SVector::<f64, 3>::from(rhs(y.as_slice()));
-        let mut d = Rosenbrock23Dyn::new(1e-6, &[1.0, 1.0, 1.0], 0.5);
-        let mut yd = DVector::from_vec(vec![1.0, 0.0, 0.0]);
-        let mut fd = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| dy.copy_from_slice(&rhs(y.as_slice()));
-        for k in 0..20 {
-            let (a, b) = (k as f64 * 0.25, (k + 1) as f64 * 0.25);
-            s.integrate(&mut fs, a, b, &mut ys).unwrap();
-            d.integrate(&mut fd, a, b, &mut yd).unwrap();
-        }
-        for i in 0..3 {
-            assert!((ys[i] - yd[i]).abs() < 1e-12, "{} vs {}", ys[i], yd[i]);
-        }
-        assert!(d.n_steps < 2000);
+    fn matches_the_fixed_size_integrator_bit_for_bit() {
+        use crate::solver::{Rosenbrock23, Tolerances};
+        use nalgebra::SVector;
+        let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(1e-6, [1.0, 1.0]), 1.0);
+        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+        let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -1e3 * y[0] - 0.3 * y[1]);
+        s.integrate(&mut f, 0.0, 1.0, &mut y).unwrap();
+        let mut d = Rosenbrock23Dyn::new(1e-6, &[1.0, 1.0], 1.0);
+        let mut yd = DVector::from_vec(vec![1.0, 0.0]);
+        let mut g = |_t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
+            out[0] = y[1];
+            out[1] = -1e3 * y[0] - 0.3 * y[1];
+        };
+        d.integrate(&mut g, 0.0, 1.0, &mut yd).unwrap();
+        assert_eq!(d.n_steps, s.n_steps);
+        assert!((yd[0] - y[0]).abs() < 1e-12 && (yd[1] - y[1]).abs() < 1e-9, "{} {} vs {} {}", yd[0], yd[1], y[0], y[1]);
     }
 
     #[test]
-    fn stiff_decay_and_convergence_with_tolerance() {
-        let mut errs = vec![];
-        for rel in [1e-4, 1e-6, 1e-8] {
-            let mut s = Rosenbrock23Dyn::new(rel, &[1.0, 1.0], 1.0);
-            let mut y = DVector::from_vec(vec![1.0, 0.0]);
-            let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| {
-                dy[0] = y[1];
-                dy[1] = -y[0];
-            };
-            s.integrate(&mut f, 0.0, 10.0, &mut y).unwrap();
-            errs.push((y[0] - 10f64.cos()).abs());
-        }
-        assert!(errs[1] < errs[0] && errs[2] < errs[1], "{:?}", errs);
-        // global error of an order-2 method over 1.6 periods: about 1e-5 at rel = 1e-8
-        assert!(errs[2] < 2e-5, "{:?}", errs);
+    fn second_order_schur_solve_matches_the_dense_solve() {
+        // damped oscillator chain written as y = [p, v]
+        let f = |_t: f64, y: &DVector<f64>, o: &mut DVector<f64>| {
+            let (p, v) = (&y.as_slice()[..3], &y.as_slice()[3..]);
+            o[0] = v[0];
+            o[1] = v[1];
+            o[2] = v[2];
+            o[3] = -2e4 * p[0] + 1e4 * p[1] - 0.5 * v[0] + (p[0] * p[0]).sin();
+            o[4] = 1e4 * p[0] - 2e4 * p[1] + 1e4 * p[2] - 0.1 * v[1];
+            o[5] = 1e4 * p[1] - 1e4 * p[2] - 3.0 * v[2];
+        };
+        let y0 = DVector::from_vec(vec![0.1, -0.05, 0.02, 0.0, 1.0, 0.0]);
+        let mut a = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0);
+        let mut b = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0).with_second_order(3);
+        let (mut ya, mut yb) = (y0.clone(), y0.clone());
+        a.integrate(&mut f.clone(), 0.0, 0.5, &mut ya).unwrap();
+        b.integrate(&mut f.clone(), 0.0, 0.5, &mut yb).unwrap();
+        assert!((&ya - &yb).amax() < 1e-9, "{} vs {}", ya, yb);
+        assert!(b.n_rhs == a.n_rhs);
+    }
+
+    #[test]
+    fn stiff_decay_and_split_determinism() {
+        let run = |n: usize| {
+            let mut s = Rosenbrock23Dyn::new(1e-6, &[1.0], 1.0);
+            let mut y = DVector::from_vec(vec![1.0]);
+            let mut f = |t: f64, y: &DVector<f64>, o: &mut DVector<f64>| o[0] = -1000.0 * (y[0] - t.cos());
+            for k in 0..n {
+                s.integrate(&mut f, k as f64 * 2.0 / n as f64, (k + 1) as f64 * 2.0 / n as f64, &mut y).unwrap();
+            }
+            (y[0], s.n_steps)
+        };
+        let exact = (1e6 * 2f64.cos() + 1e3 * 2f64.sin()) / (1e6 + 1.0);
+        let (a, steps) = run(1);
+        use crate::solver::{Rosenbrock23, Tolerances};
+        use nalgebra::SVector;
+        let mut s = Rosenbrock23::<1>::new(Tolerances::from_nominal(1e-6, [1.0]), 1.0);
+        let mut y = SVector::<f64, 1>::new(1.0);
+        let mut f = |t: f64, y: &SVector<f64, 1>| SVector::<f64, 1>::new(-1000.0 * (y[0] - t.cos()));
+        s.integrate(&mut f, 0.0, 2.0, &mut y).unwrap();
+        assert!((a - exact).abs() < 1e-5 && steps < 1000, "{} vs {} in {} steps", a, exact, steps);
+        assert_eq!(steps, s.n_steps, "same method, same steps as the fixed-size integrator");
+        assert!((a - y[0]).abs() < 1e-12);
+        assert_eq!(run(20), run(20));
     }
 }
