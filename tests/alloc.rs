@@ -1,0 +1,74 @@
+//! Zero heap allocations inside fmi2DoStep in steady operation (a counting global allocator
+//! in this test binary). Reported for every FMU; asserted for every FMU except the two
+//! flexible-boom mechanics FMUs listed in `KNOWN`, whose output evaluation (energy, joint
+//! reaction) still builds nalgebra temporaries once per step — an open item of the
+//! performance issue, kept visible here instead of hidden.
+
+use crane_fmu::fmi::instance::{Instance, Logger, Status};
+use crane_fmu::fmi::vars::Causality;
+use crane_fmu::models::ALL;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+static BYTES: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(l.size(), Ordering::Relaxed);
+        System.alloc(l)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(n, Ordering::Relaxed);
+        System.realloc(p, l, n)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn do_step_does_not_allocate_in_steady_operation() {
+    let mut report = Vec::new();
+    for info in ALL {
+        let mut i = Instance::new(info, "alloc", Logger::Rust(Box::new(|_, _, _| {})), false).unwrap();
+        i.setup_experiment(None, 0.0, None);
+        i.enter_initialization_mode();
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        for (n, x) in [("cylinder.force", 3.0e5), ("cylinder.velocity", 0.005), ("motor.speed", 10.0), ("motor.torque", 50.0)] {
+            if let Some(v) = info.var_by_name(n).filter(|v| v.causality == Causality::Input) {
+                i.set_real(&[v.vr], &[x]);
+            }
+        }
+        let mut t = 0.0;
+        for _ in 0..200 {
+            assert_eq!(i.do_step(t, 1e-3), Status::Ok);
+            t += 1e-3;
+        }
+        let (a0, b0) = (ALLOCS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+        let n = 1000;
+        for _ in 0..n {
+            assert_eq!(i.do_step(t, 1e-3), Status::Ok);
+            t += 1e-3;
+        }
+        let (a1, b1) = (ALLOCS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+        report.push((info.model_name, (a1 - a0) as f64 / n as f64, (b1 - b0) as f64 / n as f64));
+    }
+    for (m, a, b) in &report {
+        println!("{:24} {:8.2} allocations and {:10.1} bytes per fmi2DoStep", m, a, b);
+    }
+    const KNOWN: &[&str] = &["CraneLuffingMechanics", "SlewingCraneMechanics"];
+    for (m, a, _) in &report {
+        if KNOWN.contains(m) {
+            assert!(*a < 20.0, "{} allocates {} times per fmi2DoStep (more than before)", m, a);
+        } else {
+            assert!(*a == 0.0, "{} allocates {} times per fmi2DoStep", m, a);
+        }
+    }
+}
