@@ -4,6 +4,7 @@
 
 pub mod components;
 pub mod fmi;
+pub mod master;
 pub mod models;
 pub mod package;
 pub mod reference;

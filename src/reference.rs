@@ -205,13 +205,21 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
     let auto_close = drive_values.boolean(auger_drive::vr::AUTO_CLOSE);
     let command = drive_values.real(auger_drive::vr::COMMAND).clamp(-1.0, 1.0);
 
-    // Initial state: as the co-simulation master's initial exchange (velocity 0).
-    let p0 = drive.pressures();
-    let f0 = drive.force(&p0, 0.0);
+    // Initial state as the co-simulation master's initial exchange: the drive's force at its
+    // initial pressures and zero velocity settles the boom on its rest (mechanics
+    // `initialize`), then the drive is initialised with the resulting piston motion and angle
+    // (start of its valve ramps, latch check at t = 0).
+    let f0 = drive.force(&drive.pressures(), 0.0);
     let mut mv = mech_values.clone();
     mv.set_real(auger_mechanics::vr::FORCE, f0);
     mech.initialize(0.0, &mut mv).expect("mechanics initialisation");
     let y_mech = mech.state();
+    let mut dv = drive_values.clone();
+    dv.set_real(auger_drive::vr::VELOCITY, mv.real(auger_mechanics::vr::VELOCITY));
+    dv.set_real(auger_drive::vr::POSITION, mv.real(auger_mechanics::vr::POSITION));
+    dv.set_real(auger_drive::vr::ANGLE, y_mech[0]);
+    drive.initialize(0.0, &mut dv).expect("drive initialisation");
+    let p0 = drive.pressures();
     let mut y = State::zeros();
     y[0] = y_mech[0];
     y[1] = y_mech[1];
@@ -220,11 +228,8 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
     }
 
     let l_min = mech.retracted_length();
-    let mut latch_time = None;
-    if auto_close && y[0] >= close_angle {
-        drive.update_latch(0.0, y[0]);
-        latch_time = Some(0.0);
-    }
+    // `initialize` latched already if the boom starts at or beyond the closing angle.
+    let mut latch_time = if auto_close && y[0] >= close_angle { Some(0.0) } else { None };
     let mut sys = Seed003System { mech, drive, l_min, command };
 
     let tol = Tolerances::from_nominal(rtol, [1.0, 0.01, 1e6, 1e6, 1e6, 1e6, 1e6, 1e6]);

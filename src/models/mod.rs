@@ -5,6 +5,7 @@ pub mod auger_drive;
 pub mod auger_mechanics;
 pub mod crane_drive;
 pub mod crane_mechanics;
+pub mod pass_through;
 pub mod slewing_drive;
 pub mod slewing_mechanics;
 
@@ -18,4 +19,5 @@ pub static ALL: &[&ModelInfo] = &[
     &crane_drive::INFO,
     &slewing_mechanics::INFO,
     &slewing_drive::INFO,
+    &pass_through::INFO,
 ];

@@ -1,0 +1,601 @@
+#!/usr/bin/env python3
+"""Coupling-error study of the seed-003 two-FMU co-simulation against the monolithic reference.
+
+    python3 scripts/coupling_study.py [--fmu-dir dist] [--build] [--out-md docs/coupling_study.md]
+                                      [--out-png docs/coupling_study.png] [--quick]
+
+The mechanics FMU and the drive FMU are coupled by python/cranemaster.py ``cosimulate``
+(zero-order hold, Jacobi or Gauss-Seidel) for communication steps 0.1 ... 20 ms and compared
+with ``cargo run --release --bin reference`` (both FMUs' equations in one 8-state ODE,
+Rosenbrock 2(3) at rtol 1e-9, valve latch located in continuous time).
+
+Two windows:
+* ``window``: 0-20 s (lift-off transient and the start of the lift), every step and scheme;
+  this is where the convergence orders are measured.
+* ``full``: 0-300 s (lift, valve closure at 90 deg, settling), steps >= 1 ms only (the
+  sub-millisecond runs would take minutes each through fmpy).
+
+Metrics of one run (all against the reference sampled at the same communication points):
+* max |boom angle error| [deg];
+* relative error of the peak cap pressure and of the peak joint-A force (peak over the
+  communication points of the co-simulation vs the reference at the same instants);
+* time to vertical (first crossing of valve.close_angle, linear between communication points)
+  and its error against the reference latch time (full window only);
+* interface energy residual |W_drive - W_mech| / |W_ref|: W_mech = sum F_held * dx (exact
+  for the mechanics, whose force input is held over the step), W_drive = sum v_held *
+  integral F_drive dt (trapezoidal in the drive's chamber force between communication points,
+  friction with the held velocity), W_ref = integral F v dt of the reference;
+* wall time per simulated second, from a separate run without per-step recording (0-5 s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+import cranemaster  # noqa: E402
+
+MECH = "AugerLuffingMechanics"
+DRIVE = "AugerLuffingDrive"
+SCHEMES = ("jacobi", "gauss-seidel")
+STEPS = (1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2)
+# Beyond the study's range: only to locate the Gauss-Seidel stability limit (cheap).
+PROBE_STEPS = (4e-2,)
+WINDOW = 20.0
+FULL = 300.0
+# Reference output grids: every communication point of every run is a grid point.
+WINDOW_DT = 1e-4
+FULL_DT = 1e-3
+DIVERGED_ANGLE = 2.5  # rad: a boom angle beyond this (143 deg) is a blown-up co-simulation
+# A run that strays this far from the reference has lost stability (growing oscillation),
+# it is not merely inaccurate: boom angle off by more than 1 deg, or a peak off by more than 50 %.
+DIVERGED_ERROR = 1.0  # deg
+DIVERGED_PEAK = 0.5
+
+
+# ------------------------------------------------------------------------------------------
+# Reference
+
+
+@dataclass
+class Reference:
+    t: np.ndarray
+    cols: dict
+    latch_time: float | None
+    dt: float
+    wall: float
+
+    def at(self, name: str, times: np.ndarray) -> np.ndarray:
+        idx = np.rint(times / self.dt).astype(int)
+        if np.any(np.abs(idx * self.dt - times) > 1e-9 * max(1.0, times[-1])):
+            raise ValueError("communication points are not on the reference grid")
+        return self.cols[name][idx]
+
+    def work(self) -> float:
+        """Integral of F v dt [J] (trapezoidal on the reference grid)."""
+        p = self.cols["cylinder.force"] * self.cols["cylinder.velocity"]
+        return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(self.t)))
+
+
+def load_reference(path: Path, latch_time: float | None, dt: float, wall: float = float("nan")) -> Reference:
+    with open(path) as f:
+        names = f.readline().strip().split(",")
+    a = np.loadtxt(path, delimiter=",", skiprows=1)
+    cols = {n: a[:, i] for i, n in enumerate(names)}
+    return Reference(cols["time"], cols, latch_time, dt, wall)
+
+
+def run_reference(stop: float, dt: float, out: Path, rtol: float = 1e-9, env: dict | None = None) -> Reference:
+    """Run `cargo run --release --bin reference` and load its CSV."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    cmd = ["cargo", "run", "--release", "--quiet", "--bin", "reference", "--", "--stop", repr(stop), "--dt", repr(dt),
+           "--rtol", repr(rtol), "--out", str(out)]
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{r.stdout}\n{r.stderr[-4000:]}")
+    latch = None
+    for line in r.stdout.splitlines():
+        if line.startswith("latch_time") and "none" not in line:
+            latch = float(line.split()[1])
+        if line.startswith("wall_time"):
+            wall = float(line.split()[1])
+    return load_reference(out, latch, dt, wall)
+
+
+# ------------------------------------------------------------------------------------------
+# Co-simulation
+
+
+@dataclass
+class Run:
+    step: float
+    scheme: str
+    stop: float
+    diverged: bool = False
+    message: str = ""
+    wall: float = float("nan")
+    wall_per_sim_s: float = float("nan")
+    metrics: dict = field(default_factory=dict)
+
+
+def cosim(fmu_dir: Path, stop: float, step: float, scheme: str, record_every_step: bool = True):
+    """One coupled run; returns (result, drive parameters, diverged, message, wall)."""
+    mech = cranemaster.Slave(str(fmu_dir / (MECH + ".fmu")))
+    drive = cranemaster.Slave(str(fmu_dir / (DRIVE + ".fmu")))
+    params = {}
+    diverged, message, res = False, "", None
+    try:
+        t0 = time.perf_counter()
+        res = cranemaster.cosimulate(
+            mech, drive, stop, step, scheme=scheme, record_every=step if record_every_step else stop,
+            stop_when=lambda row: not (abs(row["boom.angle"]) < DIVERGED_ANGLE and math.isfinite(row["cylinder.force"])))
+        wall = time.perf_counter() - t0
+        params = drive.get(["cylinder.friction", "cylinder.piston_diameter", "cylinder.rod_diameter", "valve.close_angle"])
+        if res.time[-1] < stop * (1 - 1e-9):
+            diverged, message = True, f"blew up at t = {res.time[-1]:.3f} s"
+    except Exception as e:  # an FMU that gives up (step discarded / error) ends the run
+        wall = time.perf_counter() - t0
+        diverged, message = True, f"FMU failed: {e}"
+    finally:
+        mech.free()
+        drive.free()
+    return res, params, diverged, message, wall
+
+
+def crossing_time(t: np.ndarray, y: np.ndarray, level: float) -> float:
+    hit = np.nonzero(y >= level)[0]
+    if hit.size == 0:
+        return float("nan")
+    k = int(hit[0])
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]))
+
+
+def metrics(res: cranemaster.Result, params: dict, ref: Reference, scheme: str, step: float) -> dict:
+    t = res.time
+    ang, ang_ref = res["boom.angle"], ref.at("boom.angle", t)
+    p3, p3_ref = res["cylinder.cap_pressure"], ref.at("cylinder.cap_pressure", t)
+    ja, ja_ref = res["jointA.force"], ref.at("jointA.force", t)
+    m = {
+        "angle_err_deg": float(np.degrees(np.max(np.abs(ang - ang_ref)))),
+        "angle_ref_max_deg": float(np.degrees(np.max(np.abs(ang_ref)))),
+        "final_angle_rel": float(abs(ang[-1] - ang_ref[-1]) / abs(ang_ref[-1])),
+        "p3_peak": float(p3.max()),
+        "p3_peak_ref": float(p3_ref.max()),
+        "ja_peak": float(ja.max()),
+        "ja_peak_ref": float(ja_ref.max()),
+    }
+    m["p3_peak_rel"] = (m["p3_peak"] - m["p3_peak_ref"]) / m["p3_peak_ref"]
+    m["ja_peak_rel"] = (m["ja_peak"] - m["ja_peak_ref"]) / m["ja_peak_ref"]
+    close = params["valve.close_angle"]
+    m["t90"] = crossing_time(t, ang, close)
+    m["t90_err"] = m["t90"] - ref.latch_time if (ref.latch_time is not None and math.isfinite(m["t90"])) else float("nan")
+    # Interface energy. Per step k (t_k -> t_k+1) the mechanics holds the drive force read at
+    # t_k; the drive holds the piston velocity v(t_k) (Jacobi) or v(t_k+1) (Gauss-Seidel).
+    f = res["cylinder.force"]
+    x = res["cylinder.position"]
+    v = res["cylinder.velocity"]
+    a_cap = math.pi / 4 * params["cylinder.piston_diameter"] ** 2
+    a_ann = a_cap - math.pi / 4 * params["cylinder.rod_diameter"] ** 2
+    rf = params["cylinder.friction"]
+    w_mech = float(np.sum(f[:-1] * np.diff(x)))
+    v_held = v[:-1] if scheme == "jacobi" else v[1:]
+    chamber = a_cap * p3 - a_ann * res["cylinder.rod_pressure"]
+    h = np.diff(t)
+    w_drive = float(np.sum(v_held * h * (0.5 * (chamber[1:] + chamber[:-1]) - rf * v_held)))
+    n_ref = int(round(t[-1] / ref.dt))
+    pr = ref.cols["cylinder.force"][: n_ref + 1] * ref.cols["cylinder.velocity"][: n_ref + 1]
+    w_ref = float(np.sum(0.5 * (pr[1:] + pr[:-1]) * np.diff(ref.t[: n_ref + 1])))
+    m.update(w_mech=w_mech, w_drive=w_drive, w_ref=w_ref, energy_rel=abs(w_drive - w_mech) / abs(w_ref))
+    m["work_rel"] = (w_mech - w_ref) / w_ref
+    return m
+
+
+def study(fmu_dir: Path, refs: dict, windows: dict, log=print) -> list[Run]:
+    runs = []
+    for wname, (stop, steps) in windows.items():
+        ref = refs[wname]
+        for step in steps:
+            for scheme in SCHEMES:
+                res, params, diverged, message, wall = cosim(fmu_dir, stop, step, scheme)
+                run = Run(step, scheme, stop, diverged, message, wall)
+                run.metrics["window"] = wname
+                if not diverged:
+                    run.metrics.update(metrics(res, params, ref, scheme, step))
+                    mm = run.metrics
+                    if not (mm["angle_err_deg"] < DIVERGED_ERROR and abs(mm["p3_peak_rel"]) < DIVERGED_PEAK):
+                        run.diverged = diverged = True
+                        run.message = message = (f"unstable: boom angle off by up to {mm['angle_err_deg']:.3g} deg, "
+                                                 f"peak cap pressure off by {100 * mm['p3_peak_rel']:+.0f} % within 0-{stop:g} s")
+                runs.append(run)
+                if diverged:
+                    log(f"  {wname:6s} {step * 1e3:5.1f} ms {scheme:12s} DIVERGED ({message})  [{wall:.1f} s]")
+                else:
+                    mm = run.metrics
+                    log(f"  {wname:6s} {step * 1e3:5.1f} ms {scheme:12s} dtheta {mm['angle_err_deg']:.2e} deg  p3 {mm['p3_peak_rel']:+.2e}  "
+                        f"FA {mm['ja_peak_rel']:+.2e}  t90 {mm['t90']:.3f}  E {mm['energy_rel']:.2e}  [{wall:.1f} s]")
+                del res
+    return runs
+
+
+def wall_times(fmu_dir: Path, steps, stop: float = 5.0) -> dict:
+    out = {}
+    for step in steps:
+        for scheme in SCHEMES:
+            _res, _p, diverged, _m, wall = cosim(fmu_dir, stop, step, scheme, record_every_step=False)
+            out[(step, scheme)] = (wall / stop, diverged)
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# Analysis and report
+
+METRICS = [("angle_err_deg", "max Δθ [deg]"), ("p3_peak_rel", "peak cap pressure"),
+           ("ja_peak_rel", "peak joint-A force"), ("energy_rel", "energy residual")]
+
+
+def orders(runs: list[Run], window: str, scheme: str, key: str):
+    """[(h_small, h_large, ratio, order)] for successive stable steps, and the LS slope."""
+    pts = [(r.step, abs(r.metrics[key])) for r in runs
+           if r.metrics.get("window") == window and r.scheme == scheme and not r.diverged]
+    pts.sort()
+    pairs = []
+    for (h1, e1), (h2, e2) in zip(pts, pts[1:]):
+        if e1 > 0 and e2 > 0:
+            pairs.append((h1, h2, e2 / e1, math.log(e2 / e1) / math.log(h2 / h1)))
+    if len(pts) >= 2 and all(e > 0 for _, e in pts):
+        slope = float(np.polyfit(np.log([h for h, _ in pts]), np.log([e for _, e in pts]), 1)[0])
+    else:
+        slope = float("nan")
+    return pairs, slope
+
+
+def step_for(runs: list[Run], window: str, scheme: str, key: str, target: float):
+    """Largest tested step with |metric| <= target, and a power-law estimate of the step
+    that gives exactly `target` (interpolated between the two tested steps around it, or
+    extrapolated from the two largest stable steps when all of them are accurate enough).
+    Returns (largest, estimate, extrapolated)."""
+    pts = sorted((r.step, abs(r.metrics[key])) for r in runs
+                 if r.metrics.get("window") == window and r.scheme == scheme and not r.diverged)
+    ok = [h for h, e in pts if e <= target]
+    largest = max(ok) if ok else float("nan")
+    est, extrapolated = float("nan"), False
+    for (h1, e1), (h2, e2) in zip(pts, pts[1:]):
+        if e1 <= target < e2 and e1 > 0:
+            p = math.log(e2 / e1) / math.log(h2 / h1)
+            est = h1 * (target / e1) ** (1 / p)
+    if len(pts) >= 2 and all(e <= target for _, e in pts):
+        (h1, e1), (h2, e2) = pts[-2], pts[-1]
+        if e1 > 0 and e2 > e1:
+            p = math.log(e2 / e1) / math.log(h2 / h1)
+            est, extrapolated = h2 * (target / e2) ** (1 / p), True
+    return largest, est, extrapolated
+
+
+def first_unstable(runs: list[Run], window: str, scheme: str) -> float:
+    bad = [r.step for r in runs if r.metrics.get("window") == window and r.scheme == scheme and r.diverged]
+    return min(bad) if bad else float("nan")
+
+
+def fmt_e(x, pct=False):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    if pct:
+        return f"{100 * x:+.3g} %" if x != 0 else "0"
+    return f"{x:.2e}"
+
+
+def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows: dict, total_wall: float,
+                   tol_check: dict, revision: str):
+    lines = []
+    rw, rf = refs["window"], refs["full"]
+    lines += [
+        "# Coupling-error study: seed-003 mechanics FMU + drive FMU",
+        "",
+        "Generated by `python3 scripts/coupling_study.py` (do not edit by hand). "
+        f"Sources: `{revision}`. Whole study: {total_wall / 60:.1f} min wall on this machine.",
+        "",
+        "**Reference**: `cargo run --release --bin reference` (`src/reference.rs`): the same component "
+        "equations (AugerMechanics, AugerDrive) in one 8-state ODE y = [θ, ω, p1..p6], Rosenbrock 2(3) at "
+        "rtol 1e-9, force F = drive.force(p, h(θ)ω) and position l(θ) − l_min exact at every instant, "
+        "valve latch at the continuous-time crossing of valve.close_angle (bisected to 1e-8 s). "
+        + (f"Latch (time to vertical): **{rf.latch_time:.6f} s**; " if rf.latch_time is not None else "The boom does not reach vertical in this window; ")
+        + f"peak cap pressure "
+        f"{rw.cols['cylinder.cap_pressure'].max() / 1e6:.4f} MPa at t = {rw.t[np.argmax(rw.cols['cylinder.cap_pressure'])]:.4f} s "
+        f"(lift-off transient), peak joint-A force {rw.cols['jointA.force'].max() / 1e3:.2f} kN; "
+        f"work done by the cylinder over 0–300 s {rf.work() / 1e3:.1f} kJ. "
+        f"Converged: the same reference at rtol 1e-7 differs from it by at most {tol_check['angle_rad']:.1e} rad in "
+        f"boom angle, {tol_check['cap_pressure_pa']:.0f} Pa in cap pressure, {tol_check['joint_a_rel']:.1e} (relative) "
+        f"in joint-A force"
+        + (f" and {tol_check['latch_s']:.1e} s in latch time" if tol_check.get("latch_s") is not None else "")
+        + " over 0–300 s, far below every co-simulation error below.",
+        "",
+        "**Co-simulation**: `python/cranemaster.py cosimulate`, zero-order hold of the exchanged values "
+        "(cylinder.force drive → mechanics; cylinder.velocity, cylinder.position, boom.angle mechanics → drive), "
+        "FMUs at their default internal tolerance (rtol 1e-6). Jacobi: both FMUs step from the values at t_k. "
+        "Gauss-Seidel: mechanics first with F(t_k), then the drive with the piston motion at t_k+1. "
+        "The mechanics has no direct feedthrough; the drive force depends directly on the piston velocity "
+        "(friction r_f·v) and is re-evaluated when the velocity input changes: in Gauss-Seidel the force the "
+        "mechanics gets at t_k uses v(t_k), in Jacobi (force read before the new velocity is set) v(t_k−1).",
+        "",
+        "**Metrics** (against the reference at the same communication points): max |Δθ| over the window; "
+        "relative error of the peak (over the communication points) cap pressure p3 and joint-A force; "
+        "time to vertical t90 = first crossing of 90° (linear between communication points) and its error "
+        "against the reference latch time; interface energy residual |W_drive − W_mech| / W_ref with "
+        "W_mech = Σ F_held·Δx (exact for the mechanics), W_drive = Σ v_held·∫F_drive dt (trapezoidal in the "
+        "chamber force), W_ref = ∫F·v dt of the reference; wall time per simulated second from a separate "
+        "0–5 s run without per-step recording (fmpy, Python master; the machine was shared with other "
+        "builds, so the wall times are indicative).",
+        "",
+    ]
+    lines += ["## Summary", ""]
+    for scheme in SCHEMES:
+        unstable = first_unstable(runs, "window", scheme)
+        stable = [r.step for r in runs if r.metrics.get("window") == "window" and r.scheme == scheme and not r.diverged]
+        _pairs, slope = orders(runs, "window", scheme, "angle_err_deg")
+        _pe, slope_e = orders(runs, "window", scheme, "energy_rel")
+        worst = float("nan")
+        ests = []
+        for key, _label in METRICS:
+            target = 0.01
+            if key == "angle_err_deg":
+                rr = [r for r in runs if r.metrics.get("window") == "full" and not r.diverged]
+                target = 0.01 * max(r.metrics["angle_ref_max_deg"] for r in rr) if rr else float("nan")
+            largest, est, _x = step_for(runs, "full", scheme, key, target)
+            worst = largest if not math.isfinite(worst) else min(worst, largest)
+            if math.isfinite(est):
+                ests.append(est)
+        one = [r for r in runs if r.metrics.get("window") == "full" and r.scheme == scheme and abs(r.step - 1e-3) < 1e-12 and not r.diverged]
+        txt = (f"* **{scheme}**: stable up to {max(stable) * 1e3:g} ms" if stable else f"* **{scheme}**: no stable step")
+        txt += (f", diverges at {unstable * 1e3:g} ms" if math.isfinite(unstable) else " (all tested steps)")
+        txt += f"; observed order of the boom-angle error {slope:.2f}, of the energy residual {slope_e:.2f} (0–{windows['window'][0]:g} s)"
+        if math.isfinite(worst):
+            txt += f"; all four metrics within 1 % over 0–300 s up to the largest tested step {worst * 1e3:g} ms"
+        if ests:
+            txt += f" (power law: the first metric reaches 1 % at ≈ {min(ests) * 1e3:.3g} ms"
+            txt += f", beyond the stability limit)" if math.isfinite(unstable) and min(ests) >= unstable else ")"
+        if one:
+            m = one[0].metrics
+            txt += (f"; at 1 ms: max |Δθ| {m['angle_err_deg']:.2e}°, peak p3 {100 * m['p3_peak_rel']:+.3f} %, "
+                    f"peak F_A {100 * m['ja_peak_rel']:+.3f} %, t90 error {m['t90_err'] * 1e3:+.2f} ms")
+        lines.append(txt + ".")
+    lines += [
+        "",
+        "Notes on reading the tables:",
+        "",
+        "* Max |Δθ| over 0–300 s is dominated by the valve closure at 90°, which the drive FMU latches only at "
+        "communication points (Gauss-Seidel: up to one step early, the drive sees the angle at t_k+1; Jacobi: up "
+        "to one step late), so its local order is irregular there; the 0–20 s window has no such event.",
+        "* The t90 error is a time shift of the whole lift, set at lift-off (where the held force and piston "
+        "motion matter most) and carried through the quasi-static lift unchanged: the angle error at 20 s is "
+        "the angular rate times the same shift. Its sign depends on the scheme.",
+        "* The energy residual is the net (signed) mismatch of the interface work. It mostly comes from the "
+        "lift-off transient and largely cancels over the full run (the piston is at rest at both ends), so the "
+        "0–20 s value is the telling one.",
+        "* Peak errors are taken at the communication points of each run and compared with the reference at the "
+        "same instants, so they measure the coupling error, not the sampling of the peak.",
+        "",
+    ]
+
+    for wname, title in (("full", "Full scenario, 0–300 s (lift, closure at 90°, settling); steps ≥ 1 ms (40 ms: stability probe)"),
+                         ("window", f"Lift-off window, 0–{windows['window'][0]:g} s (all steps; orders are measured here)")):
+        lines += [f"## {title}", "",
+                  "| step [ms] | scheme | max \\|Δθ\\| [deg] | peak p3 error | peak F_A error | t90 [s] | t90 error [s] | energy residual | wall [s per sim. s] |",
+                  "|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
+        for r in sorted((r for r in runs if r.metrics.get("window") == wname), key=lambda r: (r.step, r.scheme)):
+            w = walls.get((r.step, r.scheme), (float("nan"), False))[0]
+            if r.diverged:
+                lines.append(f"| {r.step * 1e3:g} | {r.scheme} | diverged | | | | | | {w:.3g} |")
+                continue
+            m = r.metrics
+            t90 = f"{m['t90']:.4f}" if math.isfinite(m["t90"]) else "–"
+            t90e = f"{m['t90_err']:+.2e}" if math.isfinite(m["t90_err"]) else "–"
+            lines.append(f"| {r.step * 1e3:g} | {r.scheme} | {m['angle_err_deg']:.2e} | {fmt_e(m['p3_peak_rel'], True)} | "
+                         f"{fmt_e(m['ja_peak_rel'], True)} | {t90} | {t90e} | {100 * m['energy_rel']:.3g} % | {w:.3g} |")
+        lines.append("")
+        div = [r for r in runs if r.metrics.get("window") == wname and r.diverged]
+        for r in div:
+            lines.append(f"* {r.step * 1e3:g} ms {r.scheme}: {r.message}.")
+        if div:
+            lines.append("")
+
+    lines += ["## Observed convergence order (lift-off window)", "",
+              "Local order p = log(e2/e1)/log(h2/h1) between successive stable steps (for a halving of the "
+              "step, the error ratio is 2^p: first order = ratio 2), and the least-squares slope of log|e| vs "
+              "log h over all stable steps. A local order far from 1 next to a tiny error means the error "
+              "changes sign there or has reached the FMUs' own integration error (rtol 1e-6).", ""]
+    wsteps = sorted({r.step for r in runs if r.metrics.get("window") == "window"})
+    heads = [f"{h1 * 1e3:g}→{h2 * 1e3:g} ms" for h1, h2 in zip(wsteps, wsteps[1:])]
+    lines += ["| scheme | metric | " + " | ".join(heads) + " | LS order |",
+              "|---|---|" + "---:|" * (len(heads) + 1)]
+    for scheme in SCHEMES:
+        for key, label in METRICS:
+            pairs, slope = orders(runs, "window", scheme, key)
+            d = {(round(h1 * 1e5), round(h2 * 1e5)): order for h1, h2, _ratio, order in pairs}
+            cells = [f"{d[(round(h1 * 1e5), round(h2 * 1e5))]:.2f}" if (round(h1 * 1e5), round(h2 * 1e5)) in d else "–"
+                     for h1, h2 in zip(wsteps, wsteps[1:])]
+            lines.append(f"| {scheme} | {label} | " + " | ".join(cells) + f" | {slope:.2f} |")
+    lines.append("")
+
+    lines += ["## Step needed for 1 % accuracy", "",
+              "Largest tested stable step with the metric within 1 % (angle: 1 % of the reference angle range "
+              "in the window, i.e. 0.9° over 0–300 s), and in brackets the power-law estimate of the step at "
+              "which the metric reaches exactly 1 % (interpolated between the tested steps around it, or "
+              "extrapolated from the two largest stable steps), flagged when the co-simulation already "
+              "diverges at that step.", "",
+              "| scheme | window | max \\|Δθ\\| | peak p3 | peak F_A | energy residual | all four |",
+              "|---|---|---:|---:|---:|---:|---:|"]
+    for scheme in SCHEMES:
+        for wname in ("full", "window"):
+            cells, largest_all = [], []
+            for key, _label in METRICS:
+                target = 0.01
+                if key == "angle_err_deg":
+                    rr = [r for r in runs if r.metrics.get("window") == wname and not r.diverged]
+                    target = 0.01 * max(r.metrics["angle_ref_max_deg"] for r in rr) if rr else float("nan")
+                largest, est, extrapolated = step_for(runs, wname, scheme, key, target)
+                largest_all.append(largest)
+                unstable = first_unstable(runs, wname, scheme)
+                e = f"≈ {est * 1e3:.3g} ms" if math.isfinite(est) else "–"
+                if extrapolated:
+                    h_top = max(r.step for r in runs if r.metrics.get("window") == wname and r.scheme == scheme and not r.diverged)
+                    e = f"≈ {est * 1e3:.3g} ms extrapolated" if est <= 4 * h_top else f"> {4 * h_top * 1e3:g} ms extrapolated"
+                if math.isfinite(est) and math.isfinite(unstable) and est >= unstable:
+                    e += f"; but {unstable * 1e3:g} ms diverges"
+                cells.append(f"{largest * 1e3:g} ms ({e})" if math.isfinite(largest) else f"none ({e})")
+            la = min(largest_all) if all(math.isfinite(x) for x in largest_all) else float("nan")
+            cells.append(f"{la * 1e3:g} ms" if math.isfinite(la) else "none")
+            lines.append(f"| {scheme} | {wname} | " + " | ".join(cells) + " |")
+    lines.append("")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+    return lines
+
+
+def plot(path: Path, runs: list[Run]):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
+    colors = {"jacobi": "tab:red", "gauss-seidel": "tab:blue"}
+    for ax, (key, label) in zip(axes.flat, METRICS):
+        for scheme in SCHEMES:
+            for wname, style, mk in (("window", "-", "o"), ("full", "--", "s")):
+                pts = sorted((r.step, abs(r.metrics[key])) for r in runs
+                             if r.scheme == scheme and r.metrics.get("window") == wname and not r.diverged)
+                pts = [(h, e) for h, e in pts if e > 0]
+                if pts:
+                    h, e = zip(*pts)
+                    ax.loglog(np.array(h) * 1e3, e, style, marker=mk, color=colors[scheme], ms=5,
+                              label=f"{scheme}, {'0–20 s' if wname == 'window' else '0–300 s'}")
+        # first-order guide
+        h = np.array([0.1, 20.0])
+        ys = [abs(r.metrics[key]) for r in runs if not r.diverged and r.metrics.get(key)]
+        if ys:
+            y0 = np.median(ys)
+            ax.loglog(h, y0 * h / 2.0, ":", color="gray", label="slope 1")
+        ax.set_xlabel("communication step [ms]")
+        ax.set_ylabel(label if key == "angle_err_deg" else f"|relative error| of {label}" if key != "energy_rel" else "|W_drive − W_mech| / W_ref")
+        ax.set_title(label)
+        ax.grid(True, which="both", alpha=0.3)
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle("Seed-003 co-simulation (zero-order hold) vs monolithic reference; diverged runs omitted")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _newest_source_mtime() -> float:
+    newest = 0.0
+    for p in (ROOT / "src", ROOT / "Cargo.toml", ROOT / "Cargo.lock", ROOT / "build.rs"):
+        if p.is_file():
+            newest = max(newest, p.stat().st_mtime)
+        elif p.is_dir():
+            for dirpath, _dirs, files in os.walk(p):
+                for f in files:
+                    newest = max(newest, os.stat(os.path.join(dirpath, f)).st_mtime)
+    return newest
+
+
+def ensure_fmus(fmu_dir: Path, build: bool):
+    """Package the FMUs into fmu_dir when asked, missing, or older than any source file (the
+    reference is built from the same sources by cargo run, so both must match)."""
+    paths = [fmu_dir / (n + ".fmu") for n in (MECH, DRIVE)]
+    stale = any(not p.exists() or p.stat().st_mtime < _newest_source_mtime() for p in paths)
+    if build or stale:
+        print(f"== packaging the FMUs into {fmu_dir} (cargo run --release --bin package)", flush=True)
+        subprocess.run(["cargo", "run", "--release", "--quiet", "--bin", "package", "--", "--out", str(fmu_dir)], cwd=ROOT, check=True)
+
+
+def source_revision() -> str:
+    try:
+        r = subprocess.run(["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True, text=True)
+        return r.stdout.strip() or "unknown"
+    except OSError:
+        return "unknown"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--fmu-dir", default=str(ROOT / "dist"))
+    ap.add_argument("--build", action="store_true", help="(re)package the FMUs first (cargo run --release --bin package)")
+    ap.add_argument("--out-md", default=str(ROOT / "docs" / "coupling_study.md"))
+    ap.add_argument("--out-png", default=str(ROOT / "docs" / "coupling_study.png"))
+    ap.add_argument("--results", default=str(ROOT / "results" / "coupling"), help="directory for the reference CSVs")
+    ap.add_argument("--quick", action="store_true", help="smoke run: 0-2 s window, 0-30 s 'full', few steps")
+    ap.add_argument("--report-only", action="store_true",
+                    help="rewrite the report from the saved results (results/coupling/study.json and the reference CSVs)")
+    a = ap.parse_args(argv)
+    t_start = time.perf_counter()
+    res_dir = Path(a.results)
+    saved = res_dir / "study.json"
+    if a.report_only:
+        d = json.loads(saved.read_text())
+        windows = {k: (v[0], tuple(v[1])) for k, v in d["windows"].items()}
+        refs = {k: load_reference(res_dir / f"reference_{k}.csv", **d["refs"][k]) for k in ("window", "full")}
+        runs = [Run(**r) for r in d["runs"]]
+        walls = {(w[0], w[1]): (w[2], w[3]) for w in d["walls"]}
+        tol_check, total, revision = d["tol_check"], d["total_wall"], d["revision"]
+    else:
+        revision = source_revision()
+        fmu_dir = Path(a.fmu_dir)
+        ensure_fmus(fmu_dir, a.build)
+        window_stop, full_stop = (2.0, 30.0) if a.quick else (WINDOW, FULL)
+        windows = {
+            "window": (window_stop, STEPS + PROBE_STEPS if not a.quick else (5e-4, 1e-3, 2e-3, 1e-2)),
+            "full": (full_stop, tuple(s for s in STEPS + PROBE_STEPS if s >= 1e-3) if not a.quick else (1e-3, 1e-2)),
+        }
+        print("== reference (cargo run --release --bin reference)", flush=True)
+        refs = {
+            "window": run_reference(window_stop, WINDOW_DT, res_dir / "reference_window.csv"),
+            "full": run_reference(full_stop, FULL_DT, res_dir / "reference_full.csv"),
+        }
+        for k, r in refs.items():
+            print(f"  {k}: 0-{r.t[-1]:g} s every {r.dt:g} s, latch {r.latch_time}, {r.wall:.2f} s wall", flush=True)
+        # Is the reference converged? Same run at rtol 1e-7.
+        r7 = run_reference(full_stop, FULL_DT, res_dir / "reference_full_rtol1e-7.csv", rtol=1e-7)
+        rf = refs["full"]
+        tol_check = {
+            "angle_rad": float(np.max(np.abs(r7.cols["boom.angle"] - rf.cols["boom.angle"]))),
+            "cap_pressure_pa": float(np.max(np.abs(r7.cols["cylinder.cap_pressure"] - rf.cols["cylinder.cap_pressure"]))),
+            "joint_a_rel": float(np.max(np.abs(r7.cols["jointA.force"] - rf.cols["jointA.force"])) / np.max(rf.cols["jointA.force"])),
+            "latch_s": (abs(r7.latch_time - rf.latch_time) if (r7.latch_time is not None and rf.latch_time is not None) else None),
+        }
+        print("== co-simulations", flush=True)
+        runs = study(fmu_dir, refs, windows, log=lambda s: print(s, flush=True))
+        print("== wall time per simulated second (0-5 s, no per-step recording)", flush=True)
+        walls = wall_times(fmu_dir, windows["window"][1], stop=min(5.0, window_stop))
+        total = time.perf_counter() - t_start
+        res_dir.mkdir(parents=True, exist_ok=True)
+        saved.write_text(json.dumps({
+            "revision": revision, "total_wall": total, "tol_check": tol_check,
+            "windows": {k: [v[0], list(v[1])] for k, v in windows.items()},
+            "refs": {k: {"latch_time": r.latch_time, "dt": r.dt, "wall": r.wall} for k, r in refs.items()},
+            "runs": [dataclasses.asdict(r) for r in runs],
+            "walls": [[k[0], k[1], v[0], v[1]] for k, v in walls.items()],
+        }, indent=1))
+    lines = write_markdown(Path(a.out_md), runs, refs, walls, windows, total, tol_check, revision)
+    plot(Path(a.out_png), runs)
+    print("\n".join(lines))
+    print(f"== wrote {a.out_md} and {a.out_png} ({total:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,134 @@
+//! The monolithic seed-003 reference (`crane_fmu::reference`): it completes the luffing
+//! manoeuvre, converges as its tolerance tightens, locates the valve latch independently of
+//! the output grid and satisfies the quasi-static moment balance during the lift.
+
+use crane_fmu::fmi::model::Values;
+use crane_fmu::models::auger_drive;
+use crane_fmu::models::auger_mechanics::{self, AugerMechanics};
+use crane_fmu::reference::{seed003_reference, seed003_reference_default, ReferenceResult, CSV_COLUMNS};
+use std::f64::consts::FRAC_PI_2;
+use std::sync::OnceLock;
+
+/// The nominal reference (300 s, rtol 1e-9, 0.01 s grid), computed once (~1 s in release).
+fn nominal() -> &'static ReferenceResult {
+    static R: OnceLock<ReferenceResult> = OnceLock::new();
+    R.get_or_init(|| seed003_reference_default(300.0, 1e-9, 0.01))
+}
+
+fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn output_grid_and_columns() {
+    let r = seed003_reference_default(1.0, 1e-7, 0.03);
+    // 0, 0.03, ..., 0.99, then the stop time itself.
+    assert_eq!(r.len(), 35);
+    assert_eq!(r.time[0], 0.0);
+    assert!((r.time[1] - 0.03).abs() < 1e-15);
+    assert_eq!(*r.time.last().unwrap(), 1.0);
+    let mut csv = Vec::new();
+    r.write_csv(&mut csv).unwrap();
+    let text = String::from_utf8(csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), CSV_COLUMNS.join(","));
+    assert_eq!(lines.count(), r.len());
+    // Starts at rest on the transport rest with empty chambers.
+    assert!(r.angle[0] <= 0.0 && r.angle[0] > -1e-3);
+    assert_eq!(r.angular_velocity[0], 0.0);
+    assert!(r.pressures.iter().all(|p| p[0] == 0.0));
+}
+
+#[test]
+fn reference_reaches_vertical_and_settles() {
+    let r = nominal();
+    let tl = r.latch_time.expect("the boom must reach valve.close_angle");
+    // Paper: ~232 s of luffing.
+    assert!((200.0..260.0).contains(&tl), "latch time {tl}");
+    let max = r.angle.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert!(max >= FRAC_PI_2, "max angle {} deg", max.to_degrees());
+    // Before the latch the angle is below 90 deg, after it it stays within 0.5 deg of vertical.
+    for (k, &t) in r.time.iter().enumerate() {
+        if t < tl - 1e-6 {
+            assert!(r.angle[k] < FRAC_PI_2, "angle {} deg at {} s, before the latch", r.angle[k].to_degrees(), t);
+        }
+        if t > tl + 1.0 {
+            assert!((r.angle[k] - FRAC_PI_2).abs() < 0.5f64.to_radians(), "angle {} deg at {} s", r.angle[k].to_degrees(), t);
+        }
+    }
+    // Settled at the end: no motion, no creep.
+    let n = r.len();
+    assert!(r.angular_velocity[n - 1].abs() < 1e-6);
+    // Peak cap pressure at lift-off, below the unloading valve setting.
+    let pk = r.peak_cap_pressure();
+    assert!(pk > 10e6 && pk < 25e6, "peak cap pressure {pk}");
+}
+
+#[test]
+fn latch_time_is_independent_of_the_output_grid() {
+    let a = nominal().latch_time.unwrap();
+    let b = seed003_reference_default(240.0, 1e-9, 0.07).latch_time.unwrap();
+    assert!((a - b).abs() < 1e-5, "latch times {a} vs {b}");
+}
+
+#[test]
+fn reference_converges_when_the_tolerance_tightens() {
+    let r9 = nominal();
+    let r8 = seed003_reference_default(300.0, 1e-8, 0.01);
+    let r7 = seed003_reference_default(300.0, 1e-7, 0.01);
+    let d7 = max_abs_diff(&r7.angle, &r9.angle);
+    let d8 = max_abs_diff(&r8.angle, &r9.angle);
+    // 1e-7 is already within 1e-5 rad (0.0006 deg) of 1e-9 everywhere ...
+    assert!(d7 < 1e-5, "angle 1e-7 vs 1e-9: {d7} rad");
+    // ... and 1e-8 is closer still.
+    assert!(d8 < d7, "angle differences do not shrink: 1e-7 {d7}, 1e-8 {d8}");
+    let p7 = max_abs_diff(&r7.pressures[2], &r9.pressures[2]);
+    assert!(p7 < 1e-4 * r9.peak_cap_pressure(), "cap pressure 1e-7 vs 1e-9: {p7} Pa");
+    let f7 = max_abs_diff(&r7.force, &r9.force);
+    assert!(f7 < 1e-4 * r9.force.iter().cloned().fold(0.0_f64, |m, x| m.max(x.abs())), "force 1e-7 vs 1e-9: {f7} N");
+    assert!((r7.peak_joint_a() - r9.peak_joint_a()).abs() < 1e-5 * r9.peak_joint_a());
+    assert!((r7.latch_time.unwrap() - r9.latch_time.unwrap()).abs() < 1e-4);
+}
+
+#[test]
+fn quasi_static_lift_balances_the_moments() {
+    // Between the decay of the lift-off oscillation and the approach to vertical the boom
+    // moves at an almost constant rate: F·h(θ) + M_g(θ) = J_A·α ≈ 0.
+    let r = nominal();
+    let mech = AugerMechanics::new(&Values::from_table(auger_mechanics::VARIABLES)).unwrap();
+    let drive_v = Values::from_table(auger_drive::VARIABLES);
+    let a_cap = std::f64::consts::PI / 4.0 * drive_v.real(auger_drive::vr::D_PIS).powi(2);
+    let a_ann = a_cap - std::f64::consts::PI / 4.0 * drive_v.real(auger_drive::vr::D_ROD).powi(2);
+    let rf = drive_v.real(auger_drive::vr::FRICTION);
+    let mut checked = 0;
+    for (k, &t) in r.time.iter().enumerate() {
+        if !(30.0..=200.0).contains(&t) {
+            continue;
+        }
+        let s = mech.evaluate(r.angle[k], r.angular_velocity[k], r.force[k]);
+        let moment = r.force[k] * s.lever_arm + s.gravity_moment;
+        assert!(moment.abs() < 2e-3 * s.gravity_moment.abs(), "t = {t}: F h + M_g = {moment} N m of M_g = {} N m", s.gravity_moment);
+        // The force is the drive's eq. 19 with the mechanics' piston velocity h·ω.
+        assert!((r.velocity[k] - s.velocity).abs() < 1e-12);
+        let f19 = r.pressures[2][k] * a_cap - r.pressures[3][k] * a_ann - rf * r.velocity[k];
+        assert!((f19 - r.force[k]).abs() < 1e-6 * r.force[k].abs());
+        // Piston moving out at the rate the meter-in flow allows (about 9 mm/s).
+        assert!(r.velocity[k] > 5e-3 && r.velocity[k] < 15e-3);
+        checked += 1;
+    }
+    assert!(checked > 10_000);
+}
+
+#[test]
+fn parameters_are_taken_from_the_values() {
+    // A lighter boom lifts off earlier and luffs faster; disabling auto-close never latches.
+    let mut mech = Values::from_table(auger_mechanics::VARIABLES);
+    mech.set_real(auger_mechanics::vr::MASS, 7.0e3);
+    let mut drive = Values::from_table(auger_drive::VARIABLES);
+    let light = seed003_reference(&mech, &drive, 300.0, 1e-7, 0.05);
+    assert!(light.latch_time.unwrap() < nominal().latch_time.unwrap());
+    drive.set_boolean(auger_drive::vr::AUTO_CLOSE, false);
+    let open = seed003_reference(&Values::from_table(auger_mechanics::VARIABLES), &drive, 20.0, 1e-7, 0.05);
+    assert!(open.latch_time.is_none());
+}
