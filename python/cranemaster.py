@@ -269,3 +269,152 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             break
     data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
     return Result(np.array(times), data)
+
+
+# --------------------------------------------------------------------------------------------
+# N-FMU master: any number of FMUs (e.g. mechanics + drive + a third-party controller FMU)
+# --------------------------------------------------------------------------------------------
+
+def system_connections(slaves: dict):
+    """Name-matched connections of a system of FMUs: [(src_name, dst_name, variable)].
+
+    Every input of an FMU is connected to the output of the same name of another FMU. An input
+    that no other FMU outputs stays unconnected (it keeps its start value or what the master
+    sets); an input that two other FMUs output is an error (ambiguous)."""
+    con = []
+    for dn, d in slaves.items():
+        for n in d.inputs:
+            src = [sn for sn, s in slaves.items() if s is not d and n in s.outputs]
+            if len(src) > 1:
+                raise ValueError(f"input {dn}.{n} is an output of several FMUs: {src}")
+            if src:
+                con.append((src[0], dn, n))
+    return con
+
+
+def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str = "gauss-seidel",
+                      order=None, params: dict | None = None, inputs: dict | None = None,
+                      input_fn=None, record_every: float | None = None, stop_when=None,
+                      start: str = "exchange"):
+    """Co-simulate a system of FMUs coupled by variable name (see `system_connections`).
+
+    slaves: {instance name: Slave}; order: instance names in Gauss-Seidel order (default: the
+    dict order), e.g. ["mechanics", "controller", "drive"]: each FMU gets its inputs from the
+    newest outputs (of this sweep for FMUs earlier in the order) and then steps.
+    scheme "jacobi": every FMU steps on the outputs of the last communication point.
+    params / inputs: {instance: {variable: value}} set before initialisation.
+    input_fn: t -> {variable: value} for unconnected inputs of any FMU that has them (e.g. a
+    desired-angle profile), applied before every step with the value at the start of the step.
+    start: "exchange" (default): calculated parameters are copied to same-named parameters of
+    the other FMUs and the coupled outputs are exchanged (a few sweeps) in initialisation mode;
+    "zero": nothing is exchanged and every connected input starts at 0 (the convention of
+    fmpy.ssp.simulate_ssp's fixed-step Jacobi master, to compare with it exactly).
+    Returns a Result whose data are keyed "instance.variable" (outputs of every FMU), and also
+    by the bare variable name where only one FMU has that output.
+    """
+    names = list(order or slaves)
+    if sorted(names) != sorted(slaves):
+        raise ValueError(f"order {names} must list every FMU of {list(slaves)}")
+    con = system_connections(slaves)
+    into = {n: [(s, v) for (s, d, v) in con if d == n] for n in names}
+    connected = {(d, v) for (_s, d, v) in con}
+
+    def pull(dn):
+        d = slaves[dn]
+        vals = {}
+        for sn, v in into[dn]:
+            vals[v] = slaves[sn].get([v])[v]
+        if vals:
+            d.set_by_name(vals)
+
+    def apply_inputs(t):
+        if input_fn is None:
+            return
+        u = input_fn(t)
+        for dn in names:
+            mine = {k: x for k, x in u.items() if k in slaves[dn].inputs and (dn, k) not in connected}
+            if mine:
+                slaves[dn].set_by_name(mine)
+
+    for n in names:
+        s = slaves[n]
+        s.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
+        if params and params.get(n):
+            s.set_by_name(params[n])
+        if inputs and inputs.get(n):
+            s.set_by_name(inputs[n])
+    apply_inputs(0.0)
+    for n in names:
+        slaves[n].fmu.enterInitializationMode()
+    if start == "exchange":
+        for an in names:
+            for bn in names:
+                a, b = slaves[an], slaves[bn]
+                if a is b:
+                    continue
+                shared = [v for v in a.calculated_parameters if v in b.parameters]
+                if shared:
+                    b.set_by_name(a.get(shared))
+        for _ in range(3):
+            for n in names:
+                pull(n)
+    elif start != "zero":
+        raise ValueError(f"unknown start {start!r}")
+    for n in names:
+        slaves[n].fmu.exitInitializationMode()
+    if start == "exchange":
+        for n in names:
+            pull(n)
+    else:
+        for (sn, dn, v) in con:
+            slaves[dn].set_by_name({v: 0.0})
+
+    rec = {n: [v for v in slaves[n].outputs if slaves[n].vars[v].type == "Real"] for n in names}
+    count = {}
+    for n in names:
+        for v in rec[n]:
+            count[v] = count.get(v, 0) + 1
+    n_steps = int(round(stop_time / step))
+    every = max(1, int(round((record_every or step) / step)))
+    times, rows = [], []
+
+    def record(t):
+        row = {}
+        for n in names:
+            for v, x in slaves[n].get(rec[n]).items():
+                row[n + "." + v] = x
+                if count[v] == 1:
+                    row[v] = x
+        times.append(t)
+        rows.append(row)
+
+    record(0.0)
+    t = 0.0
+    for k in range(n_steps):
+        apply_inputs(t)
+        if start == "zero" and k == 0:
+            # fmpy.ssp convention: the first step runs on the zero-initialised connectors
+            for n in names:
+                slaves[n].fmu.doStep(t, step)
+        elif scheme == "jacobi":
+            snap = {n: {v: slaves[sn].get([v])[v] for sn, v in into[n]} for n in names}
+            for n in names:
+                if snap[n]:
+                    slaves[n].set_by_name(snap[n])
+            for n in names:
+                slaves[n].fmu.doStep(t, step)
+        elif scheme == "gauss-seidel":
+            for n in names:
+                pull(n)
+                slaves[n].fmu.doStep(t, step)
+        else:
+            raise ValueError(f"unknown scheme {scheme!r}")
+        t = (k + 1) * step
+        if (k + 1) % every == 0 or k == n_steps - 1:
+            record(t)
+        if stop_when is not None and stop_when(rows[-1]):
+            break
+    data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
+    res = Result(np.array(times), data)
+    res.connections = con
+    return res

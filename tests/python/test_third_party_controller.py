@@ -1,0 +1,192 @@
+"""Third-party controller FMUs in the loop: controllers written in Python and exported as FMI 2.0
+co-simulation FMUs by pythonfmu (built at test time into a temp dir), co-simulated with our
+mechanics and drive FMUs (built-in controller / latch switched off) by the N-FMU name-matching
+master cranemaster.cosimulate_system, against the run with the drive's built-in controller."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+import cranemaster
+from cranemaster import Slave, cosimulate, cosimulate_system
+from seed000 import trapezoid
+from thirdparty import build_pythonfmu, start_values
+
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def pi_fmu(tmp_path_factory):
+    return build_pythonfmu("pi_angle_controller.py", tmp_path_factory.mktemp("pi"))
+
+
+@pytest.fixture(scope="module")
+def sequencer_fmu(tmp_path_factory):
+    return build_pythonfmu("valve_sequencer.py", tmp_path_factory.mktemp("seq"))
+
+
+def _free(*slaves):
+    for s in slaves:
+        s.free()
+
+
+def test_controller_fmus_are_valid_fmi2_cs(pi_fmu, sequencer_fmu):
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    for p in (pi_fmu, sequencer_fmu):
+        assert not validate_fmu(str(p)), p
+        md = read_model_description(str(p))
+        assert md.fmiVersion == "2.0" and md.coSimulation is not None
+        assert "PythonFMU" in md.generationTool  # really exported by the third-party tool
+        assert "valve.command" in [v.name for v in md.modelVariables if v.causality == "output"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Seed 000: PI angle-position controller outside the drive
+
+TH0, TH1 = math.radians(10.0), math.radians(20.0)
+STEP = 1e-3
+
+
+@pytest.fixture(scope="module")
+def seed000_runs(pi_fmu):
+    w = trapezoid(TH0, TH1, math.radians(0.8), 1.0, 1.0)
+    stop = w.end_time + 4.0
+    fn = lambda t: {"boom.desired_angle": w(t)}  # noqa: E731
+    drive_fmu = cranemaster.fmu_path("CraneLuffingDrive")
+    gains = start_values(drive_fmu, ["controller.gain", "controller.reset_time", "valve.max_opening"])
+
+    t0 = time.time()
+    m, d = Slave(cranemaster.fmu_path("CraneLuffingMechanics"), "mechanics"), Slave(drive_fmu, "drive")
+    try:
+        builtin = cosimulate(m, d, stop, STEP, scheme="gauss-seidel", drive_input_fn=fn, record_every=0.01)
+    finally:
+        _free(m, d)
+    t1 = time.time()
+
+    def third_party(ctrl_params):
+        m = Slave(cranemaster.fmu_path("CraneLuffingMechanics"), "mechanics")
+        d = Slave(drive_fmu, "drive")
+        c = Slave(str(pi_fmu), "controller")
+        try:
+            return cosimulate_system({"mechanics": m, "controller": c, "drive": d}, stop, STEP, scheme="gauss-seidel",
+                                     params={"drive": {"controller.enabled": False}, "controller": ctrl_params},
+                                     input_fn=fn, record_every=0.01)
+        finally:
+            _free(m, c, d)
+
+    ext = third_party(gains)
+    t2 = time.time()
+    print(f"\n[seed 000] built-in PI run {t1 - t0:.1f} s wall, third-party PI run {t2 - t1:.1f} s wall; gains {gains}")
+    return {"builtin": builtin, "ext": ext, "gains": gains, "w": w, "third_party": third_party}
+
+
+def _metrics(a, b):
+    """Differences of run b to the reference run a (both sampled at the same instants)."""
+    th_a, th_b = a["boom.angle"], b["boom.angle"]
+    rng = np.ptp(th_a)
+    fa, fb = a["rope.force"], b["rope.force"]
+    static = fa[0]
+    return {
+        "max_dtheta_rel_range": float(np.max(np.abs(th_b - th_a)) / rng),
+        "max_dtheta_deg": float(np.degrees(np.max(np.abs(th_b - th_a)))),
+        "peak_rope_rel": float(fb.max() / fa.max() - 1.0),
+        "peak_dyn_rope_rel": float((fb.max() - static) / (fa.max() - static) - 1.0),
+        "final_angle_rel": float(th_b[-1] / th_a[-1] - 1.0),
+    }
+
+
+def test_seed000_connections_are_matched_by_name(seed000_runs):
+    con = {(s, d, n) for (s, d, n) in seed000_runs["ext"].connections}
+    assert ("controller", "drive", "valve.command") in con
+    assert ("mechanics", "controller", "boom.angle") in con
+    assert ("mechanics", "drive", "boom.angle") in con
+    assert ("drive", "mechanics", "cylinder.force") in con
+    assert ("mechanics", "drive", "cylinder.velocity") in con
+    # the desired angle comes from the master, not from another FMU
+    assert not any(n == "boom.desired_angle" for (_s, _d, n) in con)
+
+
+def test_seed000_third_party_pi_matches_builtin(seed000_runs):
+    a, b = seed000_runs["builtin"], seed000_runs["ext"]
+    assert np.array_equal(a.time, b.time)
+    # the drive really ran on the external command (its own PI is off), and it moved the boom
+    assert np.max(np.abs(b["drive.controller.command"] / 5e-3 - b["controller.valve.command"])) < 1e-12
+    assert np.max(np.abs(b["valve.command"])) > 0.05
+    assert np.max(b["boom.angle"]) > TH1 - math.radians(0.5)  # the boom followed the 10 deg move
+    assert np.max(a["rope.force"]) > a["rope.force"][0] + 200.0  # a real dynamic rope load
+    m = _metrics(a, b)
+    print(f"\n[seed 000] third-party PI vs built-in PI (GS {STEP * 1e3:g} ms): "
+          f"max |dtheta| = {m['max_dtheta_deg']:.3e} deg = {m['max_dtheta_rel_range'] * 100:.4f} % of the 10 deg move; "
+          f"peak rope force {m['peak_rope_rel'] * 100:+.5f} % (dynamic part {m['peak_dyn_rope_rel'] * 100:+.4f} %); "
+          f"final angle {m['final_angle_rel'] * 100:+.6f} %")
+    assert m["max_dtheta_rel_range"] < 0.01
+    assert abs(m["peak_rope_rel"]) < 0.01
+    assert abs(m["peak_dyn_rope_rel"]) < 0.01
+    assert abs(m["final_angle_rel"]) < 0.01
+
+
+def test_seed000_comparison_detects_a_wrong_gain(seed000_runs):
+    """The 1 % criterion can fail: the same controller FMU with half the gain does not match."""
+    g = dict(seed000_runs["gains"])
+    g["controller.gain"] *= 0.5
+    b = seed000_runs["third_party"](g)
+    m = _metrics(seed000_runs["builtin"], b)
+    print(f"\n[seed 000] half gain: max |dtheta| {m['max_dtheta_rel_range'] * 100:.2f} % of the move, "
+          f"dynamic rope peak {m['peak_dyn_rope_rel'] * 100:+.1f} %")
+    assert m["max_dtheta_rel_range"] > 0.01 or abs(m["peak_dyn_rope_rel"]) > 0.01
+
+
+# ---------------------------------------------------------------------------------------------
+# Seed 003: valve sequencer outside the drive (the drive's own latch switched off)
+
+STEP3 = 5e-3  # Gauss-Seidel, mechanics first: within 0.03 % of the 1 ms run (docs/coupling_study.md)
+STOP3 = 270.0
+
+
+def test_seed003_third_party_valve_sequencer_matches_the_drive_latch(sequencer_fmu):
+    drive_fmu = cranemaster.fmu_path("AugerLuffingDrive")
+    latch = start_values(drive_fmu, ["valve.close_angle", "valve.close_time"])
+    t0 = time.time()
+    m, d = Slave(cranemaster.fmu_path("AugerLuffingMechanics"), "mechanics"), Slave(drive_fmu, "drive")
+    try:
+        a = cosimulate(m, d, STOP3, STEP3, scheme="gauss-seidel", record_every=0.05)
+    finally:
+        _free(m, d)
+    t1 = time.time()
+    m, d, c = (Slave(cranemaster.fmu_path("AugerLuffingMechanics"), "mechanics"), Slave(drive_fmu, "drive"),
+               Slave(str(sequencer_fmu), "sequencer"))
+    try:
+        b = cosimulate_system({"mechanics": m, "sequencer": c, "drive": d}, STOP3, STEP3, scheme="gauss-seidel",
+                              params={"drive": {"valve.auto_close": False}, "sequencer": latch}, record_every=0.05)
+    finally:
+        _free(m, c, d)
+    t2 = time.time()
+    assert ("sequencer", "drive", "valve.command") in {tuple(x) for x in b.connections}
+
+    def t90(r):
+        th, t = r["boom.angle"], r.time
+        k = int(np.argmax(th >= latch["valve.close_angle"]))
+        assert th[k] >= latch["valve.close_angle"], "the boom never reached the vertical"
+        return t[k - 1] + (latch["valve.close_angle"] - th[k - 1]) / (th[k] - th[k - 1]) * (t[k] - t[k - 1])
+
+    ta, tb = t90(a), t90(b)
+    pa, pb = a["cylinder.cap_pressure"].max(), b["cylinder.cap_pressure"].max()
+    ra, rb = a["cylinder.rod_pressure"][-1], b["cylinder.rod_pressure"][-1]
+    print(f"\n[seed 003] GS {STEP3 * 1e3:g} ms; built-in latch run {t1 - t0:.1f} s wall, sequencer run {t2 - t1:.1f} s wall\n"
+          f"  time to vertical {ta:.4f} s vs {tb:.4f} s ({(tb / ta - 1) * 100:+.5f} %); "
+          f"peak cap pressure {pa / 1e6:.4f} vs {pb / 1e6:.4f} MPa ({(pb / pa - 1) * 100:+.5f} %); "
+          f"rod pressure at {STOP3:g} s {ra / 1e6:.4f} vs {rb / 1e6:.4f} MPa ({(rb / ra - 1) * 100:+.4f} %); "
+          f"max |dtheta| {np.degrees(np.max(np.abs(a['boom.angle'] - b['boom.angle']))):.2e} deg")
+    # the drive's latch was really off, and the external command closed the valve
+    assert b["sequencer.valve.command"][-1] == 0.0 and b["valve.opening"][-1] == 0.0
+    assert a["valve.opening"][-1] == 0.0
+    assert 200.0 < ta < 260.0
+    assert abs(tb / ta - 1.0) < 0.01
+    assert abs(pb / pa - 1.0) < 0.01
+    assert abs(rb / ra - 1.0) < 0.01 and ra > 1e6  # the boom is held by the rod side after closing
+    assert np.max(np.abs(np.degrees(a["boom.angle"] - b["boom.angle"]))) < 0.9  # 1 % of the 90 deg move
