@@ -1,0 +1,141 @@
+"""An independent co-simulation engine: libcosim (Open Simulation Platform, C++; its own FMI
+importer, FMI Library), through libcosimpy, drives our FMUs. Same physics checks as the fmpy
+runs; the numbers are compared with the fmpy reference runs of conftest (Gauss-Seidel, 1 ms) and
+with the hand-built Jacobi master (libcosim's fixed-step algorithm is Jacobi).
+
+If libcosimpy cannot be installed or loaded, every test here is skipped with the reason
+(pytest -rs prints it); nothing passes silently."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+import cranemaster
+from libcosim_helpers import LibcosimRun, import_libcosim
+
+STEP = 1e-3
+
+
+def _t90(t, th, target=math.pi / 2):
+    k = int(np.argmax(th >= target))
+    assert th[k] >= target, "the boom never reached the vertical"
+    return t[k - 1] + (target - th[k - 1]) / (th[k] - th[k - 1]) * (t[k] - t[k - 1])
+
+
+@pytest.fixture(scope="module")
+def seed003_libcosim():
+    import_libcosim()
+    run = LibcosimRun.from_fmus({"mechanics": cranemaster.fmu_path("AugerLuffingMechanics"),
+                                 "drive": cranemaster.fmu_path("AugerLuffingDrive")}, STEP)
+    for inst, n in [("mechanics", "boom.angle"), ("drive", "cylinder.cap_pressure"), ("drive", "cylinder.rod_pressure"),
+                    ("drive", "valve.opening")]:
+        run.watch(inst, n)
+    t0 = time.time()
+    run.run(300.0)
+    wall = time.time() - t0
+    n = 300_001
+    out = {n_: run.series(i, n_, n) for i, n_ in run.watched}
+    out["wall"] = wall
+    out["connections"] = run.connections
+    return out
+
+
+def test_libcosim_wires_the_pair_by_name(seed003_libcosim):
+    con = set(seed003_libcosim["connections"])
+    assert con == {("drive", "mechanics", "cylinder.force"), ("mechanics", "drive", "cylinder.velocity"),
+                   ("mechanics", "drive", "cylinder.position"), ("mechanics", "drive", "boom.angle")}
+
+
+def test_libcosim_seed003_physics_and_agreement_with_fmpy(seed003_libcosim, nominal, startup):
+    t, th = seed003_libcosim["boom.angle"]
+    assert t[0] == 0.0 and abs(t[1] - STEP) < 1e-12 and t[-1] > 299.0
+    _, p3 = seed003_libcosim["cylinder.cap_pressure"]
+    _, p4 = seed003_libcosim["cylinder.rod_pressure"]
+    _, op = seed003_libcosim["valve.opening"]
+    # physics: the boom reaches 90 deg, the valve closes, the boom stays, the rod side holds it
+    assert np.degrees(th.max()) >= 89.9
+    assert op[-1] == 0.0
+    last = t >= t[-1] - 20.0
+    # (the Jacobi coupling at 1 ms leaves a slowly decaying 0.01 deg wobble; Gauss-Seidel < 0.01 deg)
+    assert np.ptp(np.degrees(th[last])) < 0.05
+    assert 1.5e6 < p4[-1] < 2.5e6
+    t90 = _t90(t, th)
+    assert 200.0 < t90 < 260.0
+    # against the fmpy reference (Gauss-Seidel, 1 ms): time to vertical and peak cap pressure
+    t90_ref = _t90(nominal.t, nominal["boom.angle"])
+    peak_ref = max(nominal["cylinder.cap_pressure"].max(), startup["cylinder.cap_pressure"].max())
+    peak = p3.max()
+    d_t90, d_peak, d_rod = t90 / t90_ref - 1, peak / peak_ref - 1, p4[-1] / nominal["cylinder.rod_pressure"][-1] - 1
+    print(f"\n[libcosim, seed 003, fixed step (Jacobi) {STEP * 1e3:g} ms, {seed003_libcosim['wall']:.1f} s wall for 300 s]\n"
+          f"  time to vertical {t90:.4f} s vs fmpy GS {t90_ref:.4f} s ({d_t90 * 100:+.4f} %)\n"
+          f"  peak cap pressure {peak / 1e6:.4f} MPa vs {peak_ref / 1e6:.4f} MPa ({d_peak * 100:+.4f} %)\n"
+          f"  rod pressure at 300 s {p4[-1] / 1e6:.4f} MPa vs {nominal['cylinder.rod_pressure'][-1] / 1e6:.4f} MPa ({d_rod * 100:+.4f} %)")
+    assert abs(d_t90) < 0.01
+    assert abs(d_peak) < 0.01
+    # the holding pressure after closing is sensitive to the coupling scheme (Jacobi vs Gauss-Seidel:
+    # about 1 %); it is checked against the physics (about 2 MPa) above, and printed
+
+
+def test_libcosim_equals_the_hand_built_jacobi_master(seed003_libcosim):
+    """Same scheme, same step: libcosim and cranemaster's Jacobi agree to round-off (first 5 s)."""
+    m = cranemaster.Slave(cranemaster.fmu_path("AugerLuffingMechanics"), "mechanics")
+    d = cranemaster.Slave(cranemaster.fmu_path("AugerLuffingDrive"), "drive")
+    try:
+        r = cranemaster.cosimulate(m, d, 5.0, STEP, scheme="jacobi")
+    finally:
+        m.free()
+        d.free()
+    n = len(r.time)
+    for name in ("boom.angle", "cylinder.cap_pressure", "cylinder.rod_pressure"):
+        t, x = seed003_libcosim[name]
+        assert np.allclose(t[:n], r.time, atol=1e-9)
+        err = np.max(np.abs(x[:n] - r[name])) / np.max(np.abs(r[name]))
+        print(f"\n[libcosim vs cranemaster jacobi, 0-5 s] {name}: max relative difference {err:.2e}")
+        assert err < 1e-6, name
+
+
+def test_libcosim_seed000_pendulum_with_the_pi_holding_the_boom():
+    """Seed 000 in libcosim: payload released at 2 deg, built-in PI holds the boom; the initial
+    holding force is handed from the mechanics' calculated parameter (as cranemaster does).
+    libcosim's fixed-step algorithm is Jacobi, and seed 000 under Jacobi needs a step <= 0.5 ms
+    (at 1 ms the PI/valve/boom loop diverges after about 6 s, with any Jacobi master)."""
+    import_libcosim()
+    mech_fmu, drive_fmu = cranemaster.fmu_path("CraneLuffingMechanics"), cranemaster.fmu_path("CraneLuffingDrive")
+    swing = {"payload.initial_swing_angle": math.radians(2.0)}
+    stop = 6.5
+    step = 5e-4
+    m = cranemaster.Slave(mech_fmu, "mechanics")
+    d = cranemaster.Slave(drive_fmu, "drive")
+    try:
+        ref = cranemaster.cosimulate(m, d, stop, step, scheme="jacobi", mech_params=swing, record_every=0.01)
+        f0 = m.get(["cylinder.initial_force"])["cylinder.initial_force"]
+    finally:
+        m.free()
+        d.free()
+    run = LibcosimRun.from_fmus({"mechanics": mech_fmu, "drive": drive_fmu}, step)
+    run.initial("mechanics", "payload.initial_swing_angle", math.radians(2.0))
+    run.initial("drive", "cylinder.initial_force", f0)
+    for n in ("payload.swing_angle", "rope.force", "boom.angle"):
+        run.watch("mechanics", n)
+    run.run(stop)
+    n_all = int(round(stop / step)) + 1
+    out = {}
+    for name in ("payload.swing_angle", "rope.force", "boom.angle"):
+        t, x = run.series("mechanics", name, n_all)
+        k = np.searchsorted(t, ref.time - 1e-9)
+        ok = k < len(t)
+        out[name] = (x[k[ok]], ref[name][ok])
+    sw, sw_ref = out["payload.swing_angle"]
+    assert np.max(np.abs(sw_ref)) > math.radians(1.9)  # it really swings
+    e_sw = np.max(np.abs(sw - sw_ref)) / np.max(np.abs(sw_ref))
+    rf, rf_ref = out["rope.force"]
+    e_rf = np.max(np.abs(rf - rf_ref)) / np.ptp(rf_ref)
+    th, th_ref = out["boom.angle"]
+    print(f"\n[libcosim, seed 000 pendulum, Jacobi 0.5 ms, 0-{stop:g} s] swing angle max diff {e_sw:.2e} of its amplitude, "
+          f"rope force max diff {e_rf:.2e} of its range, boom angle max diff {np.degrees(np.max(np.abs(th - th_ref))):.2e} deg")
+    assert e_sw < 0.01 and e_rf < 0.01
+    assert np.max(np.abs(th - math.radians(10.0))) < math.radians(0.01)  # the PI held the boom
