@@ -5,5 +5,7 @@ echo "== cargo test"
 cargo test --release
 echo "== packaging the FMUs"
 cargo run --release --bin package
+echo "== SSP packages"
+cargo run --release --bin ssp
 echo "== pytest (fmpy)"
-python3 -m pytest tests/python -q "$@"
+python3 -m pytest tests/python -q -rs "$@"

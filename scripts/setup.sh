@@ -21,7 +21,13 @@ if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get 
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null
 fi
 
-if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest" >/dev/null 2>&1; then
+if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest, pythonfmu, libcosimpy" >/dev/null 2>&1; then
     echo "== installing Python packages (requirements.txt)"
-    python3 -m pip install -q -r requirements.txt
+    if ! python3 -m pip install -q -r requirements.txt; then
+        # libcosimpy ships a prebuilt libcosim for a few platforms only: without it, its tests
+        # are skipped with the reason (pytest -rs), everything else must still install
+        echo "warning: pip install -r requirements.txt failed; retrying without libcosimpy" >&2
+        grep -v '^libcosimpy' requirements.txt > /tmp/crane_fmu_requirements.txt
+        python3 -m pip install -q -r /tmp/crane_fmu_requirements.txt
+    fi
 fi

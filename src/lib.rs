@@ -8,3 +8,4 @@ pub mod models;
 pub mod package;
 pub mod reference;
 pub mod solver;
+pub mod ssp;

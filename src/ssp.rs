@@ -1,0 +1,444 @@
+//! SSP 1.0 packages (System Structure and Parameterization) of the crane systems.
+//!
+//! For every seed system: `SystemStructure.ssd` with the FMUs as components
+//! (`resources/<modelName>.fmu` inside the archive), their connectors with units, the
+//! connections matched by name (an output of one component that is an input of the other), the
+//! unit definitions, the default experiment, and one parameter set (`resources/<scenario>.ssv`)
+//! per scenario of the seed. Everything about the FMUs' interfaces is derived from the same
+//! variable tables as `modelDescription.xml` (causality, type, unit, start values); nothing is
+//! written by hand.
+//!
+//! Connectors: every output of a component, and the inputs that are connected. Inputs that no
+//! other component drives (e.g. `valve.command` of the seed-003 drive, which must keep its start
+//! value 1) are deliberately *not* connectors: a fixed-step SSP master such as fmpy's
+//! `simulate_ssp` sets every input connector on every step, to 0 when nothing drives it.
+//!
+//! Parameter sets are bound at the system level, so parameter names are
+//! `<component>.<variable>`; the nominal set is bound in the `.ssd`, the others lie beside it in
+//! `resources/` for the tool to select. Calculated parameters of one component that are
+//! parameters of another one (the seed-000 holding force `cylinder.initial_force`) are computed
+//! with the model's own initialisation for each scenario and written into the set.
+
+use crate::fmi::model::{ModelInfo, Values};
+use crate::fmi::units::unit;
+use crate::fmi::vars::{Causality, Kind, Start, Var};
+use crate::fmi::xml::fmt_real;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+use std::collections::BTreeSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+
+/// One FMU of a system, under its instance (element) name.
+#[derive(Clone, Copy)]
+pub struct Component {
+    pub name: &'static str,
+    pub model: &'static ModelInfo,
+}
+
+/// A value of a parameter set.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// One scenario of a seed: parameter values on top of the variable tables' start values.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    /// (component, variable, value); the variable must be a parameter of that component.
+    pub values: Vec<(&'static str, &'static str, Value)>,
+}
+
+/// Default experiment of the system (`ssd:DefaultExperiment`); the communication step goes into
+/// an annotation (SSP 1.0 has no attribute for it).
+#[derive(Clone, Copy, Debug)]
+pub struct SystemExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+pub struct SystemSpec {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub components: Vec<Component>,
+    pub experiment: SystemExperiment,
+    /// Recommended master for the annotation and the documentation.
+    pub master_note: &'static str,
+    /// The first scenario is the nominal one and is bound in the `.ssd`.
+    pub scenarios: Vec<Scenario>,
+}
+
+/// A connection `start (output) -> end (input)` matched by name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Connection {
+    pub start_element: &'static str,
+    pub start_connector: &'static str,
+    pub end_element: &'static str,
+    pub end_connector: &'static str,
+}
+
+impl SystemSpec {
+    /// Every input of a component that is an output of another one (by name). Panics when two
+    /// components output the same name an input needs (ambiguous wiring).
+    pub fn connections(&self) -> Vec<Connection> {
+        let mut out = Vec::new();
+        for dst in &self.components {
+            for v in dst.model.variables.iter().filter(|v| v.causality == Causality::Input) {
+                let src: Vec<&Component> = self.components.iter().filter(|c| c.name != dst.name && c.model.var_by_name(v.name).map(|o| o.causality == Causality::Output).unwrap_or(false)).collect();
+                assert!(src.len() <= 1, "{}: input {}.{} is an output of several components", self.name, dst.name, v.name);
+                if let Some(s) = src.first() {
+                    out.push(Connection { start_element: s.name, start_connector: v.name, end_element: dst.name, end_connector: v.name });
+                }
+            }
+        }
+        out
+    }
+
+    /// Connectors of a component: all outputs, and the inputs that are connected.
+    pub fn connectors(&self, c: &Component) -> Vec<&'static Var> {
+        let con = self.connections();
+        c.model
+            .variables
+            .iter()
+            .filter(|v| match v.causality {
+                Causality::Output => true,
+                Causality::Input => con.iter().any(|k| k.end_element == c.name && k.end_connector == v.name),
+                _ => false,
+            })
+            .collect()
+    }
+
+    fn component(&self, name: &str) -> Option<&Component> {
+        self.components.iter().find(|c| c.name == name)
+    }
+
+    /// The complete parameter values of a scenario: its own values, checked against the tables,
+    /// plus the calculated parameters of one component that are parameters of another one,
+    /// computed by the model's initialisation with this scenario's parameters.
+    pub fn scenario_values(&self, s: &Scenario) -> Result<Vec<(String, Value, &'static str)>, String> {
+        let mut out: Vec<(String, Value, &'static str)> = Vec::new();
+        for (cn, vn, val) in &s.values {
+            let c = self.component(cn).ok_or_else(|| format!("{}: scenario {}: no component {}", self.name, s.name, cn))?;
+            let var = c.model.var_by_name(vn).ok_or_else(|| format!("{}: scenario {}: {} has no variable {}", self.name, s.name, c.model.model_name, vn))?;
+            if var.causality != Causality::Parameter {
+                return Err(format!("{}: scenario {}: {}.{} is not a parameter", self.name, s.name, cn, vn));
+            }
+            match (var.kind, val) {
+                (Kind::Real, Value::Real(x)) => {
+                    var.check_value(*x).map_err(|e| format!("{}: scenario {}: {}", self.name, s.name, e))?;
+                }
+                (Kind::Integer, Value::Integer(_)) | (Kind::Boolean, Value::Boolean(_)) => {}
+                _ => return Err(format!("{}: scenario {}: {}.{} has the wrong type", self.name, s.name, cn, vn)),
+            }
+            out.push((format!("{}.{}", cn, vn), val.clone(), var.unit));
+        }
+        // calculated parameter of a -> parameter of b (same name)
+        for a in &self.components {
+            let shared: Vec<(&'static Var, &Component, &'static Var)> = a
+                .model
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::CalculatedParameter)
+                .flat_map(|v| self.components.iter().filter(move |b| b.name != a.name).filter_map(move |b| b.model.var_by_name(v.name).filter(|p| p.causality == Causality::Parameter).map(|p| (v, b, p))))
+                .collect();
+            if shared.is_empty() {
+                continue;
+            }
+            let mut vals = Values::from_table(a.model.variables);
+            for (cn, vn, val) in &s.values {
+                if *cn != a.name {
+                    continue;
+                }
+                let vr = a.model.var_by_name(vn).unwrap().vr as usize;
+                match val {
+                    Value::Real(x) => vals.reals[vr] = *x,
+                    Value::Integer(x) => vals.ints[vr] = *x,
+                    Value::Boolean(x) => vals.bools[vr] = *x,
+                }
+            }
+            let mut m = (a.model.create)(&vals).map_err(|e| format!("{}: scenario {}: {}: {}", self.name, s.name, a.model.model_name, e))?;
+            m.initialize(0.0, &mut vals).map_err(|e| format!("{}: scenario {}: {}: {}", self.name, s.name, a.model.model_name, e))?;
+            for (cv, b, p) in shared {
+                let key = format!("{}.{}", b.name, p.name);
+                if out.iter().any(|(k, _, _)| *k == key) {
+                    continue; // the scenario sets it explicitly
+                }
+                out.push((key, Value::Real(vals.real(cv.vr)), p.unit));
+            }
+        }
+        Ok(out)
+    }
+}
+
+type W = Writer<Vec<u8>>;
+
+fn el(w: &mut W, name: &str, attrs: &[(&str, String)], empty: bool) {
+    let mut e = BytesStart::new(name);
+    for (k, v) in attrs {
+        e.push_attribute((*k, v.as_str()));
+    }
+    w.write_event(if empty { Event::Empty(e) } else { Event::Start(e) }).unwrap();
+}
+
+fn end(w: &mut W, name: &str) {
+    w.write_event(Event::End(BytesEnd::new(name))).unwrap();
+}
+
+fn finish(w: W) -> String {
+    let mut s = String::from_utf8(w.into_inner()).unwrap();
+    s.push('\n');
+    s
+}
+
+fn ssv_path(s: &Scenario) -> String {
+    format!("resources/{}.ssv", s.name)
+}
+
+fn fmu_path(m: &ModelInfo) -> String {
+    format!("resources/{}.fmu", m.model_name)
+}
+
+fn type_element(w: &mut W, v: &Var) {
+    match v.kind {
+        Kind::Real => {
+            let a: Vec<(&str, String)> = if v.unit.is_empty() { vec![] } else { vec![("unit", v.unit.to_string())] };
+            el(w, "ssc:Real", &a, true)
+        }
+        Kind::Integer => el(w, "ssc:Integer", &[], true),
+        Kind::Boolean => el(w, "ssc:Boolean", &[], true),
+        Kind::String => el(w, "ssc:String", &[], true),
+    }
+}
+
+fn causality_kind(c: Causality) -> &'static str {
+    match c {
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        _ => "unspecified",
+    }
+}
+
+/// `SystemStructure.ssd` of a system.
+pub fn system_structure(sys: &SystemSpec) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
+    el(
+        &mut w,
+        "ssd:SystemStructureDescription",
+        &[
+            ("xmlns:ssc", NS_SSC.into()),
+            ("xmlns:ssd", NS_SSD.into()),
+            ("xmlns:ssv", NS_SSV.into()),
+            ("version", "1.0".into()),
+            ("name", sys.name.into()),
+            ("description", sys.description.into()),
+            ("author", "crane_fmu".into()),
+            ("generationTool", format!("crane_fmu {} (Rust, src/ssp.rs)", env!("CARGO_PKG_VERSION"))),
+        ],
+        false,
+    );
+    el(&mut w, "ssd:System", &[("name", sys.name.into()), ("description", sys.description.into())], false);
+    if let Some(nominal) = sys.scenarios.first() {
+        el(&mut w, "ssd:ParameterBindings", &[], false);
+        el(&mut w, "ssd:ParameterBinding", &[("description", format!("scenario {}: {}", nominal.name, nominal.description)), ("source", ssv_path(nominal))], true);
+        end(&mut w, "ssd:ParameterBindings");
+    }
+    el(&mut w, "ssd:Elements", &[], false);
+    for c in &sys.components {
+        el(&mut w, "ssd:Component", &[("name", c.name.into()), ("description", c.model.description.into()), ("type", "application/x-fmu-sharedlibrary".into()), ("source", fmu_path(c.model))], false);
+        el(&mut w, "ssd:Connectors", &[], false);
+        for v in sys.connectors(c) {
+            el(&mut w, "ssd:Connector", &[("name", v.name.into()), ("kind", causality_kind(v.causality).into()), ("description", v.description.into())], false);
+            type_element(&mut w, v);
+            end(&mut w, "ssd:Connector");
+        }
+        end(&mut w, "ssd:Connectors");
+        end(&mut w, "ssd:Component");
+    }
+    end(&mut w, "ssd:Elements");
+    el(&mut w, "ssd:Connections", &[], false);
+    for k in sys.connections() {
+        el(
+            &mut w,
+            "ssd:Connection",
+            &[("startElement", k.start_element.into()), ("startConnector", k.start_connector.into()), ("endElement", k.end_element.into()), ("endConnector", k.end_connector.into())],
+            true,
+        );
+    }
+    end(&mut w, "ssd:Connections");
+    end(&mut w, "ssd:System");
+
+    // Units of every connector (SSP 1.0: units used by ssc:Real must be defined here).
+    let used: BTreeSet<&str> = sys.components.iter().flat_map(|c| sys.connectors(c)).filter(|v| !v.unit.is_empty()).map(|v| v.unit).collect();
+    let used: BTreeSet<&str> = used.into_iter().chain(sys.scenarios.iter().flat_map(|s| sys.scenario_values(s).unwrap_or_default()).map(|(_, _, u)| u).filter(|u| !u.is_empty())).collect();
+    if !used.is_empty() {
+        el(&mut w, "ssd:Units", &[], false);
+        for name in used {
+            let u = unit(name).expect("unit checked by the table");
+            el(&mut w, "ssc:Unit", &[("name", name.into())], false);
+            let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+            let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
+            el(&mut w, "ssc:BaseUnit", &attrs, true);
+            end(&mut w, "ssc:Unit");
+        }
+        end(&mut w, "ssd:Units");
+    }
+    let e = sys.experiment;
+    el(&mut w, "ssd:DefaultExperiment", &[("startTime", fmt_real(e.start_time)), ("stopTime", fmt_real(e.stop_time))], false);
+    el(&mut w, "ssd:Annotations", &[], false);
+    el(&mut w, "ssc:Annotation", &[("type", "org.crane-fmu.master".to_string())], false);
+    el(&mut w, "master", &[("communicationStepSize", fmt_real(e.step_size)), ("recommendation", sys.master_note.into())], true);
+    end(&mut w, "ssc:Annotation");
+    end(&mut w, "ssd:Annotations");
+    end(&mut w, "ssd:DefaultExperiment");
+    end(&mut w, "ssd:SystemStructureDescription");
+    finish(w)
+}
+
+/// `resources/<scenario>.ssv` of a scenario.
+pub fn parameter_set(sys: &SystemSpec, s: &Scenario) -> Result<String, String> {
+    let values = sys.scenario_values(s)?;
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
+    el(&mut w, "ssv:ParameterSet", &[("xmlns:ssc", NS_SSC.into()), ("xmlns:ssv", NS_SSV.into()), ("version", "1.0".into()), ("name", s.name.clone()), ("description", s.description.clone()), ("generationTool", format!("crane_fmu {}", env!("CARGO_PKG_VERSION")))], false);
+    el(&mut w, "ssv:Parameters", &[], false);
+    for (name, val, unit) in &values {
+        el(&mut w, "ssv:Parameter", &[("name", name.clone())], false);
+        match val {
+            Value::Real(x) => {
+                let mut a = vec![("value", fmt_real(*x))];
+                if !unit.is_empty() {
+                    a.push(("unit", unit.to_string()));
+                }
+                el(&mut w, "ssv:Real", &a, true)
+            }
+            Value::Integer(x) => el(&mut w, "ssv:Integer", &[("value", x.to_string())], true),
+            Value::Boolean(x) => el(&mut w, "ssv:Boolean", &[("value", x.to_string())], true),
+        }
+        end(&mut w, "ssv:Parameter");
+    }
+    end(&mut w, "ssv:Parameters");
+    let units: BTreeSet<&str> = values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect();
+    if !units.is_empty() {
+        el(&mut w, "ssv:Units", &[], false);
+        for name in units {
+            let u = unit(name).expect("unit checked by the table");
+            el(&mut w, "ssc:Unit", &[("name", name.into())], false);
+            let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+            let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
+            el(&mut w, "ssc:BaseUnit", &attrs, true);
+            end(&mut w, "ssc:Unit");
+        }
+        end(&mut w, "ssv:Units");
+    }
+    end(&mut w, "ssv:ParameterSet");
+    Ok(finish(w))
+}
+
+/// Start value of a real parameter in a model's table.
+pub fn real_start(m: &ModelInfo, name: &str) -> f64 {
+    match m.var_by_name(name).map(|v| v.start) {
+        Some(Start::Real(x)) => x,
+        _ => panic!("{} has no real parameter {}", m.model_name, name),
+    }
+}
+
+/// The seed systems of this crate.
+pub fn systems() -> Vec<SystemSpec> {
+    use crate::models::{auger_drive, auger_mechanics, crane_drive, crane_mechanics};
+    let am = &auger_mechanics::INFO;
+    let mut s003 = vec![Scenario { name: "nominal".into(), description: "seed 003 Table 1 geometry (the variable tables' start values)".into(), values: vec![] }];
+    for r in ["geometry.r1", "geometry.r3", "geometry.r4"] {
+        let x0 = real_start(am, r);
+        s003[0].values.push(("mechanics", r, Value::Real(x0)));
+        for (tag, f) in [("plus10", 1.1), ("minus10", 0.9)] {
+            let short = r.trim_start_matches("geometry.");
+            s003.push(Scenario {
+                name: format!("{}_{}", short, tag),
+                description: format!("seed 003 sensitivity study: {} = {} m ({:+.0} % of Table 1)", r, fmt_real(x0 * f), (f - 1.0) * 100.0),
+                values: vec![("mechanics", r, Value::Real(x0 * f))],
+            });
+        }
+    }
+    let cm = &crane_mechanics::INFO;
+    let s000 = vec![
+        Scenario {
+            name: "nominal".into(),
+            description: "seed 000 defaults: boom at its initial angle in static equilibrium, held there by the built-in PI controller (the drive's initial force computed by the mechanics' initialisation)".into(),
+            values: vec![("mechanics", "boom.initial_angle", Value::Real(real_start(cm, "boom.initial_angle"))), ("drive", "controller.enabled", Value::Boolean(true))],
+        },
+        Scenario {
+            name: "pendulum_2deg".into(),
+            description: "seed 000 pendulum check: payload released at a 2 deg swing angle, the PI controller holds the boom".into(),
+            values: vec![("mechanics", "payload.initial_swing_angle", Value::Real(2f64.to_radians())), ("drive", "controller.enabled", Value::Boolean(true))],
+        },
+        Scenario {
+            name: "valve_closed_undamped".into(),
+            description: "seed 000 energy check: built-in controller off (valve.command start 0: spool centred), rope and cylinder damping off, payload released at 5 deg".into(),
+            values: vec![
+                ("mechanics", "payload.initial_swing_angle", Value::Real(5f64.to_radians())),
+                ("mechanics", "rope.damping", Value::Real(0.0)),
+                ("drive", "cylinder.damping", Value::Real(0.0)),
+                ("drive", "controller.enabled", Value::Boolean(false)),
+            ],
+        },
+    ];
+    vec![
+        SystemSpec {
+            name: "AugerLuffingSystem",
+            description: "Seed 003 auger driller luffing: rigid boom mechanics FMU + hydraulic drive FMU coupled by cylinder force, piston motion and boom angle",
+            components: vec![Component { name: "mechanics", model: am }, Component { name: "drive", model: &auger_drive::INFO }],
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 300.0, step_size: 1e-3 },
+            master_note: "Gauss-Seidel with the mechanics first: stable to 20 ms; Jacobi: stable only up to about 2 ms (use 1 ms)",
+            scenarios: s003,
+        },
+        SystemSpec {
+            name: "CraneLuffingSystem",
+            description: "Seed 000 crane luffing: flexible boom with payload on an elastic rope (mechanics FMU) + servo-valve drive with PI angle control (drive FMU)",
+            components: vec![Component { name: "mechanics", model: cm }, Component { name: "drive", model: &crane_drive::INFO }],
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 20.0, step_size: 5e-4 },
+            master_note: "Gauss-Seidel with the mechanics first at 1 ms; Jacobi needs 0.5 ms (at 1 ms it diverges after about 6 s); the mechanics' calculated cylinder.initial_force is copied to the drive in these parameter sets",
+            scenarios: s000,
+        },
+    ]
+}
+
+/// Write `<out_dir>/<System>.ssp` with the FMUs taken from `fmu_dir/<modelName>.fmu`.
+pub fn write_ssp(sys: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    let io = |e: std::io::Error| e.to_string();
+    std::fs::create_dir_all(out_dir).map_err(io)?;
+    let path = out_dir.join(format!("{}.ssp", sys.name));
+    let file = std::fs::File::create(&path).map_err(io)?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("SystemStructure.ssd", opts).map_err(|e| e.to_string())?;
+    zip.write_all(system_structure(sys).as_bytes()).map_err(io)?;
+    for s in &sys.scenarios {
+        zip.start_file(ssv_path(s), opts).map_err(|e| e.to_string())?;
+        zip.write_all(parameter_set(sys, s)?.as_bytes()).map_err(io)?;
+    }
+    let mut done = BTreeSet::new();
+    for c in &sys.components {
+        if !done.insert(c.model.model_name) {
+            continue;
+        }
+        let src = fmu_dir.join(format!("{}.fmu", c.model.model_name));
+        let bytes = std::fs::read(&src).map_err(|e| format!("{}: {} (run `cargo run --release --bin package` first)", src.display(), e))?;
+        // FMUs are zip archives already: store them without recompressing
+        zip.start_file(fmu_path(c.model), zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored)).map_err(|e| e.to_string())?;
+        zip.write_all(&bytes).map_err(io)?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(path)
+}

@@ -1,0 +1,215 @@
+//! The generated SSP files are well formed: the `.ssd` parses back with quick-xml, every
+//! connection joins an output connector to an input connector of the same name with equal
+//! units, every connector is a variable of its FMU with the same causality and unit, every unit
+//! is defined, and every `.ssv` parameter is a parameter of its component.
+
+use crane_fmu::fmi::vars::Causality;
+use crane_fmu::ssp::{parameter_set, system_structure, systems, SystemSpec};
+use quick_xml::events::Event;
+use quick_xml::Reader;
+use std::collections::{BTreeMap, BTreeSet};
+
+#[derive(Debug, Default)]
+struct Parsed {
+    root: Vec<(String, String)>,
+    /// (component, connector) -> (kind, unit or "")
+    connectors: BTreeMap<(String, String), (String, String)>,
+    /// component -> source
+    components: BTreeMap<String, String>,
+    connections: Vec<(String, String, String, String)>,
+    units: BTreeSet<String>,
+    default_experiment: Option<(f64, f64)>,
+    bindings: Vec<String>,
+}
+
+fn attrs(e: &quick_xml::events::BytesStart) -> BTreeMap<String, String> {
+    e.attributes().map(|a| a.expect("well-formed attribute")).map(|a| (String::from_utf8(a.key.as_ref().to_vec()).unwrap(), a.unescape_value().unwrap().into_owned())).collect()
+}
+
+fn parse_ssd(xml: &str) -> Parsed {
+    let mut r = Reader::from_str(xml);
+    r.config_mut().trim_text(true);
+    let mut p = Parsed::default();
+    let mut stack: Vec<String> = Vec::new();
+    let mut component = String::new();
+    let mut connector: Option<(String, String)> = None;
+    loop {
+        let ev = r.read_event().expect("the .ssd is well-formed XML");
+        let (e, is_empty) = match &ev {
+            Event::Start(e) => (Some(e.clone()), false),
+            Event::Empty(e) => (Some(e.clone()), true),
+            Event::End(e) => {
+                let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+                assert_eq!(stack.pop().as_deref(), Some(name.as_str()), "unbalanced element");
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let e = e.unwrap();
+        let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+        let a = attrs(&e);
+        match name.as_str() {
+            "ssd:SystemStructureDescription" => {
+                assert!(stack.is_empty());
+                p.root = a.clone().into_iter().collect();
+            }
+            "ssd:Component" => {
+                component = a["name"].clone();
+                p.components.insert(component.clone(), a["source"].clone());
+            }
+            "ssd:Connector" => {
+                assert_eq!(stack.last().map(|s| s.as_str()), Some("ssd:Connectors"));
+                let key = (component.clone(), a["name"].clone());
+                assert!(!p.connectors.contains_key(&key), "duplicate connector {:?}", key);
+                p.connectors.insert(key.clone(), (a["kind"].clone(), String::new()));
+                connector = Some(key);
+            }
+            "ssc:Real" | "ssc:Boolean" | "ssc:Integer" | "ssc:String" if stack.last().map(|s| s.as_str()) == Some("ssd:Connector") => {
+                let key = connector.clone().unwrap();
+                let u = a.get("unit").cloned().unwrap_or_default();
+                p.connectors.get_mut(&key).unwrap().1 = format!("{}|{}", &name[4..], u);
+            }
+            "ssd:Connection" => p.connections.push((a["startElement"].clone(), a["startConnector"].clone(), a["endElement"].clone(), a["endConnector"].clone())),
+            "ssc:Unit" => {
+                assert_eq!(stack.last().map(|s| s.as_str()), Some("ssd:Units"));
+                p.units.insert(a["name"].clone());
+            }
+            "ssd:DefaultExperiment" => p.default_experiment = Some((a["startTime"].parse().unwrap(), a["stopTime"].parse().unwrap())),
+            "ssd:ParameterBinding" => p.bindings.push(a["source"].clone()),
+            _ => {}
+        }
+        if !is_empty {
+            stack.push(name);
+        }
+    }
+    assert!(stack.is_empty(), "unclosed elements {:?}", stack);
+    p
+}
+
+fn check_system(sys: &SystemSpec) {
+    let xml = system_structure(sys);
+    let p = parse_ssd(&xml);
+    let root: BTreeMap<_, _> = p.root.iter().cloned().collect();
+    assert_eq!(root["version"], "1.0");
+    assert_eq!(root["name"], sys.name);
+    assert_eq!(root["xmlns:ssd"], "http://ssp-standard.org/SSP1/SystemStructureDescription");
+    assert_eq!(p.components.len(), sys.components.len());
+    for c in &sys.components {
+        assert_eq!(p.components[c.name], format!("resources/{}.fmu", c.model.model_name));
+    }
+    // connectors are variables of their FMU, with the same causality, type and unit
+    for ((comp, name), (kind, ty)) in &p.connectors {
+        let c = sys.components.iter().find(|c| c.name == comp).unwrap();
+        let v = c.model.var_by_name(name).unwrap_or_else(|| panic!("{}.{} is not a variable of {}", comp, name, c.model.model_name));
+        let want = match v.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            _ => panic!("{}.{}: only inputs and outputs are connectors", comp, name),
+        };
+        assert_eq!(kind, want, "{}.{}", comp, name);
+        let (t, u) = ty.split_once('|').unwrap_or_else(|| panic!("{}.{} has no type", comp, name));
+        assert_eq!(t, format!("{:?}", v.kind), "{}.{}", comp, name);
+        assert_eq!(u, v.unit, "{}.{}", comp, name);
+        if !u.is_empty() {
+            assert!(p.units.contains(u), "unit {} of {}.{} is not defined in ssd:Units", u, comp, name);
+        }
+    }
+    // every output is a connector; every input is one exactly when it is connected
+    for c in &sys.components {
+        for v in c.model.variables {
+            let is_con = p.connectors.contains_key(&(c.name.to_string(), v.name.to_string()));
+            match v.causality {
+                Causality::Output => assert!(is_con, "output {}.{} missing", c.name, v.name),
+                Causality::Input => assert_eq!(is_con, p.connections.iter().any(|k| k.2 == c.name && k.3 == v.name), "input {}.{}", c.name, v.name),
+                _ => assert!(!is_con),
+            }
+        }
+    }
+    // connections: output -> input of the same name, equal units, each input driven once
+    assert!(!p.connections.is_empty());
+    let mut driven = BTreeSet::new();
+    for (se, sc, ee, ec) in &p.connections {
+        let s = p.connectors.get(&(se.clone(), sc.clone())).unwrap_or_else(|| panic!("start {}.{} is not a connector", se, sc));
+        let e = p.connectors.get(&(ee.clone(), ec.clone())).unwrap_or_else(|| panic!("end {}.{} is not a connector", ee, ec));
+        assert_eq!(s.0, "output", "{}.{}", se, sc);
+        assert_eq!(e.0, "input", "{}.{}", ee, ec);
+        assert_eq!(s.1, e.1, "units of {}.{} -> {}.{}", se, sc, ee, ec);
+        assert_eq!(sc, ec, "connections are matched by name");
+        assert_ne!(se, ee);
+        assert!(driven.insert((ee.clone(), ec.clone())), "{}.{} is driven twice", ee, ec);
+    }
+    for needed in ["cylinder.force", "cylinder.velocity", "cylinder.position", "boom.angle"] {
+        assert!(p.connections.iter().any(|k| k.1 == needed), "{}: no connection of {}", sys.name, needed);
+    }
+    let (t0, t1) = p.default_experiment.expect("DefaultExperiment");
+    assert_eq!((t0, t1), (sys.experiment.start_time, sys.experiment.stop_time));
+    assert_eq!(p.bindings, vec![format!("resources/{}.ssv", sys.scenarios[0].name)]);
+
+    // parameter sets: parse back, every parameter is a parameter of its component
+    for s in &sys.scenarios {
+        let ssv = parameter_set(sys, s).unwrap();
+        let mut r = Reader::from_str(&ssv);
+        let mut names = Vec::new();
+        loop {
+            match r.read_event().expect("the .ssv is well-formed XML") {
+                Event::Start(e) | Event::Empty(e) if e.name().as_ref() == b"ssv:Parameter" => names.push(attrs(&e)["name"].clone()),
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        assert!(!names.is_empty(), "{}: empty parameter set", s.name);
+        for n in &names {
+            let (comp, var) = n.split_once('.').unwrap();
+            let c = sys.components.iter().find(|c| c.name == comp).unwrap_or_else(|| panic!("{}: no component {}", s.name, comp));
+            let v = c.model.var_by_name(var).unwrap_or_else(|| panic!("{}: {} is not a variable", s.name, n));
+            assert_eq!(v.causality, Causality::Parameter, "{}: {}", s.name, n);
+        }
+    }
+}
+
+#[test]
+fn ssd_of_every_system_is_well_formed_and_consistent_with_the_tables() {
+    let all = systems();
+    assert_eq!(all.iter().map(|s| s.name).collect::<Vec<_>>(), ["AugerLuffingSystem", "CraneLuffingSystem"]);
+    for sys in &all {
+        check_system(sys);
+    }
+}
+
+#[test]
+fn seed003_has_the_nominal_and_the_plus_minus_10_percent_geometry_sets() {
+    let sys = &systems()[0];
+    let names: Vec<&str> = sys.scenarios.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["nominal", "r1_plus10", "r1_minus10", "r3_plus10", "r3_minus10", "r4_plus10", "r4_minus10"]);
+    let r4m = sys.scenario_values(&sys.scenarios[6]).unwrap();
+    assert_eq!(r4m.len(), 1);
+    assert_eq!(r4m[0].0, "mechanics.geometry.r4");
+    match r4m[0].1 {
+        crane_fmu::ssp::Value::Real(x) => assert!((x - 0.9 * 1.4).abs() < 1e-12),
+        _ => panic!(),
+    }
+}
+
+#[test]
+fn seed000_sets_carry_the_holding_force_computed_by_the_mechanics() {
+    let sys = &systems()[1];
+    for s in &sys.scenarios {
+        let v = sys.scenario_values(s).unwrap();
+        let f0 = v.iter().find(|(k, _, _)| k == "drive.cylinder.initial_force").unwrap_or_else(|| panic!("{}: no initial force", s.name));
+        match f0.1 {
+            // 1.116 MN at 10 deg with the default geometry (docs/seed000.md), a little less with a swing
+            crane_fmu::ssp::Value::Real(x) => assert!(x > 1.0e6 && x < 1.2e6, "{}: {}", s.name, x),
+            _ => panic!(),
+        }
+    }
+}
+
+#[test]
+fn a_scenario_with_a_non_parameter_is_refused() {
+    let sys = &systems()[0];
+    let bad = crane_fmu::ssp::Scenario { name: "bad".into(), description: String::new(), values: vec![("mechanics", "boom.angle", crane_fmu::ssp::Value::Real(0.1))] };
+    assert!(sys.scenario_values(&bad).unwrap_err().contains("not a parameter"));
+    let out_of_range = crane_fmu::ssp::Scenario { name: "bad".into(), description: String::new(), values: vec![("mechanics", "geometry.r4", crane_fmu::ssp::Value::Real(-1.0))] };
+    assert!(sys.scenario_values(&out_of_range).is_err());
+}
