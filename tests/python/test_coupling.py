@@ -103,3 +103,30 @@ def test_one_millisecond_jacobi_is_within_one_percent(errors):
     assert math.isfinite(m["energy_rel"]) and m["energy_rel"] < 1e-3, m
     gs = errors[("gauss-seidel", 1e-3)]
     assert abs(gs["p3_peak_rel"]) < abs(m["p3_peak_rel"])
+
+
+@pytest.fixture(scope="module")
+def derivative_errors(fmus, reference):
+    """Max boom-angle error over 0-20 s for the masters that use the FMUs' input/output
+    derivatives (fmi2SetRealInputDerivatives / fmi2GetRealOutputDerivatives)."""
+    fmu_dir = fmus["mech"].parent
+    out = {}
+    for scheme in ("jacobi-extrapolated", "gauss-seidel-interpolated"):
+        for step in GS_STEPS:
+            res, params, diverged, message, _wall = cs.cosim(fmu_dir, WINDOW, step, scheme)
+            assert not diverged, f"{scheme} at {step * 1e3:g} ms: {message}"
+            out[(scheme, step)] = cs.metrics(res, params, reference, scheme, step)["angle_err_deg"]
+    return out
+
+
+def test_extrapolated_jacobi_converges_at_second_order(derivative_errors):
+    e = [derivative_errors[("jacobi-extrapolated", h)] for h in GS_STEPS]
+    orders = [math.log(e[i] / e[i + 1], 2) for i in range(len(e) - 1)]
+    assert all(o > 1.7 for o in orders), f"orders {orders} (errors {e})"
+
+
+def test_interpolated_gauss_seidel_beats_zero_order_hold(errors, derivative_errors):
+    for h in GS_STEPS:
+        zoh = errors[("gauss-seidel", h)]["angle_err_deg"]
+        interp = derivative_errors[("gauss-seidel-interpolated", h)]
+        assert interp < 0.2 * zoh, f"{h * 1e3:g} ms: interpolated {interp} vs zero-order hold {zoh}"

@@ -1,0 +1,331 @@
+#!/usr/bin/env python3
+"""Python-side benchmarks, all in ONE run (ratios within the run are what is meaningful):
+
+(a) the monolithic SciPy model of seed 003 (benches/seed003_scipy.py, solve_ivp Radau and
+    LSODA) against the crate's monolithic reference (``reference`` binary, Rust Rosenbrock23) at
+    EQUAL accuracy: both are compared with the tight reference (Rust, rtol 1e-9) on the
+    0.01 s output grid, the Rust reference is run at its default benchmark tolerance 1e-6, and
+    SciPy's rtol is the loosest of a scan whose errors (max |angle diff| and max |cap pressure
+    diff|) are both no larger than the Rust reference's;
+(b) the fmpy ``FMU2Slave`` cost per ``doStep`` at 1 ms of each FMU in dist/, next to
+    dist/PassThrough.fmu (the floor of the FMI layer + ctypes);
+(c) the real-time factor of the seed-003 two-FMU co-simulation through
+    python/cranemaster.py ``cosimulate`` (Gauss-Seidel) at 1 ms and 10 ms, 0-30 s.
+
+Writes docs/benchmarks_python.md and prints the tables.
+
+    python3 benches/bench_python.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import glob
+import math
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(ROOT, "python"))
+
+import seed003_scipy as sp  # noqa: E402
+import cranemaster as cm  # noqa: E402
+
+DIST = os.path.join(ROOT, "dist")
+REF_BIN = os.path.join(ROOT, "target", "release", "reference")
+TMP = tempfile.mkdtemp(prefix="bench_python_")
+
+
+# ---------------------------------------------------------------------------------------------
+# (a) SciPy model vs the crate's reference
+# ---------------------------------------------------------------------------------------------
+def ensure_reference_binary():
+    if not os.path.exists(REF_BIN):
+        subprocess.run(["cargo", "build", "--release", "--bin", "reference"], cwd=ROOT, check=True)
+
+
+def run_reference(rtol, out, dt=0.01, stop=300.0):
+    """Run the reference binary; returns (perf_counter wall of the subprocess, printed wall, stdout)."""
+    cmd = [REF_BIN, "--stop", str(stop), "--dt", str(dt), "--rtol", repr(rtol), "--out", out]
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    printed = float(re.search(r"wall_time ([0-9.eE+-]+) s", r.stdout).group(1))
+    return wall, printed, r.stdout
+
+
+def trivial_subprocess_baseline(n=5):
+    ts = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        subprocess.run(["/bin/true"], check=True)
+        ts.append(time.perf_counter() - t0)
+    return min(ts)
+
+
+def errors_vs(ref, t, angle, p3, latch):
+    n = len(t)
+    assert np.allclose(t, ref["time"][:n], atol=1e-9)
+    return dict(
+        angle=float(np.max(np.abs(angle - ref["boom.angle"][:n]))),
+        p3=float(np.max(np.abs(p3 - ref["cylinder.cap_pressure"][:n]))),
+        latch=abs(latch - ref["_latch"]) if latch is not None else math.nan,
+        peak=float(np.max(p3)),
+    )
+
+
+def part_a(quick):
+    ensure_reference_binary()
+    tight_csv = os.path.join(TMP, "ref_1e-9.csv")
+    _, _, out = run_reference(1e-9, tight_csv)
+    ref = sp.read_csv(tight_csv)
+    ref["_latch"] = float(re.search(r"latch_time ([0-9.]+)", out).group(1))
+    t_vert_ref = sp.time_to_vertical(ref["time"], ref["boom.angle"])
+
+    # Rust reference at its default benchmark tolerance 1e-6
+    base = trivial_subprocess_baseline()
+    rust_csv = os.path.join(TMP, "ref_1e-6.csv")
+    reps = 3 if quick else 5
+    walls, printed = [], []
+    for _ in range(reps):
+        w, p, out6 = run_reference(1e-6, rust_csv)
+        walls.append(w - base)
+        printed.append(p)
+    r6 = sp.read_csv(rust_csv)
+    rust_err = errors_vs(ref, r6["time"], r6["boom.angle"], r6["cylinder.cap_pressure"],
+                         float(re.search(r"latch_time ([0-9.]+)", out6).group(1)))
+    rust = dict(rtol=1e-6, wall_sub=min(walls), wall_printed=min(printed), err=rust_err,
+                steps=re.search(r"steps (\d+) rejected (\d+)", out6).groups())
+
+    # SciPy: rtol scan, pick the loosest at least as accurate as the Rust reference
+    scans = {
+        "Radau": [1e-4, 5e-5, 3e-5, 2e-5, 1e-5, 5e-6, 3e-6, 2e-6, 1e-6],
+        "LSODA": [1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9],
+    }
+    scipy_rows, chosen, chosen_strict = [], {}, {}
+    for method, rtols in scans.items():
+        for rtol in rtols:
+            t0 = time.perf_counter()
+            try:
+                t, rows, latch, st = sp.simulate(rtol, method)
+            except Exception as e:  # noqa: BLE001
+                print(f"  {method} rtol {rtol:g}: failed ({e})")
+                continue
+            wall = time.perf_counter() - t0
+            e = errors_vs(ref, t, rows[:, 0], rows[:, 7], latch)
+            ok = e["angle"] <= rust_err["angle"] and e["p3"] <= rust_err["p3"]
+            scipy_rows.append(dict(method=method, rtol=rtol, wall=wall, err=e, st=st, ok=ok,
+                                   t_vert=sp.time_to_vertical(t, rows[:, 0])))
+            print(f"  {method} rtol {rtol:g}: {wall:.2f} s, err angle {e['angle']:.2e} rad, "
+                  f"p3 {e['p3'] / 1e6:.2e} MPa {'(<= Rust 1e-6)' if ok else ''}")
+            strict = ok and e["latch"] <= rust_err["latch"]
+            scipy_rows[-1]["strict"] = strict
+            if ok and method not in chosen:
+                chosen[method] = scipy_rows[-1]
+            if strict:
+                chosen_strict[method] = scipy_rows[-1]
+            if method in chosen and (strict or method == "LSODA"):
+                break
+    # time the chosen settings again (best of a few)
+    for method, row in chosen.items():
+        ws = [row["wall"]]
+        for _ in range(1 if quick else 2):
+            t0 = time.perf_counter()
+            sp.simulate(row["rtol"], method)
+            ws.append(time.perf_counter() - t0)
+        row["wall_best"] = min(ws)
+    # agreement of the SciPy model with the tight Rust reference, both tight
+    t, rows, latch, st = sp.simulate(1e-8, "Radau")
+    agree = sp.compare(t, rows, latch, ref)
+    agree["latch_ref"] = ref["_latch"]
+    return dict(ref=ref, t_vert_ref=t_vert_ref, rust=rust, scipy_rows=scipy_rows, chosen=chosen,
+                chosen_strict=chosen_strict, baseline=base, agree=agree)
+
+
+# ---------------------------------------------------------------------------------------------
+# (b) fmpy doStep cost per FMU
+# ---------------------------------------------------------------------------------------------
+N_STEPS = {"CraneLuffingMechanics": 300, "SlewingCraneMechanics": 1000}
+N_DEFAULT = 5000
+
+
+def time_do_step(path, n, step=1e-3):
+    s = cm.Slave(path, "bench")
+    try:
+        f = s.fmu
+        f.setupExperiment(startTime=0.0)
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+        f.doStep(0.0, step)  # first step outside the timing
+        t = step
+        t0 = time.perf_counter()
+        for _ in range(n):
+            f.doStep(t, step)
+            t += step
+        return (time.perf_counter() - t0) / n
+    finally:
+        s.free()
+
+
+def part_b(quick):
+    paths = sorted(glob.glob(os.path.join(DIST, "*.fmu")))
+    pt = os.path.join(DIST, "PassThrough.fmu")
+    scale = 0.4 if quick else 1.0
+    pass_runs = [time_do_step(pt, int(N_DEFAULT * scale))]
+    rows = []
+    for p in paths:
+        name = os.path.splitext(os.path.basename(p))[0]
+        if name == "PassThrough":
+            continue
+        n = max(50, int(N_STEPS.get(name, N_DEFAULT) * scale))
+        rows.append(dict(name=name, n=n, us=time_do_step(p, n) * 1e6))
+        pass_runs.append(time_do_step(pt, int(N_DEFAULT * scale)))  # interleaved floor
+    pt_us = statistics.median(pass_runs) * 1e6
+    return dict(rows=rows, pass_us=pt_us, pass_runs=[x * 1e6 for x in pass_runs],
+                pass_n=int(N_DEFAULT * scale))
+
+
+# ---------------------------------------------------------------------------------------------
+# (c) co-simulation real-time factor
+# ---------------------------------------------------------------------------------------------
+def part_c(quick):
+    stop = 30.0
+    out = []
+    for step in (1e-3, 1e-2):
+        mech = cm.Slave(cm.fmu_path("AugerLuffingMechanics"), "mechanics")
+        drive = cm.Slave(cm.fmu_path("AugerLuffingDrive"), "drive")
+        try:
+            t0 = time.perf_counter()
+            res = cm.cosimulate(mech, drive, stop, step, scheme="gauss-seidel", record_every=0.1)
+            wall = time.perf_counter() - t0
+        finally:
+            mech.free()
+            drive.free()
+        n = int(round(stop / step))
+        out.append(dict(step=step, wall=wall, rtf=stop / wall, us_per_step=wall / n * 1e6, n=n,
+                        angle_end=float(res["boom.angle"][-1])))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+def fmt_tables(a, b, c):
+    L = []
+    rust, ch = a["rust"], a["chosen"]
+    g = a["agree"]
+    L.append("### Agreement of the SciPy model with the crate's monolithic reference (both tight)\n")
+    L.append("SciPy Radau rtol 1e-8 vs `cargo run --release --bin reference -- --stop 300 --dt 0.01 --rtol 1e-9`, 0.01 s grid.\n")
+    L.append("| quantity | SciPy (Radau 1e-8) | Rust reference (1e-9) | difference |")
+    L.append("|---|---|---|---|")
+    L.append(f"| valve latch (boom reaches 90°) [s] | {g['latch']:.9f} | {g['latch_ref']:.9f} | {g['latch'] - g['latch_ref']:+.1e} |")
+    L.append(f"| time to vertical on the grid (interpolated) [s] | {g['t_vert']:.6f} | {g['t_vert_ref']:.6f} | {g['t_vert'] - g['t_vert_ref']:+.1e} |")
+    L.append(f"| peak cap pressure [MPa] | {g['peak_p3'] / 1e6:.6f} | {g['peak_p3_ref'] / 1e6:.6f} | {(g['peak_p3'] - g['peak_p3_ref']) / 1e6:+.1e} |")
+    L.append(f"| final angle at 300 s [deg] | {math.degrees(g['final_angle']):.6f} | {math.degrees(g['final_angle_ref']):.6f} | {math.degrees(g['final_angle'] - g['final_angle_ref']):+.1e} |")
+    L.append(f"| max \\|angle difference\\| over 0-300 s | | | {g['max_dangle']:.1e} rad ({math.degrees(g['max_dangle']):.1e}°) |")
+    L.append(f"| max \\|cap pressure difference\\| over 0-300 s | | | {g['max_dp3'] / 1e6:.1e} MPa |")
+    L.append("")
+    L.append("### (a) Monolithic seed-003 model, 0-300 s: SciPy vs the crate's reference at equal accuracy\n")
+    L.append("Errors against the crate's tight reference (Rust Rosenbrock23, rtol 1e-9) on the 0.01 s "
+             "output grid; SciPy rtol = loosest of the scan whose max angle error and max cap-pressure "
+             "error are both at most those of the Rust reference at rtol 1e-6. SciPy figures include "
+             "filling the 30001-point grid from the dense output.\n")
+    L.append("| solver | rtol | wall [s] | max \\|Δθ\\| [rad] | max \\|Δp_cap\\| [MPa] | \\|Δt_latch\\| [s] | peak p_cap [MPa] | steps | wall / Rust |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    rw = rust["wall_printed"]
+    e = rust["err"]
+    L.append(f"| Rust `reference` (Rosenbrock23) | 1e-6 | {rw:.3f} (subprocess − baseline: {rust['wall_sub']:.3f}) "
+             f"| {e['angle']:.2e} | {e['p3'] / 1e6:.2e} | {e['latch']:.1e} | {e['peak'] / 1e6:.4f} | {rust['steps'][0]} | 1 |")
+    for m in ("Radau", "LSODA"):
+        if m not in ch:
+            L.append(f"| SciPy solve_ivp {m} | — | no rtol of the scan reached the Rust accuracy | | | | | | |")
+            continue
+        r = ch[m]
+        e = r["err"]
+        L.append(f"| SciPy solve_ivp {m} | {r['rtol']:g} | {r['wall_best']:.3f} | {e['angle']:.2e} | {e['p3'] / 1e6:.2e} "
+                 f"| {e['latch']:.1e} | {e['peak'] / 1e6:.4f} | {r['st']['nsteps']} | {r['wall_best'] / rw:.0f}× |")
+    for m in ("Radau", "LSODA"):
+        r = a["chosen_strict"].get(m)
+        if r is not None and r is not ch.get(m):
+            e = r["err"]
+            L.append(f"| SciPy {m}, also latch-time error ≤ Rust's | {r['rtol']:g} | {r['wall']:.3f} (single run) | {e['angle']:.2e} | {e['p3'] / 1e6:.2e} "
+                     f"| {e['latch']:.1e} | {e['peak'] / 1e6:.4f} | {r['st']['nsteps']} | {r['wall'] / rw:.0f}× |")
+    L.append(f"\nTight reference: latch (time to vertical) {a['ref']['_latch']:.6f} s, peak cap pressure "
+             f"{a['ref']['cylinder.cap_pressure'].max() / 1e6:.6f} MPa. The Rust wall time is the one the binary "
+             f"prints (integration only, best of several runs); the subprocess time minus a trivial-subprocess "
+             f"baseline ({a['baseline'] * 1e3:.1f} ms) also includes writing the CSV. The Rust reference stops at "
+             f"every 0.01 s output point (30000 forced steps), SciPy does not.\n")
+    L.append("SciPy rtol scan (single runs):\n")
+    L.append("| method | rtol | wall [s] | max \\|Δθ\\| [rad] | max \\|Δp_cap\\| [MPa] | \\|Δt_latch\\| [s] | steps | nfev | as accurate as Rust 1e-6 |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for r in a["scipy_rows"]:
+        e = r["err"]
+        L.append(f"| {r['method']} | {r['rtol']:g} | {r['wall']:.2f} | {e['angle']:.2e} | {e['p3'] / 1e6:.2e} | {e['latch']:.1e} "
+                 f"| {r['st']['nsteps']} | {r['st']['nfev']} | {('yes, incl. latch' if r.get('strict') else 'yes') if r['ok'] else 'no'} |")
+    L.append("\n### (b) fmpy `FMU2Slave.doStep` at 1 ms, standalone FMUs (inputs at their start values)\n")
+    L.append(f"PassThrough (y = u) measured {len(b['pass_runs'])} times interleaved with the others, "
+             f"{b['pass_n']} steps each: " + ", ".join(f"{x:.2f}" for x in b["pass_runs"]) + " µs; median used. The FMUs run alone from their start values (no partner), so a drive with zero piston velocity does little work per step; in a coupled run the cost differs (see (c)).\n")
+    L.append("| FMU | steps | µs / doStep | ratio to PassThrough | above PassThrough [µs] |")
+    L.append("|---|---|---|---|---|")
+    L.append(f"| PassThrough | {b['pass_n']} | {b['pass_us']:.2f} | 1.0 | 0 |")
+    for r in b["rows"]:
+        L.append(f"| {r['name']} | {r['n']} | {r['us']:.2f} | {r['us'] / b['pass_us']:.1f} | {r['us'] - b['pass_us']:.2f} |")
+    L.append("\n### (c) Seed-003 co-simulation through `python/cranemaster.py cosimulate` (Gauss-Seidel), 0-30 s\n")
+    L.append("AugerLuffingMechanics + AugerLuffingDrive, all outputs recorded every 0.1 s; real-time factor "
+             "= simulated time / wall time (> 1: faster than real time).\n")
+    L.append("| communication step | steps | wall [s] | real-time factor | µs per communication step |")
+    L.append("|---|---|---|---|---|")
+    for r in c:
+        L.append(f"| {r['step'] * 1e3:g} ms | {r['n']} | {r['wall']:.2f} | {r['rtf']:.1f} | {r['us_per_step']:.1f} |")
+    return "\n".join(L) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="fewer repeats and steps")
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "benchmarks_python.md"))
+    args = ap.parse_args()
+    t_start = time.perf_counter()
+    print("(a) SciPy vs reference ...", flush=True)
+    a = part_a(args.quick)
+    print("(b) fmpy doStep ...", flush=True)
+    b = part_b(args.quick)
+    print("(c) co-simulation ...", flush=True)
+    c = part_c(args.quick)
+    tables = fmt_tables(a, b, c)
+    import fmpy
+    import scipy
+    head = [
+        "# Python-side benchmarks",
+        "",
+        f"Date: {datetime.date.today().isoformat()}. Generated by `python3 benches/bench_python.py` "
+        f"({time.perf_counter() - t_start:.0f} s) on {platform.machine()}, Python {platform.python_version()}, "
+        f"NumPy {np.__version__}, SciPy {scipy.__version__}, fmpy {fmpy.__version__}.",
+        "",
+        "**Note:** the machine has 2 cores shared with other developers, so absolute times vary "
+        "from run to run; the figures that carry over are the ratios within this one run "
+        "(SciPy vs Rust at equal accuracy, each FMU vs PassThrough). The seed-003 SciPy model is "
+        "`benches/seed003_scipy.py` (same equations, parameters, initial state and valve latch as "
+        "`src/reference.rs`; the latch is a solve_ivp terminal event).",
+        "",
+        "",
+    ]
+    text = "\n".join(head) + tables
+    with open(args.out, "w") as f:
+        f.write(text)
+    print()
+    print(tables)
+    print(f"written {args.out}")
+
+
+if __name__ == "__main__":
+    main()
