@@ -5,6 +5,8 @@ pub mod auger_drive;
 pub mod auger_mechanics;
 pub mod crane_drive;
 pub mod crane_mechanics;
+pub mod pile_luffing_drive;
+pub mod pile_luffing_mechanics;
 pub mod slewing_drive;
 pub mod slewing_mechanics;
 
@@ -18,4 +20,6 @@ pub static ALL: &[&ModelInfo] = &[
     &crane_drive::INFO,
     &slewing_mechanics::INFO,
     &slewing_drive::INFO,
+    &pile_luffing_mechanics::INFO,
+    &pile_luffing_drive::INFO,
 ];

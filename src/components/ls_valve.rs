@@ -1,0 +1,57 @@
+//! Load-sensing, pressure-compensated proportional valve section for one cylinder pair (seed
+//! 001, Section 6: "flow only determined by the opening of the proportional reversing valve and
+//! not influenced by the load"; rated 30 MPa, 90 L/min).
+//!
+//! Opening u ∈ [−1, 1], positive = retract (meter-in to the rod side). Meter-in flow
+//! `Q_in = |u|·Q_nom·s·φ(p_max − p_in)`: the nominal flow of the section, scaled by the supply
+//! share `s` when the sections together ask for more than the pump gives, and faded out by the
+//! smooth unit ramp φ over `pressure_band` as the chamber pressure reaches the LS pump's
+//! maximum pressure (the supply cannot push harder). Meter-out: turbulent orifice
+//! `Q_out = Cd·|u|·A_out·√(2p/ρ)` from the other chamber to tank (it restrains overrunning loads).
+
+use super::orifice::Orifice;
+use super::smooth_unit;
+
+#[derive(Clone, Copy, Debug)]
+pub struct LsValveSection {
+    /// Meter-in flow at full opening when retracting [m³/s].
+    pub nominal_flow_retract: f64,
+    /// Meter-in flow at full opening when extending [m³/s].
+    pub nominal_flow_extend: f64,
+    /// Meter-out orifice area at full opening [m²] (retracting: cap → tank).
+    pub meter_out_area_retract: f64,
+    /// Meter-out orifice area at full opening when extending (rod → tank) [m²].
+    pub meter_out_area_extend: f64,
+    pub orifice: Orifice,
+    /// Maximum pressure the LS supply can deliver [Pa].
+    pub max_pressure: f64,
+    /// Width of the flow fade below the maximum pressure [Pa].
+    pub pressure_band: f64,
+}
+
+impl LsValveSection {
+    /// Flows (into cap, into rod) [m³/s] at opening `u`, supply share `share`, chamber pressures.
+    pub fn flows(&self, u: f64, share: f64, p_cap: f64, p_rod: f64) -> (f64, f64) {
+        let u = u.clamp(-1.0, 1.0);
+        if u > 0.0 {
+            let q_in = u * self.nominal_flow_retract * share * smooth_unit((self.max_pressure - p_rod) / self.pressure_band, 0.1);
+            let q_out = self.orifice.flow(u * self.meter_out_area_retract, p_cap);
+            (-q_out, q_in)
+        } else if u < 0.0 {
+            let q_in = -u * self.nominal_flow_extend * share * smooth_unit((self.max_pressure - p_cap) / self.pressure_band, 0.1);
+            let q_out = self.orifice.flow(-u * self.meter_out_area_extend, p_rod);
+            (q_in, -q_out)
+        } else {
+            (0.0, 0.0)
+        }
+    }
+    /// Meter-in flow demanded at opening `u` (before sharing and pressure fade) [m³/s].
+    pub fn demand(&self, u: f64) -> f64 {
+        let u = u.clamp(-1.0, 1.0);
+        if u >= 0.0 {
+            u * self.nominal_flow_retract
+        } else {
+            -u * self.nominal_flow_extend
+        }
+    }
+}

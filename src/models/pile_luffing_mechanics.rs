@@ -1,0 +1,396 @@
+//! Seed 001 mechanics FMU: the planar 2-DOF luffing mechanism of a pile driver (Fig. 4) —
+//! mast, luffing frame, front and rear cylinder blocks and rods (six rigid bodies), hinges
+//! A–E and two sliding pairs — driven by the planar forces of the front and rear cylinder
+//! pairs from the drive FMU.
+//!
+//! States (α, β, α', β') integrated by the L-stable Rosenbrock 2(3). Reduced equations of
+//! motion M(q) q'' + h = Q_g + Jᵀ (F + F_stop) from the six bodies' Newton–Euler equations;
+//! after every evaluation the constraint forces of all hinges are recovered body by body
+//! (eq. 29–35, see [`crate::components::luffing_2dof`]). End stops (penalty springs) at both
+//! stroke ends of each pair. The seed's start posture: both pairs fully extended, mast
+//! horizontal. The real per-cylinder forces follow the seed's mapping (F2/2, F1/(2 cos γ)).
+
+use crate::components::end_stop::EndStop;
+use crate::components::luffing_2dof::{Geometry, HingeForces, MassProperties, Mechanism, Posture};
+use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
+use crate::fmi::vars::Var;
+use crate::solver::{Rosenbrock23, Tolerances};
+use nalgebra::{SVector, Vector2};
+
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const F1: u32 = 1;
+    pub const F2: u32 = 2;
+    pub const V1: u32 = 3;
+    pub const X1: u32 = 4;
+    pub const L1: u32 = 5;
+    pub const V2: u32 = 6;
+    pub const X2: u32 = 7;
+    pub const L2: u32 = 8;
+    pub const ALPHA: u32 = 9;
+    pub const ALPHA_D: u32 = 10;
+    pub const BETA: u32 = 11;
+    pub const BETA_D: u32 = 12;
+    pub const ALPHA_DD: u32 = 13;
+    pub const BETA_DD: u32 = 14;
+    pub const HAX: u32 = 15;
+    pub const HAY: u32 = 16;
+    pub const HA: u32 = 17;
+    pub const HBX: u32 = 18;
+    pub const HBY: u32 = 19;
+    pub const HB: u32 = 20;
+    pub const HCX: u32 = 21;
+    pub const HCY: u32 = 22;
+    pub const HC: u32 = 23;
+    pub const HDX: u32 = 24;
+    pub const HDY: u32 = 25;
+    pub const HD: u32 = 26;
+    pub const HEX: u32 = 27;
+    pub const HEY: u32 = 28;
+    pub const HE: u32 = 29;
+    pub const HA_S: u32 = 30;
+    pub const HD_S: u32 = 31;
+    pub const HC_S: u32 = 32;
+    pub const DRV1: u32 = 33;
+    pub const DRV2: u32 = 34;
+    pub const RES_M: u32 = 35;
+    pub const RES_F: u32 = 36;
+    pub const GROUND_Y: u32 = 37;
+    pub const HOLD1: u32 = 38;
+    pub const HOLD2: u32 = 39;
+    pub const ALPHA0: u32 = 40;
+    pub const BX: u32 = 41;
+    pub const BY: u32 = 42;
+    pub const DX: u32 = 43;
+    pub const DY: u32 = 44;
+    pub const CE: u32 = 45;
+    pub const BA: u32 = 46;
+    pub const D1MAX: u32 = 47;
+    pub const D2MAX: u32 = 48;
+    pub const S1: u32 = 49;
+    pub const S2: u32 = 50;
+    pub const X10: u32 = 51;
+    pub const X20: u32 = 52;
+    pub const GAMMA: u32 = 53;
+    pub const M1: u32 = 54;
+    pub const I1: u32 = 55;
+    pub const R1: u32 = 56;
+    pub const M2: u32 = 57;
+    pub const I2: u32 = 58;
+    pub const R2: u32 = 59;
+    pub const M3: u32 = 60;
+    pub const I3: u32 = 61;
+    pub const R3: u32 = 62;
+    pub const M4: u32 = 63;
+    pub const I4: u32 = 64;
+    pub const R4: u32 = 65;
+    pub const M5: u32 = 66;
+    pub const I5: u32 = 67;
+    pub const R5: u32 = 68;
+    pub const M6: u32 = 69;
+    pub const I6: u32 = 70;
+    pub const R6: u32 = 71;
+    pub const G: u32 = 72;
+    pub const STOP_K: u32 = 73;
+    pub const STOP_D: u32 = 74;
+    pub const RTOL: u32 = 75;
+}
+
+const FF: &[u32] = &[vr::F1, vr::F2];
+
+pub static VARIABLES: &[Var] = &[
+    Var::time(vr::TIME),
+    Var::input(vr::F1, "front.force", 0.0, "N", "Planar force of the front cylinder pair on its eyes A and E, positive pushing (extending); the mechanism is erected in tension (negative). From the drive FMU").display("kN"),
+    Var::input(vr::F2, "rear.force", 0.0, "N", "Planar force of the rear cylinder pair on its eyes D and E, positive pushing (extending). From the drive FMU").display("kN"),
+    Var::output(vr::V1, "front.velocity", "m/s", "Rate of the planar pin-to-pin length d1, positive extending").display("mm/s"),
+    Var::output(vr::X1, "front.position", "m", "Stroke position d1 - d1_min: 0 fully retracted, the stroke when fully extended").display("mm"),
+    Var::output(vr::L1, "front.length", "m", "Planar pin-to-pin length d1"),
+    Var::output(vr::V2, "rear.velocity", "m/s", "Rate of the planar pin-to-pin length d2, positive extending").display("mm/s"),
+    Var::output(vr::X2, "rear.position", "m", "Stroke position d2 - d2_min: 0 fully retracted, the stroke when fully extended").display("mm"),
+    Var::output(vr::L2, "rear.length", "m", "Planar pin-to-pin length d2"),
+    Var::output(vr::ALPHA, "mast.angle", "rad", "Mast angle alpha above horizontal (90 deg = vertical)").display("deg"),
+    Var::output(vr::ALPHA_D, "mast.angular_velocity", "rad/s", "Mast angular velocity").display("deg/s"),
+    Var::output(vr::BETA, "frame.angle", "rad", "Angle of the luffing frame axis C-E above horizontal").display("deg"),
+    Var::output(vr::BETA_D, "frame.angular_velocity", "rad/s", "Frame angular velocity").display("deg/s"),
+    Var::output(vr::ALPHA_DD, "mast.angular_acceleration", "rad/s2", "Mast angular acceleration").depends(FF),
+    Var::output(vr::BETA_DD, "frame.angular_acceleration", "rad/s2", "Frame angular acceleration").depends(FF),
+    Var::output(vr::HAX, "hingeA.force_x", "N", "Force of hinge A on the front cylinder block (from the mast), horizontal component").display("kN").depends(FF),
+    Var::output(vr::HAY, "hingeA.force_y", "N", "Force of hinge A on the front cylinder block (from the mast), vertical component").display("kN").depends(FF),
+    Var::output(vr::HA, "hingeA.force", "N", "Magnitude of the force of hinge A on the front cylinder block (from the mast)").display("kN").depends(FF),
+    Var::output(vr::HBX, "hingeB.force_x", "N", "Force of hinge B on the mast (from the platform), horizontal component").display("kN").depends(FF),
+    Var::output(vr::HBY, "hingeB.force_y", "N", "Force of hinge B on the mast (from the platform), vertical component").display("kN").depends(FF),
+    Var::output(vr::HB, "hingeB.force", "N", "Magnitude of the force of hinge B on the mast (from the platform)").display("kN").depends(FF),
+    Var::output(vr::HCX, "hingeC.force_x", "N", "Force of hinge C on the luffing frame (from the platform), horizontal component").display("kN").depends(FF),
+    Var::output(vr::HCY, "hingeC.force_y", "N", "Force of hinge C on the luffing frame (from the platform), vertical component").display("kN").depends(FF),
+    Var::output(vr::HC, "hingeC.force", "N", "Magnitude of the force of hinge C on the luffing frame (from the platform)").display("kN").depends(FF),
+    Var::output(vr::HDX, "hingeD.force_x", "N", "Force of hinge D on the rear cylinder block (from the platform), horizontal component").display("kN").depends(FF),
+    Var::output(vr::HDY, "hingeD.force_y", "N", "Force of hinge D on the rear cylinder block (from the platform), vertical component").display("kN").depends(FF),
+    Var::output(vr::HD, "hingeD.force", "N", "Magnitude of the force of hinge D on the rear cylinder block (from the platform)").display("kN").depends(FF),
+    Var::output(vr::HEX, "hingeE.force_x", "N", "Force of the compound hinge E on the luffing frame (from both rods), horizontal component").display("kN").depends(FF),
+    Var::output(vr::HEY, "hingeE.force_y", "N", "Force of the compound hinge E on the luffing frame (from both rods), vertical component").display("kN").depends(FF),
+    Var::output(vr::HE, "hingeE.force", "N", "Magnitude of the force of the compound hinge E on the luffing frame (from both rods)").display("kN").depends(FF),
+    Var::output(vr::HA_S, "hingeA.signed_force", "N", "Hinge A force along the front cylinder axis, tension positive (the seed's sign: A = F1 > 0)").display("kN").depends(FF),
+    Var::output(vr::HD_S, "hingeD.signed_force", "N", "Hinge D force along the rear cylinder axis, tension positive (the seed's sign: D = F2)").display("kN").depends(FF),
+    Var::output(vr::HC_S, "hingeC.signed_force", "N", "Hinge C force along the frame axis C-E, tension positive, compression negative (assumed to be the seed's sign: C = -239.4 kN at the start)").display("kN").depends(FF),
+    Var::output(vr::DRV1, "front.driving_force", "N", "Driving force of ONE real front cylinder, tension positive: -F1/(2 cos gamma) (seed Section 4)").display("kN").depends(FF),
+    Var::output(vr::DRV2, "rear.driving_force", "N", "Driving force of ONE real rear cylinder, tension positive: -F2/2 (seed Section 4)").display("kN").depends(FF),
+    Var::output(vr::RES_M, "check.mast_moment_residual", "N.m", "Moment balance of the mast about B from the recovered hinge forces (0 when Newton-Euler and the reduced dynamics agree)").depends(FF),
+    Var::output(vr::RES_F, "check.frame_moment_residual", "N.m", "Moment balance of the luffing frame about C from the recovered hinge forces").depends(FF),
+    Var::output(vr::GROUND_Y, "check.ground_force_y", "N", "Sum of the vertical forces of hinges B, C, D on the mechanism (= total weight at rest)").display("kN").depends(FF),
+    Var::calculated(vr::HOLD1, "front.holding_force", "N", "Planar front pair force that holds the initial posture at rest (for the drive's initial pressures)").display("kN"),
+    Var::calculated(vr::HOLD2, "rear.holding_force", "N", "Planar rear pair force that holds the initial posture at rest").display("kN"),
+    Var::calculated(vr::ALPHA0, "mast.initial_angle", "rad", "Mast angle of the initial posture").display("deg"),
+    Var::param(vr::BX, "geometry.B_x", 0.688, "m", "Mast hinge B, horizontal coordinate (C = origin). Assumption: the placeholder fit of seed-models.md (Table 1 is lost)"),
+    Var::param(vr::BY, "geometry.B_y", 0.735, "m", "Mast hinge B, vertical coordinate (assumed, placeholder fit)"),
+    Var::param(vr::DX, "geometry.D_x", -3.069, "m", "Rear cylinder hinge D, horizontal coordinate (assumed, placeholder fit)"),
+    Var::param(vr::DY, "geometry.D_y", 1.661, "m", "Rear cylinder hinge D, vertical coordinate (assumed, placeholder fit)"),
+    Var::param(vr::CE, "geometry.CE", 4.876, "m", "Luffing frame length C-E (assumed, placeholder fit)").positive(),
+    Var::param(vr::BA, "geometry.BA", 18.951, "m", "Distance B-A along the mast axis (assumed, placeholder fit)").positive(),
+    Var::param(vr::D1MAX, "front.extended_length", 19.6212, "m", "Planar front length d1 fully extended (assumed: puts the mast horizontal with the rear extended)").positive(),
+    Var::param(vr::D2MAX, "rear.extended_length", 4.756, "m", "Planar rear length d2 fully extended (assumed, placeholder fit)").positive(),
+    Var::param(vr::S1, "front.stroke", 3.84, "m", "Front stroke: 82 s x 0.0468 m/s (derived from the seed's luffing time)").positive(),
+    Var::param(vr::S2, "rear.stroke", 2.17, "m", "Rear stroke: 51 s x 0.0426 m/s (derived from the seed's times)").positive(),
+    Var::param(vr::X10, "front.initial_retraction", 0.0, "m", "Initial retraction of the front pair from full extension (0 = the seed's start posture)").min(0.0),
+    Var::param(vr::X20, "rear.initial_retraction", 0.0, "m", "Initial retraction of the rear pair from full extension").min(0.0),
+    Var::param(vr::GAMMA, "front.angle_to_plane", 0.0873, "rad", "Small angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg; the seed gives no value)").range(0.0, 0.5).display("deg"),
+    Var::param(vr::M1, "mast.mass", 8000.0, "kg", "Mast mass m1 (assumed: the end-state hinge-B force 75.6 kN ~ mast weight)").positive(),
+    Var::param(vr::I1, "mast.inertia_B", 2170000.0, "kg.m2", "Mast inertia I1B about B (assumed: 30 m slender mast, 6e5 + m1 r1^2)").positive(),
+    Var::param(vr::R1, "mast.cg_distance", 14.0, "m", "Centroid distance r1 from B along the mast (assumed)").positive(),
+    Var::param(vr::M2, "front.block_mass", 1200.0, "kg", "Mass m2 of the two front cylinder blocks (assumed 0.6 t each)").positive(),
+    Var::param(vr::I2, "front.block_inertia", 6400.0, "kg.m2", "Inertia I2 of the front blocks about their centroid (assumed: 8 m tube)").positive(),
+    Var::param(vr::R2, "front.block_cg", 4.0, "m", "Centroid distance r2 of the front blocks from A (assumed)").positive(),
+    Var::param(vr::M3, "front.rod_mass", 600.0, "kg", "Mass m3 of the two front rods (assumed 0.3 t each)").positive(),
+    Var::param(vr::I3, "front.rod_inertia", 3200.0, "kg.m2", "Inertia I3 of the front rods about their centroid (assumed)").positive(),
+    Var::param(vr::R3, "front.rod_cg", 4.0, "m", "Centroid distance r3 of the front rods from E (assumed)").positive(),
+    Var::param(vr::M4, "frame.mass", 1500.0, "kg", "Luffing frame mass m4 (assumed)").positive(),
+    Var::param(vr::I4, "frame.inertia_C", 11900.0, "kg.m2", "Frame inertia I4C about C (assumed: slender bar m4 CE^2/3)").positive(),
+    Var::param(vr::R4, "frame.cg_distance", 2.438, "m", "Centroid distance r4 of the frame from C along C-E (assumed: mid-length)").positive(),
+    Var::param(vr::M5, "rear.rod_mass", 600.0, "kg", "Mass m5 of the two rear rods (assumed 0.3 t each)").positive(),
+    Var::param(vr::I5, "rear.rod_inertia", 300.0, "kg.m2", "Inertia I5 of the rear rods about their centroid (assumed)").positive(),
+    Var::param(vr::R5, "rear.rod_cg", 1.2, "m", "Centroid distance r5 of the rear rods from E (assumed)").positive(),
+    Var::param(vr::M6, "rear.block_mass", 1200.0, "kg", "Mass m6 of the two rear blocks (assumed 0.6 t each)").positive(),
+    Var::param(vr::I6, "rear.block_inertia", 600.0, "kg.m2", "Inertia I6 of the rear blocks about their centroid (assumed)").positive(),
+    Var::param(vr::R6, "rear.block_cg", 1.2, "m", "Centroid distance r6 of the rear blocks from D (assumed)").positive(),
+    Var::param(vr::G, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    Var::param(vr::STOP_K, "end_stop.stiffness", 100000000.0, "N/m", "Stiffness of the cylinder end stops at both stroke ends (planar pair)").positive(),
+    Var::param(vr::STOP_D, "end_stop.damping", 1000000.0, "N.s/m", "Damping of the cylinder end stops").min(0.0),
+    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-06, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+];
+
+pub static INFO: ModelInfo = ModelInfo {
+    model_name: "PileLuffingMechanics",
+    identifier: "pile_luffing_mechanics",
+    description: "Seed 001 pile driver: planar 2-DOF luffing mechanism (mast, luffing frame, front and rear cylinder pairs, hinges A-E); inputs the two planar cylinder forces, outputs piston motion, mast and frame angles and every hinge force",
+    source: "seed 001 (Dynamic modelling of 2-DOF luffing mechanism with serial closed kinematic chains), Sections 2-5, eq. 3-35",
+    variables: VARIABLES,
+    experiment: Experiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3, tolerance: 1e-6 },
+    create: |v| Ok(Box::new(PileMechanics::new(v)?)),
+    equations_html: "<p>q = (&alpha;, &beta;); A = B + BA(cos&alpha;, sin&alpha;), E = CE(cos&beta;, sin&beta;), d1 = |E &minus; A|, d2 = |E &minus; D| (eq. 9&ndash;10); forward position by the cosine theorem (eq. 4&ndash;8).</p>\
+<p>Jacobian J = &part;d/&part;q, Hessian &part;&sup2;d/&part;q&sup2; (eq. 11&ndash;20): q' = J<sup>&minus;1</sup>d', q'' = J<sup>&minus;1</sup>(d'' &minus; q'<sup>T</sup>Hq').</p>\
+<p>M(q)q'' + h(q,q') = Q<sub>g</sub>(q) + J<sup>T</sup>(F + F<sub>stop</sub>), M = &Sigma; m<sub>i</sub>J<sub>Gi</sub><sup>T</sup>J<sub>Gi</sub> + I<sub>i</sub>J<sub>&theta;i</sub><sup>T</sup>J<sub>&theta;i</sub> over the six bodies.</p>\
+<p>Hinge forces from the Newton&ndash;Euler equations of each body (eq. 29&ndash;35): cylinder block and rod (pins, sliding-pair force and moment), mast (B), pin E (&Sigma; = 0), frame (C). Real cylinder forces: rear F2/2, front F1/(2cos&gamma;).</p>",
+    capabilities: Capabilities::BASIC,
+};
+
+/// Everything the equations give at one state.
+#[derive(Clone, Copy, Debug)]
+pub struct MechState {
+    pub qdd: Vector2<f64>,
+    pub posture: Posture,
+    pub rates: Vector2<f64>,
+    pub stop: Vector2<f64>,
+    pub hinges: HingeForces,
+}
+
+#[derive(Clone, Debug)]
+pub struct PileMechanics {
+    pub mech: Mechanism,
+    stop: EndStop,
+    d_min: [f64; 2],
+    d_max: [f64; 2],
+    cos_gamma: f64,
+    y: SVector<f64, 4>,
+    solver: Rosenbrock23<4>,
+}
+
+impl PileMechanics {
+    pub fn new(v: &Values) -> Result<Self, String> {
+        let geo = Geometry { b: Vector2::new(v.real(vr::BX), v.real(vr::BY)), d: Vector2::new(v.real(vr::DX), v.real(vr::DY)), ce: v.real(vr::CE), ba: v.real(vr::BA) };
+        let g = |i: u32| v.real(i);
+        let mass = MassProperties {
+            m: [g(vr::M1), g(vr::M2), g(vr::M3), g(vr::M4), g(vr::M5), g(vr::M6)],
+            inertia: [g(vr::I1), g(vr::I2), g(vr::I3), g(vr::I4), g(vr::I5), g(vr::I6)],
+            r: [g(vr::R1), g(vr::R2), g(vr::R3), g(vr::R4), g(vr::R5), g(vr::R6)],
+            gravity: g(vr::G),
+        };
+        if mass.inertia[0] <= mass.m[0] * mass.r[0] * mass.r[0] {
+            return Err(format!("mast.inertia_B = {} kg.m2 must exceed mast.mass * mast.cg_distance^2 = {} kg.m2", mass.inertia[0], mass.m[0] * mass.r[0] * mass.r[0]));
+        }
+        if mass.inertia[3] <= mass.m[3] * mass.r[3] * mass.r[3] {
+            return Err(format!("frame.inertia_C = {} kg.m2 must exceed frame.mass * frame.cg_distance^2", mass.inertia[3]));
+        }
+        let mech = Mechanism { geo, mass };
+        let d_max = [g(vr::D1MAX), g(vr::D2MAX)];
+        let d_min = [d_max[0] - g(vr::S1), d_max[1] - g(vr::S2)];
+        if d_min[0] <= 0.0 || d_min[1] <= 0.0 {
+            return Err("front.stroke / rear.stroke must be shorter than the extended lengths".into());
+        }
+        for (name, x, s) in [("front.initial_retraction", g(vr::X10), g(vr::S1)), ("rear.initial_retraction", g(vr::X20), g(vr::S2))] {
+            if x > s {
+                return Err(format!("{} = {} m exceeds the stroke {} m", name, x, s));
+            }
+        }
+        // Every posture of the workspace must be assemblable.
+        for &d1 in &[d_min[0], d_max[0]] {
+            for &d2 in &[d_min[1], d_max[1]] {
+                if mech.angles(d1, d2).is_none() {
+                    return Err(format!("geometry does not close at d1 = {:.3} m, d2 = {:.3} m", d1, d2));
+                }
+            }
+        }
+        let mut m = PileMechanics {
+            mech,
+            stop: EndStop { stiffness: g(vr::STOP_K), damping: g(vr::STOP_D) },
+            d_min,
+            d_max,
+            cos_gamma: g(vr::GAMMA).cos(),
+            y: SVector::<f64, 4>::zeros(),
+            solver: Rosenbrock23::new(Tolerances::from_nominal(g(vr::RTOL), [1.0, 1.0, 0.01, 0.01]), 0.05),
+        };
+        m.y = m.initial_state(v);
+        Ok(m)
+    }
+
+    fn initial_state(&self, v: &Values) -> SVector<f64, 4> {
+        let d1 = self.d_max[0] - v.real(vr::X10);
+        let d2 = self.d_max[1] - v.real(vr::X20);
+        let (a, b) = self.mech.angles(d1, d2).unwrap_or((0.0, 0.0));
+        SVector::<f64, 4>::new(a, b, 0.0, 0.0)
+    }
+
+    pub fn d_min(&self) -> [f64; 2] {
+        self.d_min
+    }
+    pub fn d_max(&self) -> [f64; 2] {
+        self.d_max
+    }
+    pub fn state(&self) -> SVector<f64, 4> {
+        self.y
+    }
+
+    /// End-stop forces (planar, positive pushing) at lengths `d` and rates `dd`.
+    pub fn stop_forces(&self, d: [f64; 2], dd: [f64; 2]) -> Vector2<f64> {
+        let mut f = Vector2::zeros();
+        for i in 0..2 {
+            f[i] = self.stop.force(self.d_min[i] - d[i], -dd[i]) - self.stop.force(d[i] - self.d_max[i], dd[i]);
+        }
+        f
+    }
+
+    /// Equations at state y under planar pair forces `f`.
+    pub fn evaluate(&self, y: &SVector<f64, 4>, f: &Vector2<f64>) -> MechState {
+        let p = self.mech.posture(y[0], y[1]);
+        let qd = Vector2::new(y[2], y[3]);
+        let rates = Vector2::new(p.d1.velocity(&qd), p.d2.velocity(&qd));
+        let stop = self.stop_forces([p.d1.v, p.d2.v], [rates[0], rates[1]]);
+        let ft = f + stop;
+        let qdd = self.mech.acceleration(&p, &qd, &ft);
+        let hinges = self.mech.hinge_forces(&p, &qd, &qdd, &ft);
+        MechState { qdd, posture: p, rates, stop, hinges }
+    }
+
+    pub fn rhs(&self, y: &SVector<f64, 4>, f: &Vector2<f64>) -> SVector<f64, 4> {
+        let p = self.mech.posture(y[0], y[1]);
+        let qd = Vector2::new(y[2], y[3]);
+        let rates = [p.d1.velocity(&qd), p.d2.velocity(&qd)];
+        let ft = f + self.stop_forces([p.d1.v, p.d2.v], rates);
+        let qdd = self.mech.acceleration(&p, &qd, &ft);
+        SVector::<f64, 4>::new(y[2], y[3], qdd[0], qdd[1])
+    }
+
+    fn forces(v: &Values) -> Vector2<f64> {
+        Vector2::new(v.real(vr::F1), v.real(vr::F2))
+    }
+
+    fn write_outputs(&self, v: &mut Values, f: &Vector2<f64>) {
+        let s = self.evaluate(&self.y, f);
+        let p = &s.posture;
+        v.set_real(vr::V1, s.rates[0]);
+        v.set_real(vr::V2, s.rates[1]);
+        v.set_real(vr::X1, p.d1.v - self.d_min[0]);
+        v.set_real(vr::X2, p.d2.v - self.d_min[1]);
+        v.set_real(vr::L1, p.d1.v);
+        v.set_real(vr::L2, p.d2.v);
+        v.set_real(vr::ALPHA, self.y[0]);
+        v.set_real(vr::BETA, self.y[1]);
+        v.set_real(vr::ALPHA_D, self.y[2]);
+        v.set_real(vr::BETA_D, self.y[3]);
+        v.set_real(vr::ALPHA_DD, s.qdd[0]);
+        v.set_real(vr::BETA_DD, s.qdd[1]);
+        let h = &s.hinges;
+        for (hv, ids) in [(h.a, [vr::HAX, vr::HAY, vr::HA]), (h.b, [vr::HBX, vr::HBY, vr::HB]), (h.c, [vr::HCX, vr::HCY, vr::HC]), (h.d, [vr::HDX, vr::HDY, vr::HD]), (h.e, [vr::HEX, vr::HEY, vr::HE])] {
+            v.set_real(ids[0], hv.x);
+            v.set_real(ids[1], hv.y);
+            v.set_real(ids[2], hv.norm());
+        }
+        let u1 = Vector2::new(p.phi1.v.cos(), p.phi1.v.sin());
+        let u2 = Vector2::new(p.phi2.v.cos(), p.phi2.v.sin());
+        let ece = p.e.v / p.e.v.norm();
+        v.set_real(vr::HA_S, -h.a.dot(&u1));
+        v.set_real(vr::HD_S, -h.d.dot(&u2));
+        v.set_real(vr::HC_S, -h.c.dot(&ece));
+        let ft = f + s.stop;
+        v.set_real(vr::DRV1, -ft[0] / (2.0 * self.cos_gamma));
+        v.set_real(vr::DRV2, -ft[1] / 2.0);
+        v.set_real(vr::RES_M, h.residual_mast);
+        v.set_real(vr::RES_F, h.residual_frame);
+        v.set_real(vr::GROUND_Y, h.b.y + h.c.y + h.d.y);
+    }
+}
+
+impl Model for PileMechanics {
+    fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
+        self.y = self.initial_state(v);
+        let hold = self.mech.static_forces(self.y[0], self.y[1]);
+        v.set_real(vr::HOLD1, hold[0]);
+        v.set_real(vr::HOLD2, hold[1]);
+        v.set_real(vr::ALPHA0, self.y[0]);
+        self.write_outputs(v, &Self::forces(v));
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let f = Self::forces(v);
+        let mut y = self.y;
+        let this = &*self;
+        let mut rhs = |_t: f64, y: &SVector<f64, 4>| this.rhs(y, &f);
+        let mut solver = self.solver.clone();
+        let r = solver.integrate(&mut rhs, time, time + step, &mut y);
+        self.solver = solver;
+        self.y = y;
+        self.write_outputs(v, &f);
+        match r {
+            Ok(()) => StepOutcome::Ok,
+            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+
+    fn evaluate_outputs(&self, _time: f64, v: &mut Values) -> Result<(), String> {
+        self.write_outputs(v, &Self::forces(v));
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.y.as_slice());
+        out.push(self.solver.h_next);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        if d.len() != 5 {
+            return Err(format!("mechanics state has {} numbers, expected 5", d.len()));
+        }
+        self.y = SVector::<f64, 4>::from_column_slice(&d[..4]);
+        self.solver.h_next = d[4];
+        Ok(())
+    }
+}
