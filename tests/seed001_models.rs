@@ -1,0 +1,355 @@
+//! Seed-001 models (2-DOF pile-driver luffing mechanism and its load-sensing drive) through the
+//! component API and the FMI layer: kinematic identities, Jacobian/Hessian against finite
+//! differences, statics and Newton–Euler consistency, hydraulic hand checks and the three
+//! retraction strategies.
+
+use crane_fmu::components::luffing_2dof::{Geometry, MassProperties, Mechanism};
+use crane_fmu::fmi::instance::{Instance, Logger, Status};
+use crane_fmu::fmi::model::ModelInfo;
+use crane_fmu::models::{pile_luffing_drive as drv, pile_luffing_mechanics as mch};
+use nalgebra::Vector2;
+
+fn mechanism() -> Mechanism {
+    Mechanism {
+        geo: Geometry { b: Vector2::new(0.688, 0.735), d: Vector2::new(-3.069, 1.661), ce: 4.876, ba: 18.951 },
+        mass: MassProperties {
+            m: [8000.0, 1200.0, 600.0, 1500.0, 600.0, 1200.0],
+            inertia: [2.17e6, 6400.0, 3200.0, 1.19e4, 300.0, 600.0],
+            r: [14.0, 4.0, 4.0, 2.438, 1.2, 1.2],
+            gravity: 9.81,
+        },
+    }
+}
+const D_MAX: [f64; 2] = [19.6212, 4.756];
+const STROKE: [f64; 2] = [3.84, 2.17];
+
+fn grid() -> Vec<(f64, f64)> {
+    let mut g = vec![];
+    for i in 0..=12 {
+        for k in 0..=12 {
+            g.push((D_MAX[0] - STROKE[0] * i as f64 / 12.0, D_MAX[1] - STROKE[1] * k as f64 / 12.0));
+        }
+    }
+    g
+}
+
+#[test]
+fn forward_and_inverse_kinematics_are_inverse_over_the_workspace() {
+    let m = mechanism();
+    let mut worst: f64 = 0.0;
+    for (d1, d2) in grid() {
+        let (a, b) = m.angles(d1, d2).expect("workspace posture must close");
+        let (l1, l2) = m.lengths(a, b);
+        worst = worst.max((l1 - d1).abs()).max((l2 - d2).abs());
+        // and the other way round
+        let (a2, b2) = m.angles(l1, l2).unwrap();
+        worst = worst.max((a2 - a).abs() * 20.0).max((b2 - b).abs() * 5.0);
+        // the posture jets agree with the plain inverse position
+        let p = m.posture(a, b);
+        worst = worst.max((p.d1.v - l1).abs()).max((p.d2.v - l2).abs());
+    }
+    assert!(worst < 1e-9, "forward∘inverse error {:e} m", worst);
+    // The seed's start and end postures: horizontal, and about vertical after both strokes.
+    let (a0, _) = m.angles(D_MAX[0], D_MAX[1]).unwrap();
+    let (a1, _) = m.angles(D_MAX[0] - STROKE[0], D_MAX[1] - STROKE[1]).unwrap();
+    assert!(a0.to_degrees().abs() < 0.01, "start angle {}", a0.to_degrees());
+    assert!((a1.to_degrees() - 90.0).abs() < 1.5, "end angle {}", a1.to_degrees());
+}
+
+#[test]
+fn jacobian_and_hessian_agree_with_finite_differences() {
+    let m = mechanism();
+    let h = 1e-5;
+    let mut worst_j: f64 = 0.0;
+    let mut worst_h: f64 = 0.0;
+    for (d1, d2) in grid() {
+        let (a, b) = m.angles(d1, d2).unwrap();
+        let p = m.posture(a, b);
+        let q = [a, b];
+        let shifted = |k: usize, s: f64| {
+            let mut qq = q;
+            qq[k] += s;
+            m.posture(qq[0], qq[1])
+        };
+        for k in 0..2 {
+            let (pp, pm) = (shifted(k, h), shifted(k, -h));
+            for (jv, jp, jm) in [(&p.d1, &pp.d1, &pm.d1), (&p.d2, &pp.d2, &pm.d2), (&p.phi1, &pp.phi1, &pm.phi1), (&p.phi2, &pp.phi2, &pm.phi2)] {
+                worst_j = worst_j.max((jv.g[k] - (jp.v - jm.v) / (2.0 * h)).abs());
+                for i in 0..2 {
+                    worst_h = worst_h.max((jv.h[i][k] - (jp.g[i] - jm.g[i]) / (2.0 * h)).abs());
+                }
+            }
+            for b_ in 0..6 {
+                let fd = (pp.cg[b_].v - pm.cg[b_].v) / (2.0 * h);
+                worst_j = worst_j.max((p.cg[b_].g[k] - fd).norm());
+                for i in 0..2 {
+                    worst_h = worst_h.max((p.cg[b_].h[i][k] - (pp.cg[b_].g[i] - pm.cg[b_].g[i]) / (2.0 * h)).norm());
+                }
+            }
+        }
+        // Forward rates: q' = J⁻¹ d', q'' = J⁻¹(d'' − q'ᵀHq') against differences of the forward
+        // position along d(t) = d0 + v t + a t²/2.
+        let (v, acc) = (Vector2::new(-0.0468, -0.0426), Vector2::new(0.01, -0.02));
+        let (qd, qdd) = crane_fmu::components::luffing_2dof::Mechanism::forward_rates(&p, &v, &acc).unwrap();
+        let dt = 1e-3;
+        let at = |t: f64| m.angles(d1 + v[0] * t + 0.5 * acc[0] * t * t, d2 + v[1] * t + 0.5 * acc[1] * t * t).unwrap();
+        let (ap, bp) = at(dt);
+        let (am, bm) = at(-dt);
+        worst_j = worst_j.max((qd[0] - (ap - am) / (2.0 * dt)).abs()).max((qd[1] - (bp - bm) / (2.0 * dt)).abs());
+        worst_h = worst_h.max((qdd[0] - (ap - 2.0 * a + am) / (dt * dt)).abs()).max((qdd[1] - (bp - 2.0 * b + bm) / (dt * dt)).abs());
+    }
+    assert!(worst_j < 1e-7, "Jacobian error {:e}", worst_j);
+    assert!(worst_h < 1e-5, "Hessian error {:e}", worst_h);
+}
+
+#[test]
+fn statics_hinge_forces_balance_gravity_in_every_posture() {
+    let m = mechanism();
+    let weight: f64 = m.mass.m.iter().sum::<f64>() * m.mass.gravity;
+    for (d1, d2) in grid() {
+        let (a, b) = m.angles(d1, d2).unwrap();
+        let f = m.static_forces(a, b);
+        let p = m.posture(a, b);
+        let z = Vector2::zeros();
+        let qdd = m.acceleration(&p, &z, &f);
+        assert!(qdd.norm() < 1e-9, "holding forces do not hold: {:?}", qdd);
+        let h = m.hinge_forces(&p, &z, &qdd, &f);
+        // Sum of moments on the mast about B and on the frame about C, the pin E balance and the
+        // ground reactions against the total weight (independent of the reduced dynamics).
+        assert!(h.residual_mast.abs() < 1e-6 * weight * 20.0, "mast moment residual {}", h.residual_mast);
+        assert!(h.residual_frame.abs() < 1e-6 * weight * 5.0, "frame moment residual {}", h.residual_frame);
+        let ground = h.b + h.c + h.d;
+        assert!((ground.y - weight).abs() < 1e-6 * weight && ground.x.abs() < 1e-6 * weight, "ground {:?} vs weight {}", ground, weight);
+        // Total moment about C of the ground reactions balances the weight's moment.
+        let mut mg = 0.0;
+        for k in 0..6 {
+            mg += p.cg[k].v.x * m.mass.m[k] * m.mass.gravity;
+        }
+        let cross = |r: Vector2<f64>, f: Vector2<f64>| r.x * f.y - r.y * f.x;
+        let mr = cross(m.geo.b, h.b) + cross(m.geo.d, h.d);
+        assert!((mr - mg).abs() < 1e-6 * weight * 20.0, "ground moment {} vs weight moment {}", mr, mg);
+    }
+}
+
+#[test]
+fn newton_euler_hinge_forces_are_consistent_with_the_reduced_dynamics_in_motion() {
+    // Arbitrary rates and forces: the moment balances of mast and frame (not used to solve for
+    // the hinge forces) close only if M, h and Q_g are right.
+    let m = mechanism();
+    for (n, (d1, d2)) in grid().into_iter().enumerate() {
+        let (a, b) = m.angles(d1, d2).unwrap();
+        let p = m.posture(a, b);
+        let qd = Vector2::new(0.02 * ((n % 5) as f64 - 2.0), 0.03 * ((n % 3) as f64 - 1.0));
+        let f = m.static_forces(a, b) + Vector2::new(2e4 * ((n % 7) as f64 - 3.0), -1.5e4 * ((n % 4) as f64 - 1.5));
+        let qdd = m.acceleration(&p, &qd, &f);
+        assert!(qdd.norm() > 1e-4);
+        let h = m.hinge_forces(&p, &qd, &qdd, &f);
+        assert!(h.residual_mast.abs() < 1e-3 && h.residual_frame.abs() < 1e-3, "residuals {} {}", h.residual_mast, h.residual_frame);
+    }
+}
+
+fn instance(info: &'static ModelInfo, params: &[(&str, f64)], ints: &[(&str, i32)]) -> Instance {
+    let mut i = Instance::new(info, "t", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
+    i.setup_experiment(None, 0.0, None);
+    for (n, x) in params {
+        let v = info.var_by_name(n).unwrap_or_else(|| panic!("{}", n));
+        assert_eq!(i.set_real(&[v.vr], &[*x]), Status::Ok, "{}", n);
+    }
+    for (n, x) in ints {
+        let v = info.var_by_name(n).unwrap();
+        assert_eq!(i.set_integer(&[v.vr], &[*x]), Status::Ok, "{}", n);
+    }
+    i.enter_initialization_mode();
+    i
+}
+
+fn get(i: &mut Instance, name: &str) -> f64 {
+    let v = i.info.var_by_name(name).unwrap_or_else(|| panic!("{}", name));
+    let mut y = [0.0];
+    assert_eq!(i.get_real(&[v.vr], &mut y), Status::Ok);
+    y[0]
+}
+fn getb(i: &mut Instance, name: &str) -> bool {
+    let v = i.info.var_by_name(name).unwrap();
+    let mut y = [false];
+    assert_eq!(i.get_boolean(&[v.vr], &mut y), Status::Ok);
+    y[0]
+}
+fn set(i: &mut Instance, name: &str, x: f64) {
+    let v = i.info.var_by_name(name).unwrap_or_else(|| panic!("{}", name));
+    assert!(i.set_real(&[v.vr], &[x]) <= Status::Warning, "{}", name);
+}
+
+const M2D: [&str; 4] = ["front.velocity", "front.position", "rear.velocity", "rear.position"];
+const D2M: [&str; 2] = ["front.force", "rear.force"];
+
+struct Run {
+    t: Vec<f64>,
+    rows: Vec<Vec<f64>>,
+    names: Vec<&'static str>,
+    finish: f64,
+}
+impl Run {
+    fn col(&self, n: &str) -> Vec<f64> {
+        let k = self.names.iter().position(|x| *x == n).unwrap();
+        self.rows.iter().map(|r| r[k]).collect()
+    }
+}
+
+/// Gauss–Seidel co-simulation of the pair (mechanics first), like python/cranemaster.py.
+fn cosim(strategy: i32, stop: f64, h: f64) -> Run {
+    let mut m = instance(&mch::INFO, &[], &[]);
+    let hold = [get(&mut m, "front.holding_force"), get(&mut m, "rear.holding_force")];
+    let mut d = instance(&drv::INFO, &[], &[("strategy", strategy)]);
+    set(&mut d, "front.holding_force", hold[0]);
+    set(&mut d, "rear.holding_force", hold[1]);
+    for n in M2D {
+        let x = get(&mut m, n);
+        set(&mut d, n, x);
+    }
+    for n in D2M {
+        let x = get(&mut d, n);
+        set(&mut m, n, x);
+    }
+    assert_eq!(m.exit_initialization_mode(), Status::Ok);
+    assert_eq!(d.exit_initialization_mode(), Status::Ok);
+    let names = vec!["mast.angle", "frame.angle", "front.position", "rear.position", "front.velocity", "rear.velocity", "hingeA.signed_force", "hingeB.force", "hingeC.signed_force", "hingeD.signed_force", "check.mast_moment_residual", "front.force", "rear.force", "front.rod_pressure", "rear.rod_pressure", "front.cap_pressure", "rear.cap_pressure", "supply.flow"];
+    let mut run = Run { t: vec![], rows: vec![], names: names.clone(), finish: 0.0 };
+    let n = (stop / h).round() as usize;
+    let mut t = 0.0;
+    for k in 0..n {
+        for nm in D2M {
+            let x = get(&mut d, nm);
+            set(&mut m, nm, x);
+        }
+        assert_eq!(m.do_step(t, h), Status::Ok, "mechanics at t = {}", t);
+        for nm in M2D {
+            let x = get(&mut m, nm);
+            set(&mut d, nm, x);
+        }
+        assert_eq!(d.do_step(t, h), Status::Ok, "drive at t = {}", t);
+        t += h;
+        if k % 20 == 0 {
+            let row: Vec<f64> = names.iter().map(|nm| if nm.starts_with("front.force") || nm.starts_with("rear.force") || nm.contains("pressure") || nm.starts_with("supply") { get(&mut d, nm) } else { get(&mut m, nm) }).collect();
+            run.t.push(t);
+            run.rows.push(row);
+        }
+        if getb(&mut d, "luffing.done") {
+            run.finish = get(&mut d, "luffing.finish_time");
+            break;
+        }
+    }
+    run
+}
+
+fn sign_changes(alpha: &[f64], f: &[f64]) -> Vec<f64> {
+    let mut out = vec![];
+    for k in 1..f.len() {
+        if (f[k - 1] < 0.0) != (f[k] < 0.0) {
+            out.push(alpha[k].to_degrees());
+        }
+    }
+    out
+}
+
+#[test]
+fn strategies_luff_the_mast_to_vertical_and_simultaneous_is_fastest() {
+    let mut fin = [0.0; 4];
+    for s in 1..=3 {
+        let r = cosim(s, 160.0, 5e-3);
+        let alpha = r.col("mast.angle");
+        let c = r.col("hingeC.signed_force");
+        let a = r.col("hingeA.signed_force");
+        let dd = r.col("hingeD.signed_force");
+        let amax = alpha.iter().cloned().fold(f64::MIN, f64::max).to_degrees();
+        eprintln!("strategy {}: finish {:.2} s, final alpha {:.2} deg, max {:.2}", s, r.finish, alpha.last().unwrap().to_degrees(), amax);
+        eprintln!("  start A {:.1} D {:.1} C {:.1} B {:.1} kN; end A {:.1} D {:.1} C {:.1} B {:.1}", a[0] / 1e3, dd[0] / 1e3, c[0] / 1e3, r.col("hingeB.force")[0] / 1e3, a.last().unwrap() / 1e3, dd.last().unwrap() / 1e3, c.last().unwrap() / 1e3, r.col("hingeB.force").last().unwrap() / 1e3);
+        eprintln!("  C sign changes at alpha = {:?}", sign_changes(&alpha, &c));
+        eprintln!("  max rod pressures {:.1} {:.1} MPa", r.col("front.rod_pressure").iter().cloned().fold(0.0, f64::max) / 1e6, r.col("rear.rod_pressure").iter().cloned().fold(0.0, f64::max) / 1e6);
+        assert!(r.finish > 0.0, "strategy {} did not finish", s);
+        assert!((alpha.last().unwrap().to_degrees() - 90.0).abs() < 1.5, "strategy {} final angle", s);
+        let res = r.col("check.mast_moment_residual").iter().cloned().fold(0.0, |m: f64, x| m.max(x.abs()));
+        assert!(res < 1.0, "Newton-Euler residual {} N.m", res);
+        // Where the rear and front cylinders are collinear (D, E, A on a line) the frame is loaded
+        // only along C-E by its own weight, so the hinge-C force changes sign there (seed 5.3).
+        let mech = mechanism();
+        let coll: Vec<f64> = alpha.iter().zip(r.col("frame.angle")).map(|(&a, b)| {
+            let p = mech.posture(a, b);
+            let (u, w) = (p.e.v - mech.geo.d, p.a.v - p.e.v);
+            (u.x * w.y - u.y * w.x) / (u.norm() * w.norm())
+        }).collect();
+        let coll_at: Vec<f64> = sign_changes(&alpha, &coll).into_iter().filter(|x| *x < 86.0).collect();
+        let c_at: Vec<f64> = sign_changes(&alpha, &c).into_iter().filter(|x| *x < 86.0).collect();
+        eprintln!("  D-E-A collinear at alpha = {:?}", coll_at);
+        if coll_at.is_empty() {
+            // The reconstructed geometry never passes collinearity in strategies 1 and 3 (the
+            // seed: 32° and 4°): then hinge C must stay in compression until the end.
+            assert!(c_at.is_empty(), "strategy {}: C changes sign at {:?} without collinearity", s, c_at);
+        } else {
+            assert!(!c_at.is_empty() && (c_at[0] - coll_at[0]).abs() < 6.0, "strategy {}: C changes sign at {:?}, collinear at {:?}", s, c_at, coll_at);
+        }
+            fin[s as usize] = r.finish;
+    }
+    // Times: strategies 1 and 2 ≈ 1 s delay + 82 + 51 = 134 s (each pair alone at its speed).
+    // Strategy 3 asks 42.1 + 62.6 L/min > the rated 90 L/min (rear bore 160 mm), so the LS
+    // supply shares its flow (s = 0.859) until the rear pair is in: hand calculation below.
+    let t_fast = 1.0 + 3.84 / 0.0468;
+    let t_seq = t_fast + 2.17 / 0.0426;
+    let q1 = 2.0 * std::f64::consts::PI / 4.0 * (0.14f64.powi(2) - 0.1f64.powi(2)) * 0.0873f64.cos() * 0.0468;
+    let q2 = 2.0 * std::f64::consts::PI / 4.0 * (0.16f64.powi(2) - 0.1f64.powi(2)) * 0.0426;
+    let share = 1.5e-3 / (q1 + q2);
+    let t_rear = 2.17 / (0.0426 * share);
+    let t_shared = 1.0 + t_rear + (3.84 - 0.0468 * share * t_rear) / 0.0468;
+    eprintln!("strategy 3 hand calculation: share {:.4}, {:.2} s", share, t_shared);
+    assert!((fin[3] - t_shared).abs() < 2.0, "strategy 3 took {} s, expected ≈ {}", fin[3], t_shared);
+    for s in 1..=2 {
+        assert!((fin[s] - t_seq).abs() < 4.0, "strategy {} took {} s, expected ≈ {}", s, fin[s], t_seq);
+    }
+    assert!(fin[3] < 0.7 * fin[1] && fin[3] < 0.7 * fin[2]);
+}
+
+
+#[test]
+fn strategy_3_takes_the_seeds_82_s_when_the_supply_covers_both_pairs() {
+    // Same run with a supply that delivers both nominal flows: the front pair alone sets the time.
+    let mut m = instance(&mch::INFO, &[], &[]);
+    let hold = [get(&mut m, "front.holding_force"), get(&mut m, "rear.holding_force")];
+    let mut d = instance(&drv::INFO, &[("supply.rated_flow", 2.0e-3), ("front.holding_force", hold[0]), ("rear.holding_force", hold[1])], &[("strategy", 3)]);
+    assert_eq!(m.exit_initialization_mode(), Status::Ok);
+    assert_eq!(d.exit_initialization_mode(), Status::Ok);
+    let h = 5e-3;
+    let mut t = 0.0;
+    let mut rear_done_alpha = f64::NAN;
+    let mut v_mid = [0.0; 2];
+    while t < 120.0 && !getb(&mut d, "luffing.done") {
+        for nm in D2M {
+            let x = get(&mut d, nm);
+            set(&mut m, nm, x);
+        }
+        assert_eq!(m.do_step(t, h), Status::Ok);
+        for nm in M2D {
+            let x = get(&mut m, nm);
+            set(&mut d, nm, x);
+        }
+        assert_eq!(d.do_step(t, h), Status::Ok);
+        t += h;
+        if (t - 30.0).abs() < h / 2.0 {
+            v_mid = [get(&mut m, "front.velocity"), get(&mut m, "rear.velocity")];
+            // Flow balance at uniform speed: rod flow = 2·A_ann·cos γ·|v| (front), up to the
+            // compressibility term V/β·dp/dt (the rod pressure falls ~0.25 MPa/s: ≈ 1.2 %).
+            let q = get(&mut d, "front.rod_flow");
+            let a_ann = std::f64::consts::PI / 4.0 * (0.14f64.powi(2) - 0.1f64.powi(2));
+            assert!((q - 2.0 * a_ann * 0.0873f64.cos() * (-v_mid[0])).abs() < 0.02 * q, "flow balance {} vs {}", q, 2.0 * a_ann * 0.0873f64.cos() * (-v_mid[0]));
+            assert!(2.0 * a_ann * 0.0873f64.cos() * (-v_mid[0]) > q, "falling pressure must release oil");
+        }
+        if rear_done_alpha.is_nan() && getb(&mut d, "rear.retracted") {
+            rear_done_alpha = get(&mut m, "mast.angle").to_degrees();
+        }
+    }
+    let fin = get(&mut d, "luffing.finish_time");
+    eprintln!("strategy 3 with 120 L/min: {:.2} s, rear in at alpha = {:.1} deg, speeds {:?}", fin, rear_done_alpha, v_mid);
+    assert!((v_mid[0] + 0.0468).abs() < 0.02 * 0.0468 && (v_mid[1] + 0.0426).abs() < 0.02 * 0.0426, "uniform speeds {:?}", v_mid);
+    assert!((fin - (1.0 + 3.84 / 0.0468)).abs() < 1.5, "finish {}", fin);
+    // The seed: the rear pair is in at α = 71°; the reconstructed geometry gives about 70°.
+    assert!((rear_done_alpha - 71.0).abs() < 3.0, "rear done at {}", rear_done_alpha);
+}
