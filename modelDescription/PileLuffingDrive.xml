@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PileLuffingDrive" guid="{91e18476-af36-54f9-c907-ac71d39a0442}" description="Seed 001 pile driver: load-sensing hydraulic drive of the front and rear luffing cylinder pairs with the three retraction strategies; inputs piston motion, outputs the planar pair forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PileLuffingDrive" guid="{6acfa922-5760-ad5a-34e1-1b3750f31cc5}" description="Seed 001 pile driver: load-sensing hydraulic drive of the front and rear luffing cylinder pairs with the three retraction strategies; inputs piston motion, outputs the planar pair forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="pile_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -170,8 +170,8 @@
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="ramp_time" valueReference="28" description="Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="0.5"/>
+    <ScalarVariable name="ramp_time" valueReference="28" description="Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed 2 s: about 4 periods of the 2.3 Hz mast-on-oil mode, which keeps the start impact near the seed&apos;s few per cent)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="front.speed" valueReference="29" description="Uniform retraction speed v1 of the front pair (seed, Section 5.1)" causality="parameter" variability="fixed">

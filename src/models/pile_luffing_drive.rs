@@ -107,7 +107,7 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::TFIN, "luffing.finish_time", "s", "Time at which luffing completed (0 while running)"),
     Var::int_param(vr::STRAT, "strategy", 2, "Retraction strategy: 1 rear pair fully first, then front; 2 front first, then rear; 3 both at once; 0 external valve commands front.command / rear.command"),
     Var::param(vr::T0, "start_delay", 1.0, "s", "Time after the start at which the first valve section opens").min(0.0),
-    Var::param(vr::TAU, "ramp_time", 0.5, "s", "Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed)").positive(),
+    Var::param(vr::TAU, "ramp_time", 2.0, "s", "Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed 2 s: about 4 periods of the 2.3 Hz mast-on-oil mode, which keeps the start impact near the seed's few per cent)").positive(),
     Var::param(vr::VS1, "front.speed", 0.0468, "m/s", "Uniform retraction speed v1 of the front pair (seed, Section 5.1)").positive(),
     Var::param(vr::VS2, "rear.speed", 0.0426, "m/s", "Uniform retraction speed v2 of the rear pair (seed, Section 5.1)").positive(),
     Var::param(vr::DP1, "front.piston_diameter", 0.14, "m", "Front piston diameter (assumed; Table 1 lost)").positive(),
@@ -313,7 +313,9 @@ impl PileDrive {
         if self.strategy == 0 {
             return [inp.command[0].clamp(-1.0, 1.0), inp.command[1].clamp(-1.0, 1.0)];
         }
-        [0, 1].map(|i| if self.done[i] { 0.0 } else { self.profile[i].opening(t, self.t_start[i], x[i]) })
+        // Aim the stop half the done tolerance short of the end stop, so the pair comes to rest on
+        // oil, not on its mechanical stop.
+        [0, 1].map(|i| if self.done[i] { 0.0 } else { self.profile[i].opening(t, self.t_start[i], x[i] - 0.5 * self.done_tol) })
     }
 
     pub fn flows(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2]) -> DriveFlows {
