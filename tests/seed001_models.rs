@@ -388,3 +388,72 @@ fn mechanics_fmu_holds_the_start_and_end_postures_under_its_holding_forces() {
         }
     }
 }
+
+#[test]
+fn external_valve_commands_set_load_independent_speeds_in_both_directions() {
+    // Strategy 0: a third-party controller opens the sections. Retracting (u > 0) the LS valve
+    // makes the speed u·v_i whatever the load (pressure-compensated meter-in). Extending (u < 0)
+    // the tension load overruns: without counterbalance valves the speed is set by the rod-side
+    // meter-out orifice alone, 2·c·A_ann·v = Cd·|u|·A_out·(A_ann/A_cap)·√(2 p_rod/ρ) (hand check),
+    // faster than the meter-in flow, so the cap side runs near cavitation.
+    for (u1, u2, x1, x2) in [(0.5, 0.0, 1.0, 1.0), (0.5, 0.0, 3.0, 0.5), (0.0, 0.8, 2.0, 1.0), (-0.3, 0.0, 1.0, 1.0)] {
+        let mut m = instance(&mch::INFO, &[("front.initial_retraction", x1), ("rear.initial_retraction", x2)], &[]);
+        let hold = [get(&mut m, "front.holding_force"), get(&mut m, "rear.holding_force")];
+        let mut d = instance(&drv::INFO, &[("front.holding_force", hold[0]), ("rear.holding_force", hold[1])], &[("strategy", 0)]);
+        for n in M2D {
+            let x = get(&mut m, n);
+            set(&mut d, n, x);
+        }
+        for n in D2M {
+            let x = get(&mut d, n);
+            set(&mut m, n, x);
+        }
+        assert_eq!(m.exit_initialization_mode(), Status::Ok);
+        assert_eq!(d.exit_initialization_mode(), Status::Ok);
+        set(&mut d, "front.command", u1);
+        set(&mut d, "rear.command", u2);
+        let (h, mut t) = (5e-3, 0.0);
+        let mut v = [0.0; 2];
+        let mut p_rod = [0.0; 2];
+        let mut n_avg = 0.0;
+        for k in 0..3000 {
+            for nm in D2M {
+                let x = get(&mut d, nm);
+                set(&mut m, nm, x);
+            }
+            assert_eq!(m.do_step(t, h), Status::Ok);
+            for nm in M2D {
+                let x = get(&mut m, nm);
+                set(&mut d, nm, x);
+            }
+            assert_eq!(d.do_step(t, h), Status::Ok);
+            t += h;
+            if k >= 2000 {
+                v[0] += get(&mut m, "front.velocity");
+                v[1] += get(&mut m, "rear.velocity");
+                p_rod[0] += get(&mut d, "front.rod_pressure");
+                p_rod[1] += get(&mut d, "rear.rod_pressure");
+                n_avg += 1.0;
+            }
+        }
+        let v = [v[0] / n_avg, v[1] / n_avg];
+        let p_rod = [p_rod[0] / n_avg, p_rod[1] / n_avg];
+        let a_ann = [std::f64::consts::PI / 4.0 * (0.14f64.powi(2) - 0.01), std::f64::consts::PI / 4.0 * (0.16f64.powi(2) - 0.01)];
+        let a_cap = [std::f64::consts::PI / 4.0 * 0.14f64.powi(2), std::f64::consts::PI / 4.0 * 0.16f64.powi(2)];
+        let c = [0.0873f64.cos(), 1.0];
+        let uu = [u1, u2];
+        let want: Vec<f64> = (0..2).map(|i| {
+            if uu[i] >= 0.0 {
+                -uu[i] * [0.0468, 0.0426][i]
+            } else {
+                let q = 0.67 * (-uu[i]) * 5e-5 * a_ann[i] / a_cap[i] * (2.0 * p_rod[i] / 870.0).sqrt();
+                q / (2.0 * c[i] * c[i] * a_ann[i]) // planar rate = real rate / c
+            }
+        }).collect();
+        eprintln!("u = ({}, {}) at x = ({}, {}): v = ({:.5}, {:.5}) m/s, want ({:.5}, {:.5})", u1, u2, x1, x2, v[0], v[1], want[0], want[1]);
+        for i in 0..2 {
+            assert!((v[i] - want[i]).abs() < 0.03 * want[i].abs().max(0.0468), "pair {}: v = {} want {}", i, v[i], want[i]);
+        }
+        assert!(!getb(&mut d, "luffing.done"), "no schedule in strategy 0");
+    }
+}
