@@ -261,7 +261,7 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
                     if st == OK {
                         t = 0.0;
                     }
-                    (st, s != S::Error || true)
+                    (st, true) // legal in every state
                 }
                 15 => {
                     let mut st: b::fmi2FMUstate = std::ptr::null_mut();

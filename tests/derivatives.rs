@@ -7,14 +7,6 @@ use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::fmi::vars::{Causality, Kind};
 use crane_fmu::models::ALL;
 
-fn init(info: &'static ModelInfo) -> Instance {
-    let mut i = Instance::new(info, "d", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
-    i.setup_experiment(None, 0.0, None);
-    i.enter_initialization_mode();
-    assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    i
-}
-
 /// A state in motion: the mechanics lifting at 30 deg, the drive pushing a moving piston.
 fn moving(info: &'static ModelInfo) -> (Instance, f64) {
     let mut i = Instance::new(info, "d", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
@@ -156,5 +148,4 @@ fn input_derivative_equals_the_exact_linear_input_in_the_limit() {
     assert_eq!(i.set_real_input_derivatives(&[ang], &[1], &[1.0]), Status::Error);
     let (mut i, _) = moving(info);
     assert_eq!(i.set_real_input_derivatives(&[fvr], &[2], &[1.0]), Status::Error);
-    let _ = init(info);
 }

@@ -6,6 +6,9 @@ use crane_fmu::fmi::instance::{Instance, Logger, Status};
 use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::models::{crane_drive, crane_mechanics};
 
+mod common;
+use common::*;
+
 fn instance(info: &'static ModelInfo, params: &[(&str, f64)], ints: &[(&str, i32)], bools: &[(&str, bool)]) -> Instance {
     let mut i = Instance::new(info, "t", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
     i.setup_experiment(None, 0.0, None);
@@ -26,24 +29,8 @@ fn instance(info: &'static ModelInfo, params: &[(&str, f64)], ints: &[(&str, i32
     i
 }
 
-fn get(i: &mut Instance, name: &str) -> f64 {
-    let v = i.info.var_by_name(name).unwrap();
-    let mut y = [0.0];
-    assert_eq!(i.get_real(&[v.vr], &mut y), Status::Ok);
-    y[0]
-}
 
-fn set(i: &mut Instance, name: &str, x: f64) {
-    let v = i.info.var_by_name(name).unwrap();
-    assert!(i.set_real(&[v.vr], &[x]) <= Status::Warning, "{}", name);
-}
 
-fn steps(i: &mut Instance, t: &mut f64, n: usize, h: f64) {
-    for _ in 0..n {
-        assert_eq!(i.do_step(*t, h), Status::Ok, "t = {}", t);
-        *t += h;
-    }
-}
 
 const G: f64 = 9.81;
 const MB: f64 = 8000.0;

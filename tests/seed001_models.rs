@@ -9,6 +9,9 @@ use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::models::{pile_luffing_drive as drv, pile_luffing_mechanics as mch};
 use nalgebra::Vector2;
 
+mod common;
+use common::*;
+
 fn mechanism() -> Mechanism {
     Mechanism {
         geo: Geometry { b: Vector2::new(0.688, 0.735), d: Vector2::new(-3.069, 1.661), ce: 4.876, ba: 18.951 },
@@ -163,22 +166,6 @@ fn instance(info: &'static ModelInfo, params: &[(&str, f64)], ints: &[(&str, i32
     i
 }
 
-fn get(i: &mut Instance, name: &str) -> f64 {
-    let v = i.info.var_by_name(name).unwrap_or_else(|| panic!("{}", name));
-    let mut y = [0.0];
-    assert_eq!(i.get_real(&[v.vr], &mut y), Status::Ok);
-    y[0]
-}
-fn getb(i: &mut Instance, name: &str) -> bool {
-    let v = i.info.var_by_name(name).unwrap();
-    let mut y = [false];
-    assert_eq!(i.get_boolean(&[v.vr], &mut y), Status::Ok);
-    y[0]
-}
-fn set(i: &mut Instance, name: &str, x: f64) {
-    let v = i.info.var_by_name(name).unwrap_or_else(|| panic!("{}", name));
-    assert!(i.set_real(&[v.vr], &[x]) <= Status::Warning, "{}", name);
-}
 
 const M2D: [&str; 4] = ["front.velocity", "front.position", "rear.velocity", "rear.position"];
 const D2M: [&str; 2] = ["front.force", "rear.force"];

@@ -7,6 +7,9 @@ use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::models::{slewing_drive, slewing_mechanics};
 use std::f64::consts::PI;
 
+mod common;
+use common::*;
+
 const RPM: f64 = PI / 30.0;
 
 #[derive(Default, Clone, Copy)]
@@ -36,17 +39,7 @@ fn init(info: &'static ModelInfo, p: P) -> Instance {
     i
 }
 
-fn get(i: &mut Instance, name: &str) -> f64 {
-    let v = i.info.var_by_name(name).unwrap_or_else(|| panic!("no variable {}", name));
-    let mut y = [0.0];
-    assert_eq!(i.get_real(&[v.vr], &mut y), Status::Ok);
-    y[0]
-}
 
-fn set(i: &mut Instance, name: &str, x: f64) {
-    let v = i.info.var_by_name(name).unwrap();
-    assert!(i.set_real(&[v.vr], &[x]) <= Status::Warning, "{}", name);
-}
 
 /// Period of an oscillation from its upward zero crossings about the mean (linear interpolation).
 fn period(t: &[f64], x: &[f64]) -> f64 {

@@ -5,6 +5,9 @@ use crane_fmu::fmi::instance::{Instance, Logger, Status};
 use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::models::{auger_drive, auger_mechanics};
 
+mod common;
+use common::*;
+
 fn init(info: &'static ModelInfo, params: &[(&str, f64)]) -> Instance {
     let mut i = Instance::new(info, "t", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
     i.setup_experiment(None, 0.0, None);
@@ -17,24 +20,8 @@ fn init(info: &'static ModelInfo, params: &[(&str, f64)]) -> Instance {
     i
 }
 
-fn get(i: &mut Instance, name: &str) -> f64 {
-    let v = i.info.var_by_name(name).unwrap();
-    let mut y = [0.0];
-    assert_eq!(i.get_real(&[v.vr], &mut y), Status::Ok);
-    y[0]
-}
 
-fn set(i: &mut Instance, name: &str, x: f64) {
-    let v = i.info.var_by_name(name).unwrap();
-    assert!(i.set_real(&[v.vr], &[x]) <= Status::Warning, "{}", name);
-}
 
-fn steps(i: &mut Instance, t: &mut f64, n: usize, h: f64) {
-    for _ in 0..n {
-        assert_eq!(i.do_step(*t, h), Status::Ok);
-        *t += h;
-    }
-}
 
 #[test]
 fn mechanics_holds_still_under_the_static_cylinder_force() {

@@ -481,8 +481,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: b::fmi2Component, data: *con
         if data.is_null() || state.is_null() {
             return i.fail("fmi2DeSerializeFMUstate", "serializedState or FMUstate is a null pointer");
         }
-        if let Err(s) = i.serialize("fmi2DeSerializeFMUstate") {
-            return s; // state-machine check
+        if let Err(s) = i.check_fmu_state_call("fmi2DeSerializeFMUstate") {
+            return s;
         }
         let bytes = std::slice::from_raw_parts(data as *const u8, size).to_vec();
         if let Err(e) = i.validate_state(&bytes) {

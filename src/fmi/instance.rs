@@ -703,6 +703,11 @@ impl Instance {
         self.check(function, mask::GET_STATUS)
     }
 
+    /// State-machine check for the FMU-state functions that do not touch this instance's state.
+    pub fn check_fmu_state_call(&mut self, function: &str) -> Result<(), Status> {
+        self.check(function, mask::FMU_STATE)
+    }
+
     /// Gate for functions whose capability flag is false: check the state, then refuse.
     pub fn unsupported(&mut self, function: &str, m: u8, why: &str) -> Status {
         if let Err(s) = self.check(function, m) {

@@ -522,7 +522,7 @@ impl Model for CraneMechanics {
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let force = v.real(vr::FORCE);
-        let mut y = self.y.clone();
+        let mut y = std::mem::replace(&mut self.y, DVector::zeros(0));
         let mut solver = std::mem::replace(&mut self.solver, Rosenbrock23Dyn::new(1.0, &[], 1.0));
         let empty = Work { qb: DVector::zeros(0), acc: DVector::zeros(0), kq: DVector::zeros(0) };
         let mut work = std::mem::replace(&mut self.work, empty);
