@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PileLuffingDrive" guid="{6acfa922-5760-ad5a-34e1-1b3750f31cc5}" description="Seed 001 pile driver: load-sensing hydraulic drive of the front and rear luffing cylinder pairs with the three retraction strategies; inputs piston motion, outputs the planar pair forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="pile_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="PileLuffingDrive" guid="{6faef963-a413-e2d1-e1e9-43b75326f6db}" description="Seed 001 pile driver: load-sensing hydraulic drive of the front and rear luffing cylinder pairs with the three retraction strategies; inputs piston motion, outputs the planar pair forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="pile_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -190,8 +190,8 @@
       <Real unit="m" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="rear.piston_diameter" valueReference="33" description="Rear piston diameter (assumed 160 mm: with the reconstructed geometry the rear pair holds about 484 kN at the start, which a 140 mm bore could not lift below 30 MPa)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.16"/>
+    <ScalarVariable name="rear.piston_diameter" valueReference="33" description="Rear piston diameter (assumed, as the front; with the fitted geometry the rear pair holds at most about 300 kN quasi-statically, 20 MPa rod side)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.14"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="rear.rod_diameter" valueReference="34" description="Rear rod diameter (assumed)" causality="parameter" variability="fixed">
@@ -210,8 +210,8 @@
       <Real unit="rad" displayUnit="deg" min="0.0" max="0.5" start="0.0873"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="cylinder.dead_volume" valueReference="38" description="Dead volume of each chamber incl. hose (per cylinder, assumed)" causality="parameter" variability="fixed">
-      <Real unit="m3" displayUnit="L" min="0.0" start="0.003"/>
+    <ScalarVariable name="cylinder.dead_volume" valueReference="38" description="Dead volume of each chamber incl. hose (per cylinder, assumed: about 20 m of 1 inch hose up a 30 m mast; with 3 L the nearly empty, locked cap chambers at the end of luffing make a mode too stiff for the 5 ms explicit coupling)" causality="parameter" variability="fixed">
+      <Real unit="m3" displayUnit="L" min="0.0" start="0.01"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="cylinder.friction" valueReference="39" description="Viscous friction per cylinder (assumed)" causality="parameter" variability="fixed">
@@ -263,11 +263,11 @@
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="front.holding_force" valueReference="51" description="Initial planar front force (the mechanics&apos; calculated holding force; sets the initial rod pressure)" causality="parameter" variability="fixed">
-      <Real unit="N" displayUnit="kN" start="-326734.0"/>
+      <Real unit="N" displayUnit="kN" start="-368210.0"/>
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="rear.holding_force" valueReference="52" description="Initial planar rear force (the mechanics&apos; calculated holding force)" causality="parameter" variability="fixed">
-      <Real unit="N" displayUnit="kN" start="-484273.0"/>
+      <Real unit="N" displayUnit="kN" start="-294994.0"/>
     </ScalarVariable>
     <!-- index 54 -->
     <ScalarVariable name="done_tolerance" valueReference="53" description="Remaining stroke below which a pair counts as fully retracted" causality="parameter" variability="fixed">
@@ -277,26 +277,46 @@
     <ScalarVariable name="solver.relative_tolerance" valueReference="54" description="Relative tolerance of the internal Rosenbrock integrator" causality="parameter" variability="fixed">
       <Real min="0.0" max="0.01" start="1e-6"/>
     </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="holding_valves" valueReference="55" description="Dual load-holding (counterbalance) valves on both lines of each pair, each piloted from the opposite line (assumed circuit; the seed does not document its valves). false: the section&apos;s meter-out orifice alone restrains an overrunning load" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="holding.crack_pressure" valueReference="56" description="Crack (spring) setting of the holding valves: about 1.2 x the highest holding pressure of the luffing (24 MPa front rod side), below the 32 MPa port reliefs" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="MPa" min="0.0" start="29000000.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="holding.pilot_ratio" valueReference="57" description="Pilot area ratio of the holding valves (typical 3-8)" causality="parameter" variability="fixed">
+      <Real min="0.0" start="4.0"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="holding.opening_band" valueReference="58" description="Pressure rise from closed to fully open of the holding valves (6 MPa: with 2 MPa the rear valve chatters while it meters the rear pair near vertical)" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="MPa" min="0.0" start="6000000.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="holding.resistance" valueReference="59" description="Laminar resistance of the two holding valves of a pair (in parallel) when fully open: 0.35 MPa at 84 L/min" causality="parameter" variability="fixed">
+      <Real unit="Pa.s/m3" min="0.0" start="250000000.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="8" dependencies="2"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
+      <Unknown index="11" dependencies="3 4 6 7"/>
+      <Unknown index="12" dependencies="3 4 6 7"/>
       <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
+      <Unknown index="14" dependencies="3 4"/>
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies="5"/>
       <Unknown index="17" dependencies=""/>
       <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
+      <Unknown index="19" dependencies="3 4 6 7"/>
+      <Unknown index="20" dependencies="3 4 6 7"/>
       <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
+      <Unknown index="22" dependencies="6 7"/>
       <Unknown index="23" dependencies=""/>
-      <Unknown index="24" dependencies=""/>
+      <Unknown index="24" dependencies="3 4 6 7"/>
       <Unknown index="25" dependencies=""/>
       <Unknown index="26" dependencies=""/>
     </Outputs>

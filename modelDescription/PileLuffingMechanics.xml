@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PileLuffingMechanics" guid="{d2f201d0-647f-c672-f81a-7e74741adce7}" description="Seed 001 pile driver: planar 2-DOF luffing mechanism (mast, luffing frame, front and rear cylinder pairs, hinges A-E); inputs the two planar cylinder forces, outputs piston motion, mast and frame angles and every hinge force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="pile_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="PileLuffingMechanics" guid="{64f5fbb6-5831-d105-d57b-0b0d90ccc0aa}" description="Seed 001 pile driver: planar 2-DOF luffing mechanism (mast, luffing frame, front and rear cylinder pairs, hinges A-E); inputs the two planar cylinder forces, outputs piston motion, mast and frame angles and every hinge force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="pile_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -222,36 +222,36 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="geometry.B_x" valueReference="41" description="Mast hinge B, horizontal coordinate (C = origin). Assumption: the placeholder fit of seed-models.md (Table 1 is lost)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.688"/>
+    <ScalarVariable name="geometry.B_x" valueReference="41" description="Mast hinge B, horizontal coordinate (C = origin); fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.59"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="geometry.B_y" valueReference="42" description="Mast hinge B, vertical coordinate (assumed, placeholder fit)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.735"/>
+    <ScalarVariable name="geometry.B_y" valueReference="42" description="Mast hinge B, vertical coordinate; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0001"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="geometry.D_x" valueReference="43" description="Rear cylinder hinge D, horizontal coordinate (assumed, placeholder fit)" causality="parameter" variability="fixed">
-      <Real unit="m" start="-3.069"/>
+    <ScalarVariable name="geometry.D_x" valueReference="43" description="Rear cylinder hinge D, horizontal coordinate; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" start="-6.0"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="geometry.D_y" valueReference="44" description="Rear cylinder hinge D, vertical coordinate (assumed, placeholder fit)" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.661"/>
+    <ScalarVariable name="geometry.D_y" valueReference="44" description="Rear cylinder hinge D, vertical coordinate; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" start="1.2326"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="geometry.CE" valueReference="45" description="Luffing frame length C-E (assumed, placeholder fit)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="4.876"/>
+    <ScalarVariable name="geometry.CE" valueReference="45" description="Luffing frame length C-E; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="3.7817"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="geometry.BA" valueReference="46" description="Distance B-A along the mast axis (assumed, placeholder fit)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="18.951"/>
+    <ScalarVariable name="geometry.BA" valueReference="46" description="Distance B-A along the mast axis; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="17.273"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="front.extended_length" valueReference="47" description="Planar front length d1 fully extended (assumed: puts the mast horizontal with the rear extended)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="19.6212"/>
+    <ScalarVariable name="front.extended_length" valueReference="47" description="Planar front length d1 fully extended; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="19.7325"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="rear.extended_length" valueReference="48" description="Planar rear length d2 fully extended (assumed, placeholder fit)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="4.756"/>
+    <ScalarVariable name="rear.extended_length" valueReference="48" description="Planar rear length d2 fully extended; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="4.9528"/>
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="front.stroke" valueReference="49" description="Front stroke: 82 s x 0.0468 m/s (derived from the seed&apos;s luffing time)" causality="parameter" variability="fixed">
@@ -274,16 +274,16 @@
       <Real unit="rad" displayUnit="deg" min="0.0" max="0.5" start="0.0873"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="mast.mass" valueReference="54" description="Mast mass m1 (assumed: the end-state hinge-B force 75.6 kN ~ mast weight)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="8000.0"/>
+    <ScalarVariable name="mast.mass" valueReference="54" description="Mast mass m1; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="6635.0943"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="mast.inertia_B" valueReference="55" description="Mast inertia I1B about B (assumed: 30 m slender mast, 6e5 + m1 r1^2)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="2170000.0"/>
+    <ScalarVariable name="mast.inertia_B" valueReference="55" description="Mast inertia I1B about B (assumed slender 30 m mast: m1 (r1^2 + L^2/12))" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="1840000.0"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="mast.cg_distance" valueReference="56" description="Centroid distance r1 from B along the mast (assumed)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="14.0"/>
+    <ScalarVariable name="mast.cg_distance" valueReference="56" description="Centroid distance r1 from B along the mast; fitted to the seed&apos;s switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="14.2256"/>
     </ScalarVariable>
     <!-- index 58 -->
     <ScalarVariable name="front.block_mass" valueReference="57" description="Mass m2 of the two front cylinder blocks (assumed 0.6 t each)" causality="parameter" variability="fixed">
@@ -315,11 +315,11 @@
     </ScalarVariable>
     <!-- index 65 -->
     <ScalarVariable name="frame.inertia_C" valueReference="64" description="Frame inertia I4C about C (assumed: slender bar m4 CE^2/3)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="11900.0"/>
+      <Real unit="kg.m2" min="0.0" start="7150.0"/>
     </ScalarVariable>
     <!-- index 66 -->
     <ScalarVariable name="frame.cg_distance" valueReference="65" description="Centroid distance r4 of the frame from C along C-E (assumed: mid-length)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="2.438"/>
+      <Real unit="m" min="0.0" start="1.8908"/>
     </ScalarVariable>
     <!-- index 67 -->
     <ScalarVariable name="rear.rod_mass" valueReference="66" description="Mass m5 of the two rear rods (assumed 0.3 t each)" causality="parameter" variability="fixed">

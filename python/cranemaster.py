@@ -219,11 +219,13 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     record(0.0)
     t = 0.0
     force_vr = [drive.vr[n] for n in d2m if n == "cylinder.force"]
-    vel_name = "cylinder.velocity" if "cylinder.velocity" in m2d else None
+    # piston velocities the drive interpolates (seed 001 has two channels)
+    vel_names = [n for n in ("cylinder.velocity", "front.velocity", "rear.velocity") if n in m2d]
 
     def set_derivs(dst, names, src):
         # first derivatives of the coupling outputs that have them
-        names = [n for n in names if n in ("cylinder.force", "cylinder.velocity", "cylinder.position", "boom.angle")]
+        names = [n for n in names if n in ("cylinder.force", "cylinder.velocity", "cylinder.position", "boom.angle",
+                                           "front.force", "rear.force", "front.velocity", "rear.velocity")]
         if not names:
             return
         d = src.fmu.getRealOutputDerivatives([src.vr[n] for n in names], [1] * len(names))
@@ -238,7 +240,7 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             mech.set_by_name(um)
             set_derivs(mech, d2m, drive)
             drive.set_by_name(ud)
-            set_derivs(drive, [vel_name] if vel_name else [], mech)
+            set_derivs(drive, vel_names, mech)
             mech.fmu.doStep(t, step)
             drive.fmu.doStep(t, step)
         elif scheme == "gauss-seidel-interpolated":
@@ -248,8 +250,9 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             mech.fmu.doStep(t, step)
             ud1 = mech.get(m2d)
             drive.set_by_name(ud0)
-            if vel_name:
-                drive.fmu.setRealInputDerivatives([drive.vr[vel_name]], [1], [(ud1[vel_name] - ud0[vel_name]) / step])
+            if vel_names:
+                drive.fmu.setRealInputDerivatives([drive.vr[n] for n in vel_names], [1] * len(vel_names),
+                                                  [(ud1[n] - ud0[n]) / step for n in vel_names])
             drive.fmu.doStep(t, step)
             # the drive's force output at t+h used the interpolated velocity at t+h
             drive.set_by_name(ud1)

@@ -42,7 +42,7 @@ SEED = {
 
 
 def run_strategy(strategy: int, step: float = 5e-3, stop_time: float = 160.0, record_every: float = 0.1,
-                 drive_params: dict | None = None):
+                 drive_params: dict | None = None, scheme: str = "gauss-seidel"):
     mech = cranemaster.Slave(cranemaster.fmu_path(MECH))
     drive = cranemaster.Slave(cranemaster.fmu_path(DRIVE))
     dp = {"strategy": strategy}
@@ -56,7 +56,7 @@ def run_strategy(strategy: int, step: float = 5e-3, stop_time: float = 160.0, re
         return state["n"] * record_every > 5.0
 
     try:
-        res = cranemaster.cosimulate(mech, drive, stop_time, step, scheme="gauss-seidel", drive_params=dp,
+        res = cranemaster.cosimulate(mech, drive, stop_time, step, scheme=scheme, drive_params=dp,
                                      record_every=record_every, stop_when=stop_when)
     finally:
         mech.free()

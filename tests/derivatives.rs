@@ -16,7 +16,9 @@ fn moving(info: &'static ModelInfo) -> (Instance, f64) {
     }
     i.enter_initialization_mode();
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    for (n, x) in [("cylinder.force", 2.9e5), ("cylinder.velocity", 0.008), ("cylinder.position", 0.5)] {
+    // seed 001 (two channels): pair forces a little above holding, pistons extending slowly
+    let seed001 = [("front.force", -4.0e5), ("rear.force", -3.2e5), ("front.velocity", 0.01), ("rear.velocity", 0.01), ("front.position", 2.0), ("rear.position", 1.0)];
+    for (n, x) in [("cylinder.force", 2.9e5), ("cylinder.velocity", 0.008), ("cylinder.position", 0.5)].into_iter().chain(seed001) {
         if let Some(v) = info.var_by_name(n).filter(|v| v.causality == Causality::Input) {
             i.set_real(&[v.vr], &[x]);
         }
@@ -97,7 +99,14 @@ fn directional_derivatives_match_finite_differences_and_declared_dependencies() 
                 assert!(i.set_real(&[u.vr], &[ut]) <= Status::Warning);
                 let y1 = get(&mut i, y.vr);
                 i.deserialize("t", &bytes);
-                let fd = (y1 - y0) / (ut - u0);
+                // central where the range allows (outputs such as force magnitudes are not linear)
+                let mut fd = (y1 - y0) / (ut - u0);
+                if u0 - du >= lo && u0 + du <= hi {
+                    assert!(i.set_real(&[u.vr], &[u0 - du]) <= Status::Warning);
+                    let ym = get(&mut i, y.vr);
+                    i.deserialize("t", &bytes);
+                    fd = (y1 - ym) / (2.0 * du);
+                }
                 let scale = d[0].abs().max(fd.abs());
                 assert!((fd - d[0]).abs() <= 1e-4 * scale + 1e-9, "{}: d{}/d{} = {} vs FD {}", info.model_name, y.name, u.name, d[0], fd);
             }

@@ -11,6 +11,7 @@ pub mod elastic_rope;
 pub mod end_stop;
 pub mod flexible_boom;
 pub mod luffing_2dof;
+pub mod load_holding;
 pub mod luffing_boom;
 pub mod ls_valve;
 pub mod orifice;

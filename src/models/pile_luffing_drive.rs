@@ -9,7 +9,10 @@
 //! parameter, or external commands (strategy 0). Inputs: planar piston velocities and stroke
 //! positions from the mechanics FMU; outputs: the planar pair forces.
 
+use crate::components::check_valve::CheckValve;
+use crate::components::counterbalance_valve::CounterbalanceValve;
 use crate::components::cylinder::Cylinder;
+use crate::components::load_holding::LoadHolding;
 use crate::components::ls_valve::LsValveSection;
 use crate::components::orifice::Orifice;
 use crate::components::relief_valve::ReliefValve;
@@ -76,7 +79,17 @@ pub mod vr {
     pub const HOLD2: u32 = 52;
     pub const XTOL: u32 = 53;
     pub const RTOL: u32 = 54;
+    pub const HV: u32 = 55;
+    pub const HCRACK: u32 = 56;
+    pub const HPILOT: u32 = 57;
+    pub const HBAND: u32 = 58;
+    pub const HRES: u32 = 59;
 }
+
+const OWN1: &[u32] = &[vr::X1, vr::U1];
+const OWN2: &[u32] = &[vr::X2, vr::U2];
+/// Meter-in flows share the rated supply: they depend on both sections' openings.
+const BOTH: &[u32] = &[vr::X1, vr::U1, vr::X2, vr::U2];
 
 pub static VARIABLES: &[Var] = &[
     Var::time(vr::TIME),
@@ -89,20 +102,20 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::F1, "front.force", "N", "Planar force of the front cylinder pair, positive pushing (extending): 2c(p_cap A_cap - p_rod A_ann - r_f v), c = cos(gamma)").display("kN").depends(&[vr::V1]),
     Var::output(vr::PC1, "front.cap_pressure", "Pa", "Cap-side pressure of the front pair (gauge)").display("MPa"),
     Var::output(vr::PR1, "front.rod_pressure", "Pa", "Rod-side pressure of the front pair (gauge)").display("MPa"),
-    Var::output(vr::QI1, "front.rod_flow", "m3/s", "Valve flow into the front rod chambers (pair)").display("L/min"),
-    Var::output(vr::QO1, "front.cap_flow", "m3/s", "Valve flow into the front cap chambers (pair; negative = meter-out to tank)").display("L/min"),
+    Var::output(vr::QI1, "front.rod_flow", "m3/s", "Valve flow into the front rod chambers (pair)").display("L/min").depends(BOTH),
+    Var::output(vr::QO1, "front.cap_flow", "m3/s", "Valve flow into the front cap chambers (pair; negative = meter-out to tank)").display("L/min").depends(BOTH),
     Var::output(vr::QR1, "front.relief_flow", "m3/s", "Flow of the front secondary relief valves to tank").display("L/min"),
-    Var::output(vr::OP1, "front.opening", "", "Opening of the front valve section (positive retracting)"),
+    Var::output(vr::OP1, "front.opening", "", "Opening of the front valve section (positive retracting)").depends(OWN1),
     Var::bool_output(vr::DONE1, "front.retracted", "The front pair has completed its retraction (latched at communication points)"),
     Var::output(vr::F2, "rear.force", "N", "Planar force of the rear cylinder pair, positive pushing (extending): 2c(p_cap A_cap - p_rod A_ann - r_f v), c = 1").display("kN").depends(&[vr::V2]),
     Var::output(vr::PC2, "rear.cap_pressure", "Pa", "Cap-side pressure of the rear pair (gauge)").display("MPa"),
     Var::output(vr::PR2, "rear.rod_pressure", "Pa", "Rod-side pressure of the rear pair (gauge)").display("MPa"),
-    Var::output(vr::QI2, "rear.rod_flow", "m3/s", "Valve flow into the rear rod chambers (pair)").display("L/min"),
-    Var::output(vr::QO2, "rear.cap_flow", "m3/s", "Valve flow into the rear cap chambers (pair; negative = meter-out to tank)").display("L/min"),
+    Var::output(vr::QI2, "rear.rod_flow", "m3/s", "Valve flow into the rear rod chambers (pair)").display("L/min").depends(BOTH),
+    Var::output(vr::QO2, "rear.cap_flow", "m3/s", "Valve flow into the rear cap chambers (pair; negative = meter-out to tank)").display("L/min").depends(BOTH),
     Var::output(vr::QR2, "rear.relief_flow", "m3/s", "Flow of the rear secondary relief valves to tank").display("L/min"),
-    Var::output(vr::OP2, "rear.opening", "", "Opening of the rear valve section (positive retracting)"),
+    Var::output(vr::OP2, "rear.opening", "", "Opening of the rear valve section (positive retracting)").depends(OWN2),
     Var::bool_output(vr::DONE2, "rear.retracted", "The rear pair has completed its retraction (latched at communication points)"),
-    Var::output(vr::QP, "supply.flow", "m3/s", "Flow delivered by the load-sensing supply (sum of the meter-in flows)").display("L/min"),
+    Var::output(vr::QP, "supply.flow", "m3/s", "Flow delivered by the load-sensing supply (sum of the meter-in flows)").display("L/min").depends(BOTH),
     Var::bool_output(vr::DONE, "luffing.done", "Both pairs have completed their retraction"),
     Var::output(vr::TFIN, "luffing.finish_time", "s", "Time at which luffing completed (0 while running)"),
     Var::int_param(vr::STRAT, "strategy", 2, "Retraction strategy: 1 rear pair fully first, then front; 2 front first, then rear; 3 both at once; 0 external valve commands front.command / rear.command"),
@@ -112,12 +125,12 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::VS2, "rear.speed", 0.0426, "m/s", "Uniform retraction speed v2 of the rear pair (seed, Section 5.1)").positive(),
     Var::param(vr::DP1, "front.piston_diameter", 0.14, "m", "Front piston diameter (assumed; Table 1 lost)").positive(),
     Var::param(vr::DR1, "front.rod_diameter", 0.1, "m", "Front rod diameter (assumed)").positive(),
-    Var::param(vr::DP2, "rear.piston_diameter", 0.16, "m", "Rear piston diameter (assumed 160 mm: with the reconstructed geometry the rear pair holds about 484 kN at the start, which a 140 mm bore could not lift below 30 MPa)").positive(),
+    Var::param(vr::DP2, "rear.piston_diameter", 0.14, "m", "Rear piston diameter (assumed, as the front; with the fitted geometry the rear pair holds at most about 300 kN quasi-statically, 20 MPa rod side)").positive(),
     Var::param(vr::DR2, "rear.rod_diameter", 0.1, "m", "Rear rod diameter (assumed)").positive(),
     Var::param(vr::S1, "front.stroke", 3.84, "m", "Front planar stroke (derived from 82 s x v1)").positive(),
     Var::param(vr::S2, "rear.stroke", 2.17, "m", "Rear planar stroke (derived from 51 s x v2)").positive(),
     Var::param(vr::GAMMA, "front.angle_to_plane", 0.0873, "rad", "Angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg): real stroke rate = cos(gamma) x planar rate").range(0.0, 0.5).display("deg"),
-    Var::param(vr::VD, "cylinder.dead_volume", 0.003, "m3", "Dead volume of each chamber incl. hose (per cylinder, assumed)").positive().display("L"),
+    Var::param(vr::VD, "cylinder.dead_volume", 0.01, "m3", "Dead volume of each chamber incl. hose (per cylinder, assumed: about 20 m of 1 inch hose up a 30 m mast; with 3 L the nearly empty, locked cap chambers at the end of luffing make a mode too stiff for the 5 ms explicit coupling)").positive().display("L"),
     Var::param(vr::RF, "cylinder.friction", 20000.0, "N.s/m", "Viscous friction per cylinder (assumed)").min(0.0),
     Var::param(vr::BETA, "oil.bulk_modulus", 1200000000.0, "Pa", "Effective bulk modulus of oil and hoses (assumed)").positive().display("MPa"),
     Var::param(vr::RHO, "oil.density", 870.0, "kg/m3", "Oil density").positive(),
@@ -130,10 +143,15 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::PREL, "relief.set_pressure", 32000000.0, "Pa", "Setting of the secondary (port) relief valves of every chamber (assumed)").positive().display("MPa"),
     Var::param(vr::RREL, "relief.resistance", 10000000000.0, "Pa.s/m3", "Flow resistance of the port relief valves above their setting (assumed)").positive(),
     Var::param(vr::PC0, "initial_cap_pressure", 500000.0, "Pa", "Initial pressure of the low-pressure chambers (assumed)").min(0.0).display("MPa"),
-    Var::param(vr::HOLD1, "front.holding_force", -326734.0, "N", "Initial planar front force (the mechanics' calculated holding force; sets the initial rod pressure)").display("kN"),
-    Var::param(vr::HOLD2, "rear.holding_force", -484273.0, "N", "Initial planar rear force (the mechanics' calculated holding force)").display("kN"),
+    Var::param(vr::HOLD1, "front.holding_force", -368210.0, "N", "Initial planar front force (the mechanics' calculated holding force; sets the initial rod pressure)").display("kN"),
+    Var::param(vr::HOLD2, "rear.holding_force", -294994.0, "N", "Initial planar rear force (the mechanics' calculated holding force)").display("kN"),
     Var::param(vr::XTOL, "done_tolerance", 0.001, "m", "Remaining stroke below which a pair counts as fully retracted").positive(),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-06, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Var::bool_param(vr::HV, "holding_valves", true, "Dual load-holding (counterbalance) valves on both lines of each pair, each piloted from the opposite line (assumed circuit; the seed does not document its valves). false: the section's meter-out orifice alone restrains an overrunning load"),
+    Var::param(vr::HCRACK, "holding.crack_pressure", 29000000.0, "Pa", "Crack (spring) setting of the holding valves: about 1.2 x the highest holding pressure of the luffing (24 MPa front rod side), below the 32 MPa port reliefs").positive().display("MPa"),
+    Var::param(vr::HPILOT, "holding.pilot_ratio", 4.0, "", "Pilot area ratio of the holding valves (typical 3-8)").positive(),
+    Var::param(vr::HBAND, "holding.opening_band", 6000000.0, "Pa", "Pressure rise from closed to fully open of the holding valves (6 MPa: with 2 MPa the rear valve chatters while it meters the rear pair near vertical)").positive().display("MPa"),
+    Var::param(vr::HRES, "holding.resistance", 250000000.0, "Pa.s/m3", "Laminar resistance of the two holding valves of a pair (in parallel) when fully open: 0.35 MPa at 84 L/min").positive(),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -148,7 +166,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <p>Retracting (u &gt; 0): Q<sub>rod</sub> = u Q<sub>nom</sub> s &phi;(p<sub>max</sub> &minus; p<sub>rod</sub>), Q<sub>nom</sub> = 2A<sub>ann</sub>c v<sub>i</sub>; Q<sub>cap</sub> = &minus;C<sub>d</sub>uA<sub>out</sub>&radic;(2p<sub>cap</sub>/&rho;); s = min(1, Q<sub>rated</sub>/&Sigma;demand).</p>\
 <p>F<sub>i</sub> = 2c(p<sub>cap</sub>A<sub>cap</sub> &minus; p<sub>rod</sub>A<sub>ann</sub> &minus; r<sub>f</sub>c v).</p>\
 <p>Opening: smoothstep start over &tau;, stop u = &radic;(x/(v&tau;)) (uniform deceleration). Strategy 1: rear, then front; 2: front, then rear; 3: both; 0: external.</p>",
-    capabilities: Capabilities::BASIC,
+    capabilities: Capabilities::COUPLING,
 };
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -175,6 +193,8 @@ pub struct PileDrive {
     pub cos: [f64; 2],
     pub valve: [LsValveSection; 2],
     pub profile: [RetractionProfile; 2],
+    /// Load-holding valves (the same on both pairs), `None` when disabled.
+    pub holding: Option<LoadHolding>,
     relief: ReliefValve,
     oil: Volume,
     rated_flow: f64,
@@ -223,7 +243,17 @@ impl PileDrive {
             }
         });
         let tau = g(vr::TAU);
+        let cb = CounterbalanceValve {
+            crack_pressure: g(vr::HCRACK),
+            pilot_ratio: g(vr::HPILOT),
+            opening_band: g(vr::HBAND),
+            resistance: g(vr::HRES),
+            // free flow into the chamber is modelled by the meter-in flow itself
+            check: CheckValve { cracking_pressure: 1e12, resistance: 1.0 },
+        };
+        let holding = if v.boolean(vr::HV) { Some(LoadHolding { cap: cb, rod: cb }) } else { None };
         let mut d = PileDrive {
+            holding,
             cyl,
             cos,
             valve,
@@ -324,7 +354,10 @@ impl PileDrive {
         let share = if demand > self.rated_flow { self.rated_flow / demand } else { 1.0 };
         let mut q = DriveFlows { opening: u, ..Default::default() };
         for i in 0..2 {
-            let (qc, qr) = self.valve[i].flows(u[i], share, p[2 * i], p[2 * i + 1]);
+            let (qc, qr) = match &self.holding {
+                Some(h) => h.flows(&self.valve[i], u[i], share, p[2 * i], p[2 * i + 1]),
+                None => self.valve[i].flows(u[i], share, p[2 * i], p[2 * i + 1]),
+            };
             q.cap[i] = qc;
             q.rod[i] = qr;
             q.supply += qc.max(0.0) + qr.max(0.0);
@@ -394,16 +427,21 @@ impl Model for PileDrive {
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let inp = Self::inputs(v);
+        let dv = [v.real_derivative(vr::V1), v.real_derivative(vr::V2)];
         self.update_schedule(time, &inp);
         let mut p = self.p;
         let mut solver = self.solver.clone();
         let this = &*self;
-        // Positions follow the held velocities inside the step (chamber volumes consistent
-        // with the piston flows).
+        // Positions follow the velocities inside the step (chamber volumes consistent with the
+        // piston flows); the velocities are held or extrapolated with their derivatives.
+        let motion = move |tau: f64| {
+            let vel = [inp.velocity[0] + dv[0] * tau, inp.velocity[1] + dv[1] * tau];
+            let x = [0, 1].map(|i| inp.position[i] + inp.velocity[i] * tau + 0.5 * dv[i] * tau * tau);
+            (x, vel)
+        };
         let mut f = |t: f64, p: &SVector<f64, 4>| {
-            let tau = t - time;
-            let x = [inp.position[0] + inp.velocity[0] * tau, inp.position[1] + inp.velocity[1] * tau];
-            this.rhs(t, p, &inp, x, inp.velocity)
+            let (x, vel) = motion(t - time);
+            this.rhs(t, p, &inp, x, vel)
         };
         let r = solver.integrate(&mut f, time, time + step, &mut p);
         self.solver = solver;
@@ -412,9 +450,8 @@ impl Model for PileDrive {
             Ok(()) => time + step,
             Err((_, t)) => *t,
         };
-        let tau = t_end - time;
-        let x = [inp.position[0] + inp.velocity[0] * tau, inp.position[1] + inp.velocity[1] * tau];
-        self.write_outputs(t_end, v, &inp, x);
+        let (x, vel) = motion(t_end - time);
+        self.write_outputs(t_end, v, &DriveInputs { velocity: vel, ..inp }, x);
         match r {
             Ok(()) => StepOutcome::Ok,
             Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
@@ -425,6 +462,29 @@ impl Model for PileDrive {
         let inp = Self::inputs(v);
         self.write_outputs(time, v, &inp, inp.position);
         Ok(())
+    }
+
+    /// First time derivatives of the pressures (the state equations) and of the pair forces:
+    /// dF_i/dt = 2c(A_cap p'_cap − A_ann p'_rod − r_f c v'_i), v'_i from the input derivative.
+    fn output_derivative(&self, time: f64, v: &Values, id: u32, order: i32) -> Result<f64, String> {
+        if order != 1 {
+            return Err(format!("derivative order {} not available", order));
+        }
+        let inp = Self::inputs(v);
+        let dp = self.rhs(time, &self.p, &inp, inp.position, inp.velocity);
+        let force_rate = |i: usize, vd: u32| {
+            let c = &self.cyl[i];
+            2.0 * self.cos[i] * (c.cap_area() * dp[2 * i] - c.annulus_area() * dp[2 * i + 1] - c.friction * self.cos[i] * v.real_derivative(vd))
+        };
+        Ok(match id {
+            vr::PC1 => dp[0],
+            vr::PR1 => dp[1],
+            vr::PC2 => dp[2],
+            vr::PR2 => dp[3],
+            vr::F1 => force_rate(0, vr::V1),
+            vr::F2 => force_rate(1, vr::V2),
+            _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
+        })
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {

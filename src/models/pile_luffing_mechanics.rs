@@ -140,22 +140,22 @@ pub static VARIABLES: &[Var] = &[
     Var::calculated(vr::HOLD1, "front.holding_force", "N", "Planar front pair force that holds the initial posture at rest (for the drive's initial pressures)").display("kN"),
     Var::calculated(vr::HOLD2, "rear.holding_force", "N", "Planar rear pair force that holds the initial posture at rest").display("kN"),
     Var::calculated(vr::ALPHA0, "mast.initial_angle", "rad", "Mast angle of the initial posture").display("deg"),
-    Var::param(vr::BX, "geometry.B_x", 0.688, "m", "Mast hinge B, horizontal coordinate (C = origin). Assumption: the placeholder fit of seed-models.md (Table 1 is lost)"),
-    Var::param(vr::BY, "geometry.B_y", 0.735, "m", "Mast hinge B, vertical coordinate (assumed, placeholder fit)"),
-    Var::param(vr::DX, "geometry.D_x", -3.069, "m", "Rear cylinder hinge D, horizontal coordinate (assumed, placeholder fit)"),
-    Var::param(vr::DY, "geometry.D_y", 1.661, "m", "Rear cylinder hinge D, vertical coordinate (assumed, placeholder fit)"),
-    Var::param(vr::CE, "geometry.CE", 4.876, "m", "Luffing frame length C-E (assumed, placeholder fit)").positive(),
-    Var::param(vr::BA, "geometry.BA", 18.951, "m", "Distance B-A along the mast axis (assumed, placeholder fit)").positive(),
-    Var::param(vr::D1MAX, "front.extended_length", 19.6212, "m", "Planar front length d1 fully extended (assumed: puts the mast horizontal with the rear extended)").positive(),
-    Var::param(vr::D2MAX, "rear.extended_length", 4.756, "m", "Planar rear length d2 fully extended (assumed, placeholder fit)").positive(),
+    Var::param(vr::BX, "geometry.B_x", 0.59, "m", "Mast hinge B, horizontal coordinate (C = origin); fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    Var::param(vr::BY, "geometry.B_y", 0.0001, "m", "Mast hinge B, vertical coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    Var::param(vr::DX, "geometry.D_x", -6.0, "m", "Rear cylinder hinge D, horizontal coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    Var::param(vr::DY, "geometry.D_y", 1.2326, "m", "Rear cylinder hinge D, vertical coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    Var::param(vr::CE, "geometry.CE", 3.7817, "m", "Luffing frame length C-E; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    Var::param(vr::BA, "geometry.BA", 17.273, "m", "Distance B-A along the mast axis; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    Var::param(vr::D1MAX, "front.extended_length", 19.7325, "m", "Planar front length d1 fully extended; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    Var::param(vr::D2MAX, "rear.extended_length", 4.9528, "m", "Planar rear length d2 fully extended; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
     Var::param(vr::S1, "front.stroke", 3.84, "m", "Front stroke: 82 s x 0.0468 m/s (derived from the seed's luffing time)").positive(),
     Var::param(vr::S2, "rear.stroke", 2.17, "m", "Rear stroke: 51 s x 0.0426 m/s (derived from the seed's times)").positive(),
     Var::param(vr::X10, "front.initial_retraction", 0.0, "m", "Initial retraction of the front pair from full extension (0 = the seed's start posture)").min(0.0),
     Var::param(vr::X20, "rear.initial_retraction", 0.0, "m", "Initial retraction of the rear pair from full extension").min(0.0),
     Var::param(vr::GAMMA, "front.angle_to_plane", 0.0873, "rad", "Small angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg; the seed gives no value)").range(0.0, 0.5).display("deg"),
-    Var::param(vr::M1, "mast.mass", 8000.0, "kg", "Mast mass m1 (assumed: the end-state hinge-B force 75.6 kN ~ mast weight)").positive(),
-    Var::param(vr::I1, "mast.inertia_B", 2170000.0, "kg.m2", "Mast inertia I1B about B (assumed: 30 m slender mast, 6e5 + m1 r1^2)").positive(),
-    Var::param(vr::R1, "mast.cg_distance", 14.0, "m", "Centroid distance r1 from B along the mast (assumed)").positive(),
+    Var::param(vr::M1, "mast.mass", 6635.0943, "kg", "Mast mass m1; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    Var::param(vr::I1, "mast.inertia_B", 1840000.0, "kg.m2", "Mast inertia I1B about B (assumed slender 30 m mast: m1 (r1^2 + L^2/12))").positive(),
+    Var::param(vr::R1, "mast.cg_distance", 14.2256, "m", "Centroid distance r1 from B along the mast; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
     Var::param(vr::M2, "front.block_mass", 1200.0, "kg", "Mass m2 of the two front cylinder blocks (assumed 0.6 t each)").positive(),
     Var::param(vr::I2, "front.block_inertia", 6400.0, "kg.m2", "Inertia I2 of the front blocks about their centroid (assumed: 8 m tube)").positive(),
     Var::param(vr::R2, "front.block_cg", 4.0, "m", "Centroid distance r2 of the front blocks from A (assumed)").positive(),
@@ -163,8 +163,8 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::I3, "front.rod_inertia", 3200.0, "kg.m2", "Inertia I3 of the front rods about their centroid (assumed)").positive(),
     Var::param(vr::R3, "front.rod_cg", 4.0, "m", "Centroid distance r3 of the front rods from E (assumed)").positive(),
     Var::param(vr::M4, "frame.mass", 1500.0, "kg", "Luffing frame mass m4 (assumed)").positive(),
-    Var::param(vr::I4, "frame.inertia_C", 11900.0, "kg.m2", "Frame inertia I4C about C (assumed: slender bar m4 CE^2/3)").positive(),
-    Var::param(vr::R4, "frame.cg_distance", 2.438, "m", "Centroid distance r4 of the frame from C along C-E (assumed: mid-length)").positive(),
+    Var::param(vr::I4, "frame.inertia_C", 7150.0, "kg.m2", "Frame inertia I4C about C (assumed: slender bar m4 CE^2/3)").positive(),
+    Var::param(vr::R4, "frame.cg_distance", 1.8908, "m", "Centroid distance r4 of the frame from C along C-E (assumed: mid-length)").positive(),
     Var::param(vr::M5, "rear.rod_mass", 600.0, "kg", "Mass m5 of the two rear rods (assumed 0.3 t each)").positive(),
     Var::param(vr::I5, "rear.rod_inertia", 300.0, "kg.m2", "Inertia I5 of the rear rods about their centroid (assumed)").positive(),
     Var::param(vr::R5, "rear.rod_cg", 1.2, "m", "Centroid distance r5 of the rear rods from E (assumed)").positive(),
@@ -189,7 +189,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <p>Jacobian J = &part;d/&part;q, Hessian &part;&sup2;d/&part;q&sup2; (eq. 11&ndash;20): q' = J<sup>&minus;1</sup>d', q'' = J<sup>&minus;1</sup>(d'' &minus; q'<sup>T</sup>Hq').</p>\
 <p>M(q)q'' + h(q,q') = Q<sub>g</sub>(q) + J<sup>T</sup>(F + F<sub>stop</sub>), M = &Sigma; m<sub>i</sub>J<sub>Gi</sub><sup>T</sup>J<sub>Gi</sub> + I<sub>i</sub>J<sub>&theta;i</sub><sup>T</sup>J<sub>&theta;i</sub> over the six bodies.</p>\
 <p>Hinge forces from the Newton&ndash;Euler equations of each body (eq. 29&ndash;35): cylinder block and rod (pins, sliding-pair force and moment), mast (B), pin E (&Sigma; = 0), frame (C). Real cylinder forces: rear F2/2, front F1/(2cos&gamma;).</p>",
-    capabilities: Capabilities::BASIC,
+    capabilities: Capabilities::COUPLING,
 };
 
 /// Everything the equations give at one state.
@@ -361,14 +361,20 @@ impl Model for PileMechanics {
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let f = Self::forces(v);
+        // Forces held (zero-order hold) or extrapolated with their derivatives from the master.
+        let df = Vector2::new(v.real_derivative(vr::F1), v.real_derivative(vr::F2));
         let mut y = self.y;
         let this = &*self;
-        let mut rhs = |_t: f64, y: &SVector<f64, 4>| this.rhs(y, &f);
+        let mut rhs = |t: f64, y: &SVector<f64, 4>| this.rhs(y, &(f + df * (t - time)));
         let mut solver = self.solver.clone();
         let r = solver.integrate(&mut rhs, time, time + step, &mut y);
         self.solver = solver;
         self.y = y;
-        self.write_outputs(v, &f);
+        let t_end = match &r {
+            Ok(()) => time + step,
+            Err((_, t)) => *t,
+        };
+        self.write_outputs(v, &(f + df * (t_end - time)));
         match r {
             Ok(()) => StepOutcome::Ok,
             Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
@@ -378,6 +384,28 @@ impl Model for PileMechanics {
     fn evaluate_outputs(&self, _time: f64, v: &mut Values) -> Result<(), String> {
         self.write_outputs(v, &Self::forces(v));
         Ok(())
+    }
+
+    /// First time derivatives of the motion outputs: d(α)/dt = α', d(α')/dt = α'', d(d_i)/dt = ḋ_i,
+    /// d(ḋ_i)/dt = J_i q'' + q'ᵀ H_i q' (eq. 11–20).
+    fn output_derivative(&self, _time: f64, v: &Values, id: u32, order: i32) -> Result<f64, String> {
+        if order != 1 {
+            return Err(format!("derivative order {} not available", order));
+        }
+        let s = self.evaluate(&self.y, &Self::forces(v));
+        let qd = Vector2::new(self.y[2], self.y[3]);
+        let p = &s.posture;
+        Ok(match id {
+            vr::ALPHA => self.y[2],
+            vr::BETA => self.y[3],
+            vr::ALPHA_D => s.qdd[0],
+            vr::BETA_D => s.qdd[1],
+            vr::X1 | vr::L1 => s.rates[0],
+            vr::X2 | vr::L2 => s.rates[1],
+            vr::V1 => p.d1.velocity(&s.qdd) + p.d1.quadratic(&qd),
+            vr::V2 => p.d2.velocity(&s.qdd) + p.d2.quadratic(&qd),
+            _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
+        })
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {

@@ -21,7 +21,13 @@ import cranemaster  # noqa: E402
 import demo_seed001 as demo  # noqa: E402
 
 MECH, DRIVE = demo.MECH, demo.DRIVE
-WEIGHT = (8000 + 1200 + 600 + 1500 + 600 + 1200) * 9.81
+def _mast_mass():
+    from fmpy import read_model_description
+    md = read_model_description(cranemaster.fmu_path(MECH))
+    return float(next(v.start for v in md.modelVariables if v.name == "mast.mass"))
+
+
+WEIGHT = (_mast_mass() + 1200 + 600 + 1500 + 600 + 1200) * 9.81
 
 
 @pytest.mark.parametrize("name", [MECH, DRIVE])
@@ -38,7 +44,7 @@ def test_quasi_static_hinge_forces_balance_gravity_and_match_the_seeds_end_state
     assert abs(math.degrees(start["mast.angle"])) < 0.01 and abs(math.degrees(end["mast.angle"]) - 90) < 1.0
     # The seed's end state: D -30.1, B 75.6, A 7.5 kN (A = F1, D = F2 at rest)
     assert abs(end["hingeD.signed_force"] / 1e3 + 30.1) < 5
-    assert abs(end["hingeB.force"] / 1e3 - 75.6) < 15
+    assert abs(end["hingeB.force"] / 1e3 - 75.6) < 5
     assert abs(end["hingeA.signed_force"] / 1e3 - 7.5) < 5
     # the start: both pairs in tension, the frame in compression
     assert start["hingeA.signed_force"] > 0 and start["hingeD.signed_force"] > 0 and start["hingeC.signed_force"] < 0
@@ -62,10 +68,15 @@ def test_strategy_3_luffs_much_sooner_and_both_reach_vertical(runs):
         assert abs(math.degrees(r["mast.angle"][n]) - 90) < 1.5
 
 
-def test_strategy_3_shares_the_rated_supply_flow(runs):
+def test_strategy_3_fits_in_the_rated_supply_flow(runs):
+    # both nominal flows 2 A_ann (cos(gamma) v1 + v2) = 42.3 + 38.5 = 80.8 L/min <= 90 L/min
+    a_ann = math.pi / 4 * (0.14 ** 2 - 0.10 ** 2)
+    q_both = 2 * a_ann * (math.cos(0.0873) * 0.0468 + 0.0426) * 60000
     q = runs[3]["supply.flow"] * 60000
-    assert q.max() == pytest.approx(90.0, abs=0.5)  # flow-limited at the rated 90 L/min
-    assert runs[2]["supply.flow"].max() * 60000 < 70  # one pair at a time: 42 or 63 L/min
+    assert q.max() == pytest.approx(q_both, rel=0.03) and q.max() < 90.0
+    assert runs[2]["supply.flow"].max() * 60000 < 45  # one pair at a time: 42.3 or 38.5 L/min
+    # not flow-limited: 1 s delay + 82 s + 1.5 tau
+    assert runs[3]["luffing.finish_time"][-1] == pytest.approx(1 + 3.84 / 0.0468 + 3, abs=1.5)
 
 
 def test_strategy_2_switches_at_the_seeds_58_deg_and_loads_hinge_c_gently(runs):
@@ -77,3 +88,22 @@ def test_strategy_2_switches_at_the_seeds_58_deg_and_loads_hinge_c_gently(runs):
     # The start impact stays within a few per cent of the quasi-static start (seed: +3 %)
     a = r["hingeA.signed_force"]
     assert a.max() < 1.05 * a[0]
+
+
+def test_gauss_seidel_interpolated_is_stable_at_10_ms_and_within_1_percent():
+    """Capabilities COUPLING: the interpolated scheme (force derivatives into the mechanics, the
+    exact linear velocity into the drive) at 10 ms against plain Gauss-Seidel at 1 ms over the
+    start of strategy 3 (both pairs start: the largest transient); several times closer than
+    plain Gauss-Seidel at the same 10 ms step."""
+    ref = demo.run_strategy(3, step=1e-3, stop_time=8.0, record_every=0.1)
+    gsi = demo.run_strategy(3, step=10e-3, stop_time=8.0, record_every=0.1, scheme="gauss-seidel-interpolated")
+    gs = demo.run_strategy(3, step=10e-3, stop_time=8.0, record_every=0.1)
+    n = min(len(ref.time), len(gsi.time), len(gs.time))
+    assert ref.time[n - 1] == pytest.approx(8.0)
+    err = {}
+    for scheme, r in (("gsi", gsi), ("gs", gs)):
+        err[scheme] = max(float(np.max(np.abs(r[k][:n] - ref[k][:n])) / np.max(np.abs(ref[k][:n])))
+                          for k in ("mast.angle", "front.force", "rear.force", "hingeA.signed_force",
+                                    "hingeC.signed_force", "hingeD.signed_force"))
+    assert err["gsi"] < 0.01
+    assert err["gsi"] < 0.5 * err["gs"]
