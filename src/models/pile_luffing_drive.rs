@@ -7,7 +7,10 @@
 //! integrated by the L-stable Rosenbrock 2(3). The valve openings follow the retraction motion
 //! law (uniform v1, v2 with smooth start and stop, eq. 36–37) sequenced by the `strategy`
 //! parameter, or external commands (strategy 0). Inputs: planar piston velocities and stroke
-//! positions from the mechanics FMU; outputs: the planar pair forces.
+//! positions from the mechanics FMU; outputs: the planar pair forces. Optional dual load-holding
+//! (counterbalance) valves per pair ([`LoadHolding`]) lock the chambers in neutral and meter
+//! overrunning loads. Capabilities COUPLING: velocity derivatives from the master are used inside
+//! the step; pressure and force derivatives are output.
 
 use crate::components::check_valve::CheckValve;
 use crate::components::counterbalance_valve::CounterbalanceValve;
@@ -165,7 +168,8 @@ pub static INFO: ModelInfo = ModelInfo {
     equations_html: "<p>States p<sub>cap,i</sub>, p<sub>rod,i</sub> (i = front, rear). p' = &beta;<sub>eff</sub>/V (&Sigma;Q &minus; V'), V<sub>cap</sub> = 2(V<sub>0</sub> + A<sub>cap</sub>c x), V<sub>rod</sub> = 2(V<sub>0</sub> + A<sub>ann</sub>c(S &minus; x)), c = cos&gamma; (front), 1 (rear).</p>\
 <p>Retracting (u &gt; 0): Q<sub>rod</sub> = u Q<sub>nom</sub> s &phi;(p<sub>max</sub> &minus; p<sub>rod</sub>), Q<sub>nom</sub> = 2A<sub>ann</sub>c v<sub>i</sub>; Q<sub>cap</sub> = &minus;C<sub>d</sub>uA<sub>out</sub>&radic;(2p<sub>cap</sub>/&rho;); s = min(1, Q<sub>rated</sub>/&Sigma;demand).</p>\
 <p>F<sub>i</sub> = 2c(p<sub>cap</sub>A<sub>cap</sub> &minus; p<sub>rod</sub>A<sub>ann</sub> &minus; r<sub>f</sub>c v).</p>\
-<p>Opening: smoothstep start over &tau;, stop u = &radic;(x/(v&tau;)) (uniform deceleration). Strategy 1: rear, then front; 2: front, then rear; 3: both; 0: external.</p>",
+<p>Opening: smoothstep start over &tau;, stop u = &radic;(x/(v&tau;)) (uniform deceleration). Strategy 1: rear, then front; 2: front, then rear; 3: both; 0: external.</p>\
+<p>Holding valves (optional): on each line a counterbalance valve piloted from the other line, x = clamp((p<sub>load</sub> + a p<sub>pilot</sub> &minus; p<sub>crack</sub>)/&Delta;p), draining flow x(p &minus; p<sub>m</sub>)/R = C<sub>d</sub>A&radic;(2p<sub>m</sub>/&rho;) through the meter-out orifice; neutral: pilots vented, chambers locked.</p>",
     capabilities: Capabilities::COUPLING,
 };
 

@@ -9,6 +9,9 @@
 //! (eq. 29–35, see [`crate::components::luffing_2dof`]). End stops (penalty springs) at both
 //! stroke ends of each pair. The seed's start posture: both pairs fully extended, mast
 //! horizontal. The real per-cylinder forces follow the seed's mapping (F2/2, F1/(2 cos γ)).
+//! The default geometry is the fit of scripts/fit_seed001_geometry.py (docs/seed001.md).
+//! Capabilities COUPLING: force derivatives from the master are used inside the step; the
+//! motion outputs have first time derivatives.
 
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_2dof::{Geometry, HingeForces, MassProperties, Mechanism, Posture};
