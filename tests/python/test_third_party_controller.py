@@ -190,3 +190,113 @@ def test_seed003_third_party_valve_sequencer_matches_the_drive_latch(sequencer_f
     assert abs(pb / pa - 1.0) < 0.01
     assert abs(rb / ra - 1.0) < 0.01 and ra > 1e6  # the boom is held by the rod side after closing
     assert np.max(np.abs(np.degrees(a["boom.angle"] - b["boom.angle"]))) < 0.9  # 1 % of the 90 deg move
+
+
+# ---------------------------------------------------------------------------------------------
+# Seed 002: PID slewing-speed controller outside the drive (the drive's own PID switched off)
+
+RPM = math.pi / 30.0
+W002 = 0.5 * RPM  # seed eq. 51: 0.5 rpm for 0 <= t < 10 s, then 0
+STEP2, STOP2 = 2e-3, 14.0  # the drive's default step; the stop after 10 s is over by ~12.6 s
+PID_PARAMS = ["controller.kp", "controller.tp", "controller.tv", "controller.error_gain", "controller.filter_time",
+              "gear.ratio", "pump.max_stroke", "controller.derivative_on_error", "controller.anti_windup",
+              "pump.clamp_displacement"]
+
+
+@pytest.fixture(scope="module")
+def pid_fmu(tmp_path_factory):
+    return build_pythonfmu("pid_speed_controller.py", tmp_path_factory.mktemp("pid"))
+
+
+def _seed002_command(t):
+    return {"controller.setpoint": W002 if t < 10.0 else 0.0}
+
+
+def _seed002_builtin(drive_params, stop=STOP2):
+    m = Slave(cranemaster.fmu_path("SlewingCraneMechanics"), "mechanics")
+    d = Slave(cranemaster.fmu_path("SlewingCraneDrive"), "drive")
+    try:
+        return cosimulate(m, d, stop, STEP2, scheme="gauss-seidel", drive_params=drive_params,
+                          inputs_at=_seed002_command, record_every=0.02)
+    finally:
+        _free(m, d)
+
+
+def _seed002_third_party(pid_fmu, drive_params, ctrl_params, stop=STOP2):
+    m = Slave(cranemaster.fmu_path("SlewingCraneMechanics"), "mechanics")
+    c = Slave(str(pid_fmu), "controller")
+    d = Slave(cranemaster.fmu_path("SlewingCraneDrive"), "drive")
+    try:
+        return cosimulate_system({"mechanics": m, "controller": c, "drive": d}, stop, STEP2, scheme="gauss-seidel",
+                                 params={"drive": dict(drive_params, **{"controller.enabled": False}), "controller": ctrl_params},
+                                 input_fn=_seed002_command, record_every=0.02)
+    finally:
+        _free(m, c, d)
+
+
+def _metrics002(a, b):
+    ta, tb = a["motor.torque"], b["motor.torque"]
+    return {
+        "max_dspeed_rel_w": float(np.max(np.abs(b["slewing.speed"] - a["slewing.speed"])) / W002),
+        "peak_torque_rel": float(tb.max() / ta.max() - 1.0),
+        "min_torque_rel": float(tb.min() / ta.min() - 1.0),
+        "peak_tip_rel": float(np.max(np.abs(b["boom.tip_displacement"])) / np.max(np.abs(a["boom.tip_displacement"])) - 1.0),
+        "max_dsetting_rel": float(np.max(np.abs(b["pump.setting"] - a["pump.setting"])) / np.max(np.abs(a["pump.setting"]))),
+    }
+
+
+def _first(t, cond):
+    k = np.flatnonzero(cond)
+    assert k.size, "condition never met"
+    return float(t[k[0]])
+
+
+@pytest.mark.parametrize("case", ["rotary1_seed_preset", "rotary1_clamped_anti_windup"])
+def test_seed002_third_party_pid_matches_builtin(pid_fmu, case):
+    drive_fmu = cranemaster.fmu_path("SlewingCraneDrive")
+    extra = {"pump.clamp_displacement": True} if case.endswith("anti_windup") else {}
+    gains = start_values(drive_fmu, PID_PARAMS)  # the drive's defaults = rotary 1, k = 180/pi s/rad
+    gains.update(extra)
+    assert (gains["controller.kp"], gains["controller.tp"], gains["controller.tv"]) == (5.0, 0.1, 0.4)
+    t0 = time.time()
+    a = _seed002_builtin(extra)
+    t1 = time.time()
+    b = _seed002_third_party(pid_fmu, extra, gains)
+    t2 = time.time()
+    con = set(map(tuple, b.connections))
+    assert {("controller", "drive", "controller.external_force"), ("mechanics", "controller", "motor.speed"),
+            ("mechanics", "drive", "motor.speed"), ("drive", "mechanics", "motor.torque"),
+            ("drive", "controller", "pump.setting")} <= con
+    # the drive ran on the external force (its PID is off), and the crane followed the command
+    # (from the first step on: the drive's t = 0 output was evaluated before the exchange)
+    assert np.array_equal(b["drive.controller.force"][1:], b["controller.controller.external_force"][1:])
+    t, s = b.time, b["slewing.speed"]
+    rise, rest = _first(t, s >= 0.95 * W002 * (0.75 if extra else 1.0)), _first(t, (t > 10.0) & (np.abs(s) <= 0.05 * W002))
+    assert 1.0 < rise < 6.0 and 10.0 < rest < 14.0
+    if extra:
+        # pump at its stop: the speed tops out near the kinematic limit 0.379 rpm, the gate holds
+        # the integral; the drive's own (switched-off) integrator runs the same gated law
+        assert np.max(b["pump.setting"]) < 1.001 * gains["pump.max_stroke"]
+        assert 0.37 * RPM < np.max(s) < 0.39 * RPM
+    xi_ext, xi_in = b["controller.pid.integral"], b["drive.controller.integral"]
+    m = _metrics002(a, b)
+    e_xi = float(np.max(np.abs(xi_ext - xi_in)) / np.max(np.abs(xi_in)))
+    print(f"\n[seed 002 {case}] GS {STEP2 * 1e3:g} ms, 0-{STOP2:g} s; built-in PID run {t1 - t0:.1f} s wall, "
+          f"third-party PID run {t2 - t1:.1f} s wall\n"
+          f"  max |d speed| = {m['max_dspeed_rel_w'] * 100:.4f} % of 0.5 rpm; peak motor torque {m['peak_torque_rel'] * 100:+.4f} %, "
+          f"braking torque {m['min_torque_rel'] * 100:+.4f} %; peak tip displacement {m['peak_tip_rel'] * 100:+.4f} %; "
+          f"max |d pump setting| {m['max_dsetting_rel'] * 100:.4f} % of its peak; integral ext vs drive {e_xi * 100:.4f} %")
+    for k, v in m.items():
+        assert abs(v) < 0.01, (case, k, v)
+    assert e_xi < 0.01
+
+
+def test_seed002_comparison_detects_wrong_gains(pid_fmu):
+    """The 1 % criterion can fail: the controller FMU with the rotary-3 gains (25, 0.128 s) does
+    not reproduce the built-in rotary-1 run (rise window 0-6 s)."""
+    gains = start_values(cranemaster.fmu_path("SlewingCraneDrive"), PID_PARAMS)
+    a = _seed002_builtin({}, stop=6.0)
+    b = _seed002_third_party(pid_fmu, {}, dict(gains, **{"controller.kp": 25.0, "controller.tp": 0.128}), stop=6.0)
+    d = float(np.max(np.abs(b["slewing.speed"] - a["slewing.speed"])) / W002)
+    print(f"\n[seed 002] rotary-3 gains in the controller FMU vs built-in rotary 1: max |d speed| {d * 100:.1f} % of 0.5 rpm")
+    assert d > 0.01

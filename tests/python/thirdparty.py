@@ -37,5 +37,6 @@ def start_values(fmu: Path, names) -> dict:
     out = {}
     for n in names:
         s = by[n].start
-        out[n] = float(s) if by[n].type == "Real" else s
+        t = by[n].type
+        out[n] = float(s) if t == "Real" else (s.strip().lower() in ("true", "1") if t == "Boolean" else (int(s) if t in ("Integer", "Enumeration") else s))
     return out
