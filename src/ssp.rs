@@ -356,7 +356,7 @@ pub fn real_start(m: &ModelInfo, name: &str) -> f64 {
 
 /// The seed systems of this crate.
 pub fn systems() -> Vec<SystemSpec> {
-    use crate::models::{auger_drive, auger_mechanics, crane_drive, crane_mechanics};
+    use crate::models::{auger_drive, auger_mechanics, crane_drive, crane_mechanics, pile_luffing_drive, pile_luffing_mechanics, slewing_drive, slewing_mechanics};
     let am = &auger_mechanics::INFO;
     let mut s003 = vec![Scenario { name: "nominal".into(), description: "seed 003 Table 1 geometry (the variable tables' start values)".into(), values: vec![] }];
     for r in ["geometry.r1", "geometry.r3", "geometry.r4"] {
@@ -394,6 +394,43 @@ pub fn systems() -> Vec<SystemSpec> {
             ],
         },
     ];
+    // Seed 002: the three controller settings of the seed (rotary 1 = the table's defaults).
+    let sd = &slewing_drive::INFO;
+    let rotary = [(5.0, 0.10, 0.4), (10.0, 0.12, 0.4), (25.0, 0.128, 0.4)];
+    let defaults = (real_start(sd, "controller.kp"), real_start(sd, "controller.tp"), real_start(sd, "controller.tv"));
+    assert_eq!(defaults, rotary[0], "the slewing drive's default gains are the seed's rotary 1");
+    let s002 = rotary
+        .iter()
+        .enumerate()
+        .map(|(i, &(kp, tp, tv))| Scenario {
+            name: format!("rotary{}", i + 1),
+            description: format!("seed 002 rotary {}: PID Kp = {}, Tp = {} s, Tv = {} s (error gain k and everything else: the tables' defaults)", i + 1, fmt_real(kp), fmt_real(tp), fmt_real(tv)),
+            values: vec![("drive", "controller.kp", Value::Real(kp)), ("drive", "controller.tp", Value::Real(tp)), ("drive", "controller.tv", Value::Real(tv))],
+        })
+        .collect();
+    // Seed 001: the three retraction strategies; the table's default strategy first (bound).
+    let pd = &pile_luffing_drive::INFO;
+    let default_strategy = match pd.var_by_name("strategy").map(|v| v.start) {
+        Some(Start::Integer(k)) => k,
+        _ => panic!("PileLuffingDrive has no integer parameter strategy"),
+    };
+    let order: Vec<i32> = std::iter::once(default_strategy).chain((1..=3).filter(|&k| k != default_strategy)).collect();
+    let s001 = order
+        .iter()
+        .map(|&k| Scenario {
+            name: format!("strategy{}", k),
+            description: format!(
+                "seed 001 retraction strategy {}: {} (the drive's initial holding forces computed by the mechanics' initialisation)",
+                k,
+                match k {
+                    1 => "rear pair fully first, then the front pair",
+                    2 => "front pair fully first, then the rear pair",
+                    _ => "both pairs at once",
+                }
+            ),
+            values: vec![("drive", "strategy", Value::Integer(k))],
+        })
+        .collect();
     vec![
         SystemSpec {
             name: "AugerLuffingSystem",
@@ -410,6 +447,22 @@ pub fn systems() -> Vec<SystemSpec> {
             experiment: SystemExperiment { start_time: 0.0, stop_time: 20.0, step_size: 5e-4 },
             master_note: "Gauss-Seidel with the mechanics first at 1 ms; Jacobi needs 0.5 ms (at 1 ms it diverges after about 6 s); the mechanics' calculated cylinder.initial_force is copied to the drive in these parameter sets",
             scenarios: s000,
+        },
+        SystemSpec {
+            name: "SlewingCraneSystem",
+            description: "Seed 002 mobile crane slewing: superstructure with flexible boom and pendulum load (mechanics FMU) + hydrostatic slewing drive with PID speed control (drive FMU), coupled by motor torque and motor speed",
+            components: vec![Component { name: "mechanics", model: &slewing_mechanics::INFO }, Component { name: "drive", model: sd }],
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3 },
+            master_note: "Gauss-Seidel with the mechanics first at 2 ms (docs/seed002.md); the desired slewing speed controller.setpoint is not a connector: it keeps its start value 0.5 rpm unless the tool drives it (the seed drops it to 0 at 10 s)",
+            scenarios: s002,
+        },
+        SystemSpec {
+            name: "PileLuffingSystem",
+            description: "Seed 001 pile driver luffing: 2-DOF mast and luffing-frame mechanism (mechanics FMU) + load-sensing drive of the front and rear cylinder pairs (drive FMU), coupled by the planar pair forces and piston motion",
+            components: vec![Component { name: "mechanics", model: &pile_luffing_mechanics::INFO }, Component { name: "drive", model: pd }],
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3 },
+            master_note: "Gauss-Seidel with the mechanics first at 5 ms; 10 ms is unstable (docs/seed001.md); the mechanics' calculated holding forces are copied to the drive in these parameter sets",
+            scenarios: s001,
         },
     ]
 }

@@ -139,7 +139,12 @@ fn check_system(sys: &SystemSpec) {
         assert_ne!(se, ee);
         assert!(driven.insert((ee.clone(), ec.clone())), "{}.{} is driven twice", ee, ec);
     }
-    for needed in ["cylinder.force", "cylinder.velocity", "cylinder.position", "boom.angle"] {
+    let needed: &[&str] = match sys.name {
+        "SlewingCraneSystem" => &["motor.torque", "motor.speed"],
+        "PileLuffingSystem" => &["front.force", "front.velocity", "front.position", "rear.force", "rear.velocity", "rear.position"],
+        _ => &["cylinder.force", "cylinder.velocity", "cylinder.position", "boom.angle"],
+    };
+    for &needed in needed {
         assert!(p.connections.iter().any(|k| k.1 == needed), "{}: no connection of {}", sys.name, needed);
     }
     let (t0, t1) = p.default_experiment.expect("DefaultExperiment");
@@ -171,7 +176,7 @@ fn check_system(sys: &SystemSpec) {
 #[test]
 fn ssd_of_every_system_is_well_formed_and_consistent_with_the_tables() {
     let all = systems();
-    assert_eq!(all.iter().map(|s| s.name).collect::<Vec<_>>(), ["AugerLuffingSystem", "CraneLuffingSystem"]);
+    assert_eq!(all.iter().map(|s| s.name).collect::<Vec<_>>(), ["AugerLuffingSystem", "CraneLuffingSystem", "SlewingCraneSystem", "PileLuffingSystem"]);
     for sys in &all {
         check_system(sys);
     }
@@ -212,4 +217,49 @@ fn a_scenario_with_a_non_parameter_is_refused() {
     assert!(sys.scenario_values(&bad).unwrap_err().contains("not a parameter"));
     let out_of_range = crane_fmu::ssp::Scenario { name: "bad".into(), description: String::new(), values: vec![("mechanics", "geometry.r4", crane_fmu::ssp::Value::Real(-1.0))] };
     assert!(sys.scenario_values(&out_of_range).is_err());
+}
+
+#[test]
+fn seed002_has_the_three_rotary_controller_settings() {
+    let sys = systems().into_iter().find(|s| s.name == "SlewingCraneSystem").unwrap();
+    let names: Vec<&str> = sys.scenarios.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["rotary1", "rotary2", "rotary3"]);
+    let gains: Vec<Vec<f64>> = sys
+        .scenarios
+        .iter()
+        .map(|s| {
+            let v = sys.scenario_values(s).unwrap();
+            ["drive.controller.kp", "drive.controller.tp", "drive.controller.tv"]
+                .iter()
+                .map(|k| match v.iter().find(|(n, _, _)| n == k).unwrap().1 {
+                    crane_fmu::ssp::Value::Real(x) => x,
+                    _ => panic!(),
+                })
+                .collect()
+        })
+        .collect();
+    assert_eq!(gains, vec![vec![5.0, 0.10, 0.4], vec![10.0, 0.12, 0.4], vec![25.0, 0.128, 0.4]]);
+    // the seed's slewing pair exchanges only torque and speed
+    assert_eq!(sys.connections().len(), 2);
+}
+
+#[test]
+fn seed001_sets_select_the_strategy_and_carry_the_holding_forces() {
+    let sys = systems().into_iter().find(|s| s.name == "PileLuffingSystem").unwrap();
+    let mut names: Vec<&str> = sys.scenarios.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names[0], "strategy2", "the table's default strategy is bound");
+    names.sort();
+    assert_eq!(names, ["strategy1", "strategy2", "strategy3"]);
+    for s in &sys.scenarios {
+        let v = sys.scenario_values(s).unwrap();
+        let get = |k: &str| v.iter().find(|(n, _, _)| n == k).unwrap_or_else(|| panic!("{}: no {}", s.name, k)).1.clone();
+        assert_eq!(get("drive.strategy"), crane_fmu::ssp::Value::Integer(s.name[8..].parse().unwrap()));
+        // both pairs hold the mast in tension at the start (docs/seed001.md: about -327 kN, -484 kN)
+        for (k, lo, hi) in [("drive.front.holding_force", -4.0e5, -2.5e5), ("drive.rear.holding_force", -6.0e5, -4.0e5)] {
+            match get(k) {
+                crane_fmu::ssp::Value::Real(x) => assert!(x > lo && x < hi, "{}: {} = {}", s.name, k, x),
+                _ => panic!(),
+            }
+        }
+    }
 }
