@@ -453,7 +453,7 @@ pub fn systems() -> Vec<SystemSpec> {
             description: "Seed 002 mobile crane slewing: superstructure with flexible boom and pendulum load (mechanics FMU) + hydrostatic slewing drive with PID speed control (drive FMU), coupled by motor torque and motor speed",
             components: vec![Component { name: "mechanics", model: &slewing_mechanics::INFO }, Component { name: "drive", model: sd }],
             experiment: SystemExperiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3 },
-            master_note: "Gauss-Seidel with the mechanics first at 2 ms (docs/seed002.md); the desired slewing speed controller.setpoint is not a connector: it keeps its start value 0.5 rpm unless the tool drives it (the seed drops it to 0 at 10 s)",
+            master_note: "Gauss-Seidel with the mechanics first at 2 ms (docs/seed002.md); Jacobi (e.g. fmpy.ssp, libcosim) adds a step of delay to the stiff speed loop: rotary 1 within 0.5 % of Gauss-Seidel at 2 ms, but rotary 3 (Kp = 25) rings in the motor torque even at 0.5 ms; the desired slewing speed controller.setpoint is not a connector: it keeps its start value 0.5 rpm unless the tool drives it (the seed drops it to 0 at 10 s)",
             scenarios: s002,
         },
         SystemSpec {
@@ -461,7 +461,7 @@ pub fn systems() -> Vec<SystemSpec> {
             description: "Seed 001 pile driver luffing: 2-DOF mast and luffing-frame mechanism (mechanics FMU) + load-sensing drive of the front and rear cylinder pairs (drive FMU), coupled by the planar pair forces and piston motion",
             components: vec![Component { name: "mechanics", model: &pile_luffing_mechanics::INFO }, Component { name: "drive", model: pd }],
             experiment: SystemExperiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3 },
-            master_note: "Gauss-Seidel with the mechanics first at 5 ms; 10 ms is unstable (docs/seed001.md); the mechanics' calculated holding forces are copied to the drive in these parameter sets",
+            master_note: "Gauss-Seidel with the mechanics first at 5 ms; 10 ms is unstable (docs/seed001.md); Jacobi (e.g. fmpy.ssp, libcosim) needs 0.5 ms: at 1 ms it diverges once the valves open; the mechanics' calculated holding forces are copied to the drive in these parameter sets",
             scenarios: s001,
         },
     ]

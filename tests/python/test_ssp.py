@@ -20,7 +20,22 @@ import cranemaster
 from conftest import ROOT, fmu_path
 
 SYSTEMS = {"AugerLuffingSystem": ("AugerLuffingMechanics", "AugerLuffingDrive"),
-           "CraneLuffingSystem": ("CraneLuffingMechanics", "CraneLuffingDrive")}
+           "CraneLuffingSystem": ("CraneLuffingMechanics", "CraneLuffingDrive"),
+           "SlewingCraneSystem": ("SlewingCraneMechanics", "SlewingCraneDrive"),
+           "PileLuffingSystem": ("PileLuffingMechanics", "PileLuffingDrive")}
+LUFFING = {("drive", "cylinder.force", "mechanics", "cylinder.force"),
+           ("mechanics", "cylinder.velocity", "drive", "cylinder.velocity"),
+           ("mechanics", "cylinder.position", "drive", "cylinder.position"),
+           ("mechanics", "boom.angle", "drive", "boom.angle")}
+CONNECTIONS = {"AugerLuffingSystem": LUFFING, "CraneLuffingSystem": LUFFING,
+               "SlewingCraneSystem": {("drive", "motor.torque", "mechanics", "motor.torque"),
+                                      ("mechanics", "motor.speed", "drive", "motor.speed")},
+               "PileLuffingSystem": {("drive", f"{p}.force", "mechanics", f"{p}.force") for p in ("front", "rear")}
+               | {("mechanics", f"{p}.{q}", "drive", f"{p}.{q}") for p in ("front", "rear") for q in ("velocity", "position")}}
+SETS = {"AugerLuffingSystem": ["nominal", "r1_plus10", "r1_minus10", "r3_plus10", "r3_minus10", "r4_plus10", "r4_minus10"],
+        "CraneLuffingSystem": ["nominal", "pendulum_2deg", "valve_closed_undamped"],
+        "SlewingCraneSystem": ["rotary1", "rotary2", "rotary3"],
+        "PileLuffingSystem": ["strategy2", "strategy1", "strategy3"]}
 S003 = ["nominal", "r1_plus10", "r1_minus10", "r3_plus10", "r3_minus10", "r4_plus10", "r4_minus10"]
 
 
@@ -67,11 +82,10 @@ def test_archives_validate_and_carry_our_fmus(ssps):
             for n in (mech, drive):
                 assert z.read(f"resources/{n}.fmu") == fmu_path(n).read_bytes(), f"{s}: stale resources/{n}.fmu"
         con = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
-        assert con == {("drive", "cylinder.force", "mechanics", "cylinder.force"),
-                       ("mechanics", "cylinder.velocity", "drive", "cylinder.velocity"),
-                       ("mechanics", "cylinder.position", "drive", "cylinder.position"),
-                       ("mechanics", "boom.angle", "drive", "boom.angle")}
-        assert [b.source for b in ssd.system.parameterBindings] == ["resources/nominal.ssv"]
+        assert con == CONNECTIONS[s], s
+        assert [b.source for b in ssd.system.parameterBindings] == [f"resources/{SETS[s][0]}.ssv"]
+        ssv = sorted(n for n in zipfile.ZipFile(ssps[s]).namelist() if n.endswith(".ssv"))
+        assert ssv == sorted(f"resources/{n}.ssv" for n in SETS[s]), s
     names = sorted(n for n in zipfile.ZipFile(ssps["AugerLuffingSystem"]).namelist() if n.endswith(".ssv"))
     assert names == sorted(f"resources/{n}.ssv" for n in S003)
     r4m = by_component(parameter_set(ssps["AugerLuffingSystem"], "r4_minus10"))
@@ -221,3 +235,93 @@ def test_libcosim_ssp_loader(ssps):
         e = np.max(np.abs(x[:k] - ref[name][:k])) / np.max(np.abs(ref[name]))
         print(f"\n[libcosim SSP loader AugerLuffingSystem, Jacobi 1 ms, 0-{WINDOW:g} s] {name}: max relative difference to cranemaster {e:.2e}")
         assert e < 1e-6
+
+
+# ---------------------------------------------------------------------------------------------
+# Seed 002 and seed 001 archives
+
+RPM = math.pi / 30.0
+
+
+def _gauss_seidel_reference(system, params, stop, step):
+    """The recommended master (Gauss-Seidel, mechanics first, exchange at the start)."""
+    mech, drive = SYSTEMS[system]
+    m = cranemaster.Slave(str(fmu_path(mech)), "mechanics")
+    d = cranemaster.Slave(str(fmu_path(drive)), "drive")
+    try:
+        return cranemaster.cosimulate_system({"mechanics": m, "drive": d}, stop, step, scheme="gauss-seidel",
+                                             params=params)
+    finally:
+        m.free()
+        d.free()
+
+
+def test_seed002_ssp_loads_agree_with_the_hand_built_master(ssps):
+    """Rotary 1 and 3 from their parameter sets, 0-3 s at the 2 ms step (setpoint: its start value
+    0.5 rpm, not a connector). Against the hand-built Jacobi master to round-off, and against the
+    recommended Gauss-Seidel master (rotary 1 within 1 % of the setpoint; rotary 3 within 8 % (measured 5.1 %):
+    Jacobi is the wrong master for it); rotary 3 accelerates faster."""
+    ssp = ssps["SlewingCraneSystem"]
+    window, step = 3.0, 2e-3
+    speed = {}
+    for name in ("rotary1", "rotary3"):
+        ps = parameter_set(ssp, name)
+        params = by_component(ps)
+        t0 = time.time()
+        res = simulate_ssp(str(ssp), stop_time=window, step_size=step, parameter_set=ps)
+        wall = time.time() - t0
+        ref = _hand_built("SlewingCraneSystem", params, window, step)
+        worst, where, n = _compare(res, ref)
+        gs = _gauss_seidel_reference("SlewingCraneSystem", params, window, step)
+        w = 0.5 * RPM
+        k = min(n, len(gs.time) - 1)
+        d_gs = float(np.max(np.abs(res["mechanics.slewing.speed"][:k] - gs["slewing.speed"][1:k + 1])) / w)
+        print(f"\n[fmpy.ssp SlewingCraneSystem/{name}, Jacobi {step * 1e3:g} ms, 0-{window:g} s, {wall:.1f} s wall] "
+              f"max relative difference to cranemaster {worst:.2e} ({where}); slewing speed vs Gauss-Seidel "
+              f"{d_gs * 100:.3f} % of 0.5 rpm")
+        assert worst < 1e-6, (name, where, worst)
+        # Jacobi vs Gauss-Seidel: rotary 1 within 1 %; the stiff rotary 3 (Kp = 25) rings in the
+        # torque under Jacobi (one extra step of delay in the speed loop) and differs by about 5 %
+        assert d_gs < (0.01 if name == "rotary1" else 0.08)
+        assert params["drive"]["controller.kp"] == {"rotary1": 5.0, "rotary3": 25.0}[name]  # the set reached the drive
+        speed[name] = res["mechanics.slewing.speed"]
+        assert 2e6 < np.max(res["drive.loop.high_pressure"]) < 1.05 * 3e7  # capped by the 300 bar relief
+    t = np.arange(len(speed["rotary1"])) * step + step
+    k1 = int(np.searchsorted(t, 1.0))
+    assert speed["rotary3"][k1] > speed["rotary1"][k1] > 0.0  # the stiffer controller accelerates faster
+    assert speed["rotary1"][-1] > 0.8 * 0.5 * RPM
+
+
+def test_seed001_ssp_loads_agree_with_the_hand_built_master(ssps):
+    """Strategies 2 and 3 from their parameter sets, 0-3 s (the valves open at 1 s over the 2 s
+    ramp). simulate_ssp is a Jacobi master: at 1 ms it diverges once the valves open, so 0.5 ms.
+    Against the hand-built Jacobi master to round-off, against the recommended Gauss-Seidel 5 ms
+    master within 1 % of the holding force; strategy 2 moves the front pair only, 3 both."""
+    ssp = ssps["PileLuffingSystem"]
+    window, step = 3.0, 5e-4
+    out = {}
+    for name in ("strategy2", "strategy3"):
+        ps = parameter_set(ssp, name)
+        params = by_component(ps)
+        assert params["drive"]["front.holding_force"] < -2.5e5  # computed by the mechanics' initialisation
+        t0 = time.time()
+        res = simulate_ssp(str(ssp), stop_time=window, step_size=step, parameter_set=ps)
+        wall = time.time() - t0
+        ref = _hand_built("PileLuffingSystem", params, window, step)
+        worst, where, n = _compare(res, ref)
+        gs = _gauss_seidel_reference("PileLuffingSystem", params, window, 5e-3)
+        f_ssp = res["drive.front.force"][9::10]  # row k is the value at (k + 1) step
+        f_gs = gs["front.force"][1:len(f_ssp) + 1]
+        d_gs = float(np.max(np.abs(f_ssp - f_gs)) / abs(params["drive"]["front.holding_force"]))
+        print(f"\n[fmpy.ssp PileLuffingSystem/{name}, Jacobi {step * 1e3:g} ms, 0-{window:g} s, {wall:.1f} s wall] "
+              f"max relative difference to cranemaster {worst:.2e} ({where}); front force vs Gauss-Seidel 5 ms "
+              f"{d_gs * 100:.3f} % of the holding force")
+        assert worst < 1e-6, (name, where, worst)
+        assert d_gs < 0.01
+        out[name] = res
+    s2, s3 = out["strategy2"], out["strategy3"]
+    assert s2["drive.front.opening"][-1] > 0.99 and s2["drive.rear.opening"][-1] == 0.0
+    assert s3["drive.front.opening"][-1] > 0.99 and s3["drive.rear.opening"][-1] > 0.99
+    # retracting: both stroke positions fall in strategy 3, only the front in strategy 2
+    assert s3["mechanics.rear.velocity"][-1] < -0.02 and abs(s2["mechanics.rear.velocity"][-1]) < 1e-3
+    assert s2["mechanics.front.velocity"][-1] < -0.02
