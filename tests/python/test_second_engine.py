@@ -139,3 +139,125 @@ def test_libcosim_seed000_pendulum_with_the_pi_holding_the_boom():
           f"rope force max diff {e_rf:.2e} of its range, boom angle max diff {np.degrees(np.max(np.abs(th - th_ref))):.2e} deg")
     assert e_sw < 0.01 and e_rf < 0.01
     assert np.max(np.abs(th - math.radians(10.0))) < math.radians(0.01)  # the PI held the boom
+
+
+def _jacobi_pair(mech, drive, stop, step, params=None):
+    m = cranemaster.Slave(cranemaster.fmu_path(mech), "mechanics")
+    d = cranemaster.Slave(cranemaster.fmu_path(drive), "drive")
+    try:
+        return cranemaster.cosimulate_system({"mechanics": m, "drive": d}, stop, step, scheme="jacobi", params=params)
+    finally:
+        m.free()
+        d.free()
+
+
+def _gs_pair(mech, drive, stop, step, params=None, inputs_at=None):
+    m = cranemaster.Slave(cranemaster.fmu_path(mech), "mechanics")
+    d = cranemaster.Slave(cranemaster.fmu_path(drive), "drive")
+    try:
+        return cranemaster.cosimulate(m, d, stop, step, scheme="gauss-seidel", drive_params=(params or {}).get("drive"),
+                                      inputs_at=inputs_at)
+    finally:
+        m.free()
+        d.free()
+
+
+def _libcosim_pair(mech, drive, step, stop, watch, initial=()):
+    import_libcosim()
+    run = LibcosimRun.from_fmus({"mechanics": cranemaster.fmu_path(mech), "drive": cranemaster.fmu_path(drive)}, step)
+    for inst, name, value in initial:
+        run.initial(inst, name, value)
+    for inst, name in watch:
+        run.watch(inst, name)
+    t0 = time.time()
+    run.run(stop)
+    wall = time.time() - t0
+    n = int(round(stop / step)) + 1
+    return run, {name: run.series(inst, name, n) for inst, name in watch}, wall
+
+
+def _max_rel(t, x, ref_t, ref_x, scale):
+    k = min(len(t), len(ref_t))
+    assert np.allclose(t[:k], ref_t[:k], atol=1e-9)
+    return float(np.max(np.abs(x[:k] - ref_x[:k])) / scale)
+
+
+def test_libcosim_seed002_slewing_rotary1():
+    """Seed 002 in libcosim (Jacobi, the drive's 2 ms step), constant command 0.5 rpm (the seed's
+    0-10 s phase): the speed rises to the command (95 % after 3.5-5.5 s, as the fmpy runs) with
+    torque and speed in the loop-continuity balance; equal to cranemaster's Jacobi to round-off and
+    within 1 % of 0.5 rpm of the recommended Gauss-Seidel master."""
+    mech, drive = "SlewingCraneMechanics", "SlewingCraneDrive"
+    step, stop = 2e-3, 8.0
+    watch = [("mechanics", "slewing.speed"), ("mechanics", "motor.speed"), ("drive", "motor.torque"), ("drive", "pump.flow"),
+             ("drive", "motor.flow"), ("drive", "relief.flow"), ("drive", "loop.high_pressure")]
+    run, s, wall = _libcosim_pair(mech, drive, step, stop, watch)
+    assert set(run.connections) == {("drive", "mechanics", "motor.torque"), ("mechanics", "drive", "motor.speed")}
+    w = 0.5 * math.pi / 30.0
+    t, om = s["slewing.speed"]
+    rise = float(t[np.argmax(om >= 0.95 * w)])
+    assert om.max() >= 0.95 * w and 3.5 < rise < 5.5
+    # steady slewing at the end: pump flow = motor flow (Ch p' -> 0), no relief flow, motor speed = i x slewing speed
+    _, qp = s["pump.flow"]
+    _, qm = s["motor.flow"]
+    _, qr = s["relief.flow"]
+    assert abs(qp[-1] - qm[-1]) < 0.01 * qm[-1] and np.max(np.abs(qr)) < 1e-9
+    _, n2 = s["motor.speed"]
+    assert np.allclose(n2, 3500.0 * om, rtol=1e-12)
+    jac = _jacobi_pair(mech, drive, 3.0, step)
+    e_j = max(_max_rel(*s[n], jac.time, jac[n], np.max(np.abs(jac[n]))) for n in ("slewing.speed", "motor.torque", "loop.high_pressure"))
+    gs = _gs_pair(mech, drive, stop, step)
+    e_gs = _max_rel(t, om, gs.time, gs["slewing.speed"], w)
+    print(f"\n[libcosim, seed 002 rotary 1, Jacobi {step * 1e3:g} ms, 0-{stop:g} s, {wall:.1f} s wall] 95 % of 0.5 rpm at {rise:.3f} s; "
+          f"vs cranemaster Jacobi (0-3 s) max rel. difference {e_j:.2e}; slewing speed vs fmpy Gauss-Seidel {e_gs * 100:.3f} % of 0.5 rpm")
+    assert e_j < 1e-6
+    assert e_gs < 0.01
+
+
+def test_libcosim_seed001_luffing_start_strategy2():
+    """Seed 001 in libcosim: the default strategy 2 (front pair first), 0-3 s (the valve opens at
+    1 s over the 2 s ramp). Jacobi needs 0.5 ms here (1 ms diverges once the valve opens, with any
+    Jacobi master). The drive gets the mechanics' holding forces as initial values (as cranemaster
+    copies them). The mast holds its posture for the first second, then the front pair retracts at
+    the ramped speed; equal to cranemaster's Jacobi to round-off, within 1 % of the holding force of
+    the recommended Gauss-Seidel 5 ms master."""
+    mech, drive = "PileLuffingMechanics", "PileLuffingDrive"
+    step, stop = 5e-4, 3.0
+    m = cranemaster.Slave(cranemaster.fmu_path(mech), "mechanics")
+    try:
+        m.fmu.setupExperiment(startTime=0.0)
+        m.fmu.enterInitializationMode()
+        hold = m.get(["front.holding_force", "rear.holding_force"])
+    finally:
+        m.free()
+    watch = [("drive", "front.force"), ("drive", "rear.force"), ("mechanics", "front.velocity"), ("mechanics", "rear.velocity"),
+             ("mechanics", "mast.angle"), ("drive", "front.opening"), ("drive", "rear.opening")]
+    run, s, wall = _libcosim_pair(mech, drive, step, stop, watch, [("drive", k, v) for k, v in hold.items()])
+    t, f1 = s["front.force"]
+    _, op1 = s["front.opening"]
+    _, op2 = s["rear.opening"]
+    _, v1 = s["front.velocity"]
+    _, v2 = s["rear.velocity"]
+    h1 = hold["front.holding_force"]
+    before = t < 1.0
+    assert np.max(np.abs(f1[before] - h1)) < 0.01 * abs(h1)  # the posture is held before the valve opens
+    assert op1[-1] > 0.99 and np.max(op2) == 0.0
+    assert -0.0468 * 1.05 < v1[-1] < -0.0468 * 0.9 and np.max(np.abs(v2)) < 1e-3  # front retracts at ~v1
+    jac = _jacobi_pair(mech, drive, stop, step, params={"drive": {}})
+    ej = {n: _max_rel(*s[n], jac.time, jac[n], np.max(np.abs(jac[n]))) for n in ("front.force", "rear.force", "mast.angle")}
+    ta, fa = s["front.force"]
+    k0 = int(np.searchsorted(jac.time, 1.0))
+    e_before = float(np.max(np.abs(fa[:k0] - jac["front.force"][:k0])) / abs(h1))
+    e_j = max(ej.values())
+    gs = _gs_pair(mech, drive, stop, 5e-3)
+    k = np.arange(0, len(t), 10)
+    e_gs = _max_rel(t[k], f1[k], gs.time, gs["front.force"], abs(h1))
+    print(f"\n[libcosim, seed 001 strategy 2, Jacobi {step * 1e3:g} ms, 0-{stop:g} s, {wall:.1f} s wall] front velocity at 3 s "
+          f"{v1[-1] * 1e3:.2f} mm/s; vs cranemaster Jacobi max rel. difference {e_before:.1e} before the valve opens, {e_j:.2e} after; front force vs fmpy Gauss-Seidel 5 ms "
+          f"{e_gs * 100:.3f} % of the holding force")
+    # Identical while the valves are shut; afterwards the drive's right-hand side depends on time
+    # (valve ramp) and the communication times can differ in the last bit (k h in cranemaster,
+    # integer ns in libcosim), so its adaptive integrator (rtol 1e-6) may take other internal steps.
+    assert e_before < 1e-12
+    assert e_j < 1e-3
+    assert e_gs < 0.01

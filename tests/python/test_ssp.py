@@ -325,3 +325,56 @@ def test_seed001_ssp_loads_agree_with_the_hand_built_master(ssps):
     # retracting: both stroke positions fall in strategy 3, only the front in strategy 2
     assert s3["mechanics.rear.velocity"][-1] < -0.02 and abs(s2["mechanics.rear.velocity"][-1]) < 1e-3
     assert s2["mechanics.front.velocity"][-1] < -0.02
+
+
+@pytest.mark.parametrize("system,step,names", [
+    ("SlewingCraneSystem", 2e-3, [("mechanics", "slewing.speed"), ("drive", "motor.torque")]),
+    ("PileLuffingSystem", 5e-4, [("mechanics", "mast.angle"), ("drive", "front.force"), ("drive", "rear.force")]),
+])
+def test_libcosim_ssp_loader_seed002_seed001(ssps, system, step, names):
+    """libcosim's SSP loader on the seed-002 and seed-001 archives, 0-3 s, against cranemaster's
+    Jacobi master with the bound set (rotary 1 = the table defaults; strategy 2 with the holding
+    forces). libcosim does not apply system-level .ssv bindings (checked below), so seed 001 runs
+    on the table's rounded holding forces: within 1e-3 (the valve start also makes the drive's
+    adaptive integrator sensitive to last-bit time differences, see test_second_engine.py)."""
+    from libcosim_helpers import LibcosimRun
+    window = 3.0
+    run = LibcosimRun.from_ssp(ssps[system], step)
+    assert sorted(run.idx) == ["drive", "mechanics"]
+    for inst, n in names:
+        run.watch(inst, n)
+    run.run(window)
+    bound = SETS[system][0]
+    params = by_component(parameter_set(ssps[system], bound))
+    mech, drive = SYSTEMS[system]
+    m = cranemaster.Slave(str(fmu_path(mech)), "mechanics")
+    d = cranemaster.Slave(str(fmu_path(drive)), "drive")
+    try:
+        ref = cranemaster.cosimulate_system({"mechanics": m, "drive": d}, window, step, scheme="jacobi", params=params)
+    finally:
+        m.free()
+        d.free()
+    n = int(round(window / step))
+    worst = 0.0
+    for inst, name in names:
+        t, x = run.series(inst, name, n + 1)
+        k = min(len(t), len(ref.time))
+        assert k >= n and np.allclose(t[:k], ref.time[:k], atol=1e-9)
+        e = float(np.max(np.abs(x[:k] - ref[name][:k])) / np.max(np.abs(ref[name])))
+        worst = max(worst, e)
+        print(f"\n[libcosim SSP loader {system}/{bound}, Jacobi {step * 1e3:g} ms, 0-{window:g} s] {name}: "
+              f"max relative difference to cranemaster {e:.2e}")
+    assert worst < (1e-6 if system == "SlewingCraneSystem" else 1e-3)
+    if system == "SlewingCraneSystem":
+        _, om = run.series("mechanics", "slewing.speed", n + 1)
+        assert om[-1] > 0.8 * 0.5 * RPM  # accelerating to the 0.5 rpm command
+    else:
+        # libcosim's loader reads only inline ssd:ParameterValues of a component's bindings, not a
+        # system-level binding to an external .ssv: the drive starts from its table's rounded
+        # holding force (-326734 N), not the set's -326734.455 N (1.4e-6 apart, hence 1e-3 above)
+        from fmpy import read_model_description
+        start = float(next(v.start for v in read_model_description(str(fmu_path(drive))).modelVariables if v.name == "front.holding_force"))
+        _, f1 = run.series("drive", "front.force", n + 1)
+        print(f"[libcosim SSP loader] drive front force at the first sample {f1[0]:.3f} N; table start {start:.3f} N; "
+              f"bound set {params['drive']['front.holding_force']:.3f} N")
+        assert abs(f1[0] - start) < 1.0 and abs(f1[0] - params["drive"]["front.holding_force"]) > 0.1
