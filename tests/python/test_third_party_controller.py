@@ -300,3 +300,63 @@ def test_seed002_comparison_detects_wrong_gains(pid_fmu):
     d = float(np.max(np.abs(b["slewing.speed"] - a["slewing.speed"])) / W002)
     print(f"\n[seed 002] rotary-3 gains in the controller FMU vs built-in rotary 1: max |d speed| {d * 100:.1f} % of 0.5 rpm")
     assert d > 0.01
+
+
+# ---------------------------------------------------------------------------------------------
+# Seed 001: retraction sequencer outside the drive (drive strategy 0: external valve commands)
+
+STEP1, STOP1 = 5e-3, 8.0  # the recommended 5 ms; the start delay, the 2 s smooth start, uniform retraction
+SEQ_PARAMS = ["start_delay", "ramp_time", "front.speed", "rear.speed", "done_tolerance"]
+
+
+@pytest.fixture(scope="module")
+def retraction_fmu(tmp_path_factory):
+    return build_pythonfmu("retraction_sequencer.py", tmp_path_factory.mktemp("retract"))
+
+
+def test_seed001_third_party_sequencer_matches_the_builtin_strategy(retraction_fmu):
+    """Strategy 3 (both pairs at once) by the drive vs the same law in a pythonfmu FMU driving the
+    drive's front.command / rear.command (strategy 0); window 0-8 s (the valve start at 1 s and
+    2 s ramp, the start impact, then uniform retraction; the stop of a pair comes only after
+    50-80 s, too long for a fast test)."""
+    drive_fmu = cranemaster.fmu_path("PileLuffingDrive")
+    seq = start_values(drive_fmu, SEQ_PARAMS)
+    t0 = time.time()
+    m, d = Slave(cranemaster.fmu_path("PileLuffingMechanics"), "mechanics"), Slave(drive_fmu, "drive")
+    try:
+        a = cosimulate_system({"mechanics": m, "drive": d}, STOP1, STEP1, params={"drive": {"strategy": 3}}, record_every=0.05)
+    finally:
+        _free(m, d)
+    t1 = time.time()
+    m, c, d = (Slave(cranemaster.fmu_path("PileLuffingMechanics"), "mechanics"), Slave(str(retraction_fmu), "sequencer"),
+               Slave(drive_fmu, "drive"))
+    try:
+        b = cosimulate_system({"mechanics": m, "sequencer": c, "drive": d}, STOP1, STEP1,
+                              params={"drive": {"strategy": 0}, "sequencer": dict(seq, **{"sequencer.strategy": 3})},
+                              record_every=0.05)
+    finally:
+        _free(m, c, d)
+    t2 = time.time()
+    con = set(map(tuple, b.connections))
+    assert {("sequencer", "drive", "front.command"), ("sequencer", "drive", "rear.command"),
+            ("mechanics", "sequencer", "front.position"), ("mechanics", "drive", "front.position")} <= con
+    # the drive ran on the external commands; both pairs retract, sharing the rated 90 L/min
+    # (strategy 3 asks for more: each pair runs below its uniform speed)
+    assert np.array_equal(b["drive.front.opening"][1:], b["sequencer.front.command"][1:])
+    assert np.max(b["drive.rear.opening"]) > 0.99
+    assert b["supply.flow"][-1] == pytest.approx(1.5e-3, rel=0.01)
+    for p, v in (("front", seq["front.speed"]), ("rear", seq["rear.speed"])):
+        assert -v < b[f"mechanics.{p}.velocity"][-1] < -0.7 * v
+    f0 = a["front.force"][0]
+    diffs = {}
+    for n, scale in (("front.force", abs(f0)), ("rear.force", abs(a["rear.force"][0])), ("mast.angle", np.ptp(a["mast.angle"])),
+                     ("front.position", np.ptp(a["front.position"])), ("rear.position", np.ptp(a["rear.position"]))):
+        diffs[n] = float(np.max(np.abs(b[f"{'drive' if 'force' in n else 'mechanics'}.{n}"] - a[n])) / scale)
+    peak = {p: float(np.max(np.abs(b[f"drive.{p}.force"])) / np.max(np.abs(a[f"{p}.force"])) - 1) for p in ("front", "rear")}
+    print(f"\n[seed 001 strategy 3] GS {STEP1 * 1e3:g} ms, 0-{STOP1:g} s; built-in run {t1 - t0:.1f} s wall, sequencer run {t2 - t1:.1f} s wall\n"
+          "  max differences: " + ", ".join(f"{k} {v * 100:.4f} %" for k, v in diffs.items())
+          + "  (forces of the holding force, positions and angle of their range)\n"
+          f"  peak |force| front {peak['front'] * 100:+.4f} %, rear {peak['rear'] * 100:+.4f} %")
+    for k, v in diffs.items():
+        assert v < 0.01, (k, v)
+    assert all(abs(v) < 0.01 for v in peak.values())
