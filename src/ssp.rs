@@ -20,10 +20,9 @@
 //! with the model's own initialisation for each scenario and written into the set.
 
 use crate::fmi::model::{ModelInfo, Values};
-use crate::fmi::units::unit;
 use crate::fmi::vars::{Causality, Kind, Start, Var};
-use crate::fmi::xml::fmt_real;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use crate::fmi::xml::{base_unit_attrs, empty, end, fmt_real, start, W};
+use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::collections::BTreeSet;
 use std::io::Write;
@@ -179,18 +178,27 @@ impl SystemSpec {
     }
 }
 
-type W = Writer<Vec<u8>>;
-
-fn el(w: &mut W, name: &str, attrs: &[(&str, String)], empty: bool) {
-    let mut e = BytesStart::new(name);
-    for (k, v) in attrs {
-        e.push_attribute((*k, v.as_str()));
+fn el(w: &mut W, name: &str, attrs: &[(&str, String)], is_empty: bool) {
+    if is_empty {
+        empty(w, name, attrs)
+    } else {
+        start(w, name, attrs)
     }
-    w.write_event(if empty { Event::Empty(e) } else { Event::Start(e) }).unwrap();
 }
 
-fn end(w: &mut W, name: &str) {
-    w.write_event(Event::End(BytesEnd::new(name))).unwrap();
+/// `<container>` with one `ssc:Unit` per name (SSP 1.0: every unit a `ssc:Real` uses).
+fn units<'a>(w: &mut W, container: &str, names: impl IntoIterator<Item = &'a str>) {
+    let names: Vec<&str> = names.into_iter().collect();
+    if names.is_empty() {
+        return;
+    }
+    start(w, container, &[]);
+    for name in names {
+        start(w, "ssc:Unit", &[("name", name.into())]);
+        empty(w, "ssc:BaseUnit", &base_unit_attrs(name));
+        end(w, "ssc:Unit");
+    }
+    end(w, container);
 }
 
 fn finish(w: W) -> String {
@@ -282,18 +290,7 @@ pub fn system_structure(sys: &SystemSpec) -> String {
     // Units of every connector (SSP 1.0: units used by ssc:Real must be defined here).
     let used: BTreeSet<&str> = sys.components.iter().flat_map(|c| sys.connectors(c)).filter(|v| !v.unit.is_empty()).map(|v| v.unit).collect();
     let used: BTreeSet<&str> = used.into_iter().chain(sys.scenarios.iter().flat_map(|s| sys.scenario_values(s).unwrap_or_default()).map(|(_, _, u)| u).filter(|u| !u.is_empty())).collect();
-    if !used.is_empty() {
-        el(&mut w, "ssd:Units", &[], false);
-        for name in used {
-            let u = unit(name).expect("unit checked by the table");
-            el(&mut w, "ssc:Unit", &[("name", name.into())], false);
-            let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
-            el(&mut w, "ssc:BaseUnit", &attrs, true);
-            end(&mut w, "ssc:Unit");
-        }
-        end(&mut w, "ssd:Units");
-    }
+    units(&mut w, "ssd:Units", used);
     let e = sys.experiment;
     el(&mut w, "ssd:DefaultExperiment", &[("startTime", fmt_real(e.start_time)), ("stopTime", fmt_real(e.stop_time))], false);
     el(&mut w, "ssd:Annotations", &[], false);
@@ -329,19 +326,7 @@ pub fn parameter_set(sys: &SystemSpec, s: &Scenario) -> Result<String, String> {
         end(&mut w, "ssv:Parameter");
     }
     end(&mut w, "ssv:Parameters");
-    let units: BTreeSet<&str> = values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect();
-    if !units.is_empty() {
-        el(&mut w, "ssv:Units", &[], false);
-        for name in units {
-            let u = unit(name).expect("unit checked by the table");
-            el(&mut w, "ssc:Unit", &[("name", name.into())], false);
-            let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
-            el(&mut w, "ssc:BaseUnit", &attrs, true);
-            end(&mut w, "ssc:Unit");
-        }
-        end(&mut w, "ssv:Units");
-    }
+    units(&mut w, "ssv:Units", values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect::<BTreeSet<&str>>());
     end(&mut w, "ssv:ParameterSet");
     Ok(finish(w))
 }

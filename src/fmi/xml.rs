@@ -53,9 +53,12 @@ fn index(vr: u32) -> String {
     (vr + 1).to_string()
 }
 
-type W = Writer<Vec<u8>>;
+/// The XML writer of the generated files (`modelDescription.xml`, and the SSP files of
+/// `crate::ssp`, which use the helpers below).
+pub(crate) type W = Writer<Vec<u8>>;
 
-fn empty(w: &mut W, name: &str, attrs: &[(&str, String)]) {
+/// `<name attrs/>`
+pub(crate) fn empty(w: &mut W, name: &str, attrs: &[(&str, String)]) {
     let mut e = BytesStart::new(name);
     for (k, v) in attrs {
         e.push_attribute((*k, v.as_str()));
@@ -63,7 +66,8 @@ fn empty(w: &mut W, name: &str, attrs: &[(&str, String)]) {
     w.write_event(Event::Empty(e)).unwrap();
 }
 
-fn start(w: &mut W, name: &str, attrs: &[(&str, String)]) {
+/// `<name attrs>`
+pub(crate) fn start(w: &mut W, name: &str, attrs: &[(&str, String)]) {
     let mut e = BytesStart::new(name);
     for (k, v) in attrs {
         e.push_attribute((*k, v.as_str()));
@@ -71,8 +75,16 @@ fn start(w: &mut W, name: &str, attrs: &[(&str, String)]) {
     w.write_event(Event::Start(e)).unwrap();
 }
 
-fn end(w: &mut W, name: &str) {
+/// `</name>`
+pub(crate) fn end(w: &mut W, name: &str) {
     w.write_event(Event::End(BytesEnd::new(name))).unwrap();
+}
+
+/// The SI exponents of a unit as `BaseUnit` attributes (FMI 2.0 and SSP 1.0 use the same names).
+pub(crate) fn base_unit_attrs(name: &str) -> Vec<(&'static str, String)> {
+    let u = unit(name).expect("unit checked by the table");
+    let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+    labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect()
 }
 
 /// The complete `modelDescription.xml` of a model.
@@ -120,11 +132,8 @@ pub fn model_description(m: &ModelInfo) -> String {
     let used_display: BTreeSet<&str> = m.variables.iter().filter(|v| !v.display_unit.is_empty()).map(|v| v.display_unit).collect();
     start(&mut w, "UnitDefinitions", &[]);
     for name in &used {
-        let u = unit(name).expect("unit checked");
         start(&mut w, "Unit", &[("name", (*name).into())]);
-        let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-        let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
-        empty(&mut w, "BaseUnit", &attrs);
+        empty(&mut w, "BaseUnit", &base_unit_attrs(name));
         for d in DISPLAY_UNITS.iter().filter(|d| d.unit == *name && used_display.contains(d.name)) {
             empty(&mut w, "DisplayUnit", &[("name", d.name.into()), ("factor", fmt_real(d.factor))]);
         }
