@@ -272,6 +272,25 @@ pub fn system_structure(sys: &SystemSpec) -> String {
             end(&mut w, "ssd:Connector");
         }
         end(&mut w, "ssd:Connectors");
+        // The nominal set once more, inline at the component (names without the component
+        // prefix, SI without unit attributes): for SSP readers that apply only inline values of
+        // a component's binding (libcosim's loader ignores the system-level .ssv reference).
+        if let Some(nominal) = sys.scenarios.first() {
+            let vals = sys.scenario_values(nominal).unwrap_or_default();
+            let prefix = format!("{}.", c.name);
+            let mine: Vec<(&str, &Value)> = vals.iter().filter_map(|(n, v, _)| n.strip_prefix(prefix.as_str()).map(|n| (n, v))).collect();
+            if !mine.is_empty() {
+                start(&mut w, "ssd:ParameterBindings", &[]);
+                start(&mut w, "ssd:ParameterBinding", &[("description", format!("scenario {} (the same values as {}, inline)", nominal.name, ssv_path(nominal)))]);
+                start(&mut w, "ssd:ParameterValues", &[]);
+                start(&mut w, "ssv:ParameterSet", &[("version", "1.0".into()), ("name", format!("{}_{}", nominal.name, c.name))]);
+                parameters(&mut w, mine.iter().map(|(n, v)| (*n, *v, "")));
+                end(&mut w, "ssv:ParameterSet");
+                end(&mut w, "ssd:ParameterValues");
+                end(&mut w, "ssd:ParameterBinding");
+                end(&mut w, "ssd:ParameterBindings");
+            }
+        }
         end(&mut w, "ssd:Component");
     }
     end(&mut w, "ssd:Elements");
@@ -309,26 +328,31 @@ pub fn parameter_set(sys: &SystemSpec, s: &Scenario) -> Result<String, String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
     el(&mut w, "ssv:ParameterSet", &[("xmlns:ssc", NS_SSC.into()), ("xmlns:ssv", NS_SSV.into()), ("version", "1.0".into()), ("name", s.name.clone()), ("description", s.description.clone()), ("generationTool", format!("crane_fmu {}", env!("CARGO_PKG_VERSION")))], false);
-    el(&mut w, "ssv:Parameters", &[], false);
-    for (name, val, unit) in &values {
-        el(&mut w, "ssv:Parameter", &[("name", name.clone())], false);
+    parameters(&mut w, values.iter().map(|(n, v, u)| (n.as_str(), v, *u)));
+    units(&mut w, "ssv:Units", values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect::<BTreeSet<&str>>());
+    end(&mut w, "ssv:ParameterSet");
+    Ok(finish(w))
+}
+
+/// `ssv:Parameters` of (name, value, unit); the unit attribute is left out where it is empty.
+fn parameters<'a>(w: &mut W, values: impl Iterator<Item = (&'a str, &'a Value, &'a str)>) {
+    start(w, "ssv:Parameters", &[]);
+    for (name, val, unit) in values {
+        start(w, "ssv:Parameter", &[("name", name.into())]);
         match val {
             Value::Real(x) => {
                 let mut a = vec![("value", fmt_real(*x))];
                 if !unit.is_empty() {
                     a.push(("unit", unit.to_string()));
                 }
-                el(&mut w, "ssv:Real", &a, true)
+                empty(w, "ssv:Real", &a)
             }
-            Value::Integer(x) => el(&mut w, "ssv:Integer", &[("value", x.to_string())], true),
-            Value::Boolean(x) => el(&mut w, "ssv:Boolean", &[("value", x.to_string())], true),
+            Value::Integer(x) => empty(w, "ssv:Integer", &[("value", x.to_string())]),
+            Value::Boolean(x) => empty(w, "ssv:Boolean", &[("value", x.to_string())]),
         }
-        end(&mut w, "ssv:Parameter");
+        end(w, "ssv:Parameter");
     }
-    end(&mut w, "ssv:Parameters");
-    units(&mut w, "ssv:Units", values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect::<BTreeSet<&str>>());
-    end(&mut w, "ssv:ParameterSet");
-    Ok(finish(w))
+    end(w, "ssv:Parameters");
 }
 
 /// Start value of a real parameter in a model's table.

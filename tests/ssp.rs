@@ -20,6 +20,9 @@ struct Parsed {
     units: BTreeSet<String>,
     default_experiment: Option<(f64, f64)>,
     bindings: Vec<String>,
+    /// components with an inline binding; (component, parameter) of the inline values
+    inline: Vec<String>,
+    inline_values: Vec<(String, String)>,
 }
 
 fn attrs(e: &quick_xml::events::BytesStart) -> BTreeMap<String, String> {
@@ -76,7 +79,15 @@ fn parse_ssd(xml: &str) -> Parsed {
                 p.units.insert(a["name"].clone());
             }
             "ssd:DefaultExperiment" => p.default_experiment = Some((a["startTime"].parse().unwrap(), a["stopTime"].parse().unwrap())),
+            "ssd:ParameterBinding" if stack.last().map(|s| s.as_str()) == Some("ssd:ParameterBindings") && stack.iter().any(|s| s == "ssd:Component") => {
+                assert!(!a.contains_key("source"), "component bindings are inline");
+                p.inline.push(component.clone());
+            }
             "ssd:ParameterBinding" => p.bindings.push(a["source"].clone()),
+            "ssv:Parameter" => {
+                assert!(stack.iter().any(|s| s == "ssd:Component"), "inline parameters belong to a component");
+                p.inline_values.push((component.clone(), a["name"].clone()));
+            }
             _ => {}
         }
         if !is_empty {
@@ -150,6 +161,13 @@ fn check_system(sys: &SystemSpec) {
     let (t0, t1) = p.default_experiment.expect("DefaultExperiment");
     assert_eq!((t0, t1), (sys.experiment.start_time, sys.experiment.stop_time));
     assert_eq!(p.bindings, vec![format!("resources/{}.ssv", sys.scenarios[0].name)]);
+    // the nominal set again inline at its components, the same names without the prefix
+    let nominal: BTreeSet<(String, String)> = sys.scenario_values(&sys.scenarios[0]).unwrap().into_iter().map(|(n, _, _)| {
+        let (c, v) = n.split_once('.').unwrap();
+        (c.to_string(), v.to_string())
+    }).collect();
+    assert_eq!(p.inline_values.iter().cloned().collect::<BTreeSet<_>>(), nominal, "{}", sys.name);
+    assert_eq!(p.inline.len(), nominal.iter().map(|(c, _)| c).collect::<BTreeSet<_>>().len());
 
     // parameter sets: parse back, every parameter is a parameter of its component
     for s in &sys.scenarios {

@@ -327,18 +327,18 @@ def test_seed001_ssp_loads_agree_with_the_hand_built_master(ssps):
     assert s2["mechanics.front.velocity"][-1] < -0.02
 
 
-@pytest.mark.parametrize("system,step,names", [
-    ("SlewingCraneSystem", 2e-3, [("mechanics", "slewing.speed"), ("drive", "motor.torque")]),
-    ("PileLuffingSystem", 5e-4, [("mechanics", "mast.angle"), ("drive", "front.force"), ("drive", "rear.force")]),
+@pytest.mark.parametrize("system,step,window,names", [
+    ("SlewingCraneSystem", 2e-3, 3.0, [("mechanics", "slewing.speed"), ("drive", "motor.torque")]),
+    ("PileLuffingSystem", 5e-4, 3.0, [("mechanics", "mast.angle"), ("drive", "front.force"), ("drive", "rear.force")]),
+    ("CraneLuffingSystem", 5e-4, 1.0, [("mechanics", "boom.angle"), ("mechanics", "rope.force"), ("drive", "cylinder.force")]),
 ])
-def test_libcosim_ssp_loader_seed002_seed001(ssps, system, step, names):
-    """libcosim's SSP loader on the seed-002 and seed-001 archives, 0-3 s, against cranemaster's
+def test_libcosim_ssp_loader_seed002_seed001_seed000(ssps, system, step, window, names):
+    """libcosim's SSP loader on the seed-002, seed-001 and seed-000 archives, against cranemaster's
     Jacobi master with the bound set (rotary 1 = the table defaults; strategy 2 with the holding
-    forces). libcosim does not apply system-level .ssv bindings (checked below), so seed 001 runs
-    on the table's rounded holding forces: within 1e-3 (the valve start also makes the drive's
-    adaptive integrator sensitive to last-bit time differences, see test_second_engine.py)."""
+    forces; libcosim applies it from the inline copy in the .ssd, checked below). Seed 001: within
+    1e-3 (after the valve start the drive's adaptive integrator is sensitive to last-bit time
+    differences, see test_second_engine.py); seed 002 to round-off."""
     from libcosim_helpers import LibcosimRun
-    window = 3.0
     run = LibcosimRun.from_ssp(ssps[system], step)
     assert sorted(run.idx) == ["drive", "mechanics"]
     for inst, n in names:
@@ -364,17 +364,21 @@ def test_libcosim_ssp_loader_seed002_seed001(ssps, system, step, names):
         worst = max(worst, e)
         print(f"\n[libcosim SSP loader {system}/{bound}, Jacobi {step * 1e3:g} ms, 0-{window:g} s] {name}: "
               f"max relative difference to cranemaster {e:.2e}")
-    assert worst < (1e-6 if system == "SlewingCraneSystem" else 1e-3)
-    if system == "SlewingCraneSystem":
+    assert worst < (1e-3 if system == "PileLuffingSystem" else 1e-6)
+    if system == "CraneLuffingSystem":
+        # the holding force computed by the mechanics reached the drive through the inline set
+        _, f = run.series("drive", "cylinder.force", n + 1)
+        assert abs(f[0] / params["drive"]["cylinder.initial_force"] - 1) < 1e-3 and params["drive"]["cylinder.initial_force"] > 1e6
+    elif system == "SlewingCraneSystem":
         _, om = run.series("mechanics", "slewing.speed", n + 1)
         assert om[-1] > 0.8 * 0.5 * RPM  # accelerating to the 0.5 rpm command
     else:
-        # libcosim's loader reads only inline ssd:ParameterValues of a component's bindings, not a
-        # system-level binding to an external .ssv: the drive starts from its table's rounded
-        # holding force (-326734 N), not the set's -326734.455 N (1.4e-6 apart, hence 1e-3 above)
+        # libcosim's loader reads only inline ssd:ParameterValues of a component's binding, not the
+        # system-level .ssv reference; the .ssd carries the bound set inline as well, so the drive
+        # starts from the set's holding force (-326734.455 N), not the table's rounded -326734 N
         from fmpy import read_model_description
         start = float(next(v.start for v in read_model_description(str(fmu_path(drive))).modelVariables if v.name == "front.holding_force"))
         _, f1 = run.series("drive", "front.force", n + 1)
-        print(f"[libcosim SSP loader] drive front force at the first sample {f1[0]:.3f} N; table start {start:.3f} N; "
-              f"bound set {params['drive']['front.holding_force']:.3f} N")
-        assert abs(f1[0] - start) < 1.0 and abs(f1[0] - params["drive"]["front.holding_force"]) > 0.1
+        print(f"[libcosim SSP loader] drive front force at the first sample {f1[0]:.3f} N; bound set "
+              f"{params['drive']['front.holding_force']:.3f} N; table start {start:.3f} N")
+        assert abs(f1[0] - params["drive"]["front.holding_force"]) < 1e-6 * abs(f1[0]) and abs(f1[0] - start) > 0.1
