@@ -228,6 +228,7 @@ def test_libcosim_seed001_luffing_start_strategy2():
         m.fmu.setupExperiment(startTime=0.0)
         m.fmu.enterInitializationMode()
         hold = m.get(["front.holding_force", "rear.holding_force"])
+        m.fmu.exitInitializationMode()
     finally:
         m.free()
     watch = [("drive", "front.force"), ("drive", "rear.force"), ("mechanics", "front.velocity"), ("mechanics", "rear.velocity"),

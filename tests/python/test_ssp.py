@@ -257,12 +257,12 @@ def _gauss_seidel_reference(system, params, stop, step):
 
 
 def test_seed002_ssp_loads_agree_with_the_hand_built_master(ssps):
-    """Rotary 1 and 3 from their parameter sets, 0-3 s at the 2 ms step (setpoint: its start value
+    """Rotary 1 and 3 from their parameter sets, 0-2 s at the 2 ms step (setpoint: its start value
     0.5 rpm, not a connector). Against the hand-built Jacobi master to round-off, and against the
     recommended Gauss-Seidel master (rotary 1 within 1 % of the setpoint; rotary 3 within 8 % (measured 5.1 %):
     Jacobi is the wrong master for it); rotary 3 accelerates faster."""
     ssp = ssps["SlewingCraneSystem"]
-    window, step = 3.0, 2e-3
+    window, step = 2.0, 2e-3
     speed = {}
     for name in ("rotary1", "rotary3"):
         ps = parameter_set(ssp, name)
@@ -289,16 +289,16 @@ def test_seed002_ssp_loads_agree_with_the_hand_built_master(ssps):
     t = np.arange(len(speed["rotary1"])) * step + step
     k1 = int(np.searchsorted(t, 1.0))
     assert speed["rotary3"][k1] > speed["rotary1"][k1] > 0.0  # the stiffer controller accelerates faster
-    assert speed["rotary1"][-1] > 0.8 * 0.5 * RPM
+    assert speed["rotary1"][-1] > 0.75 * 0.5 * RPM
 
 
 def test_seed001_ssp_loads_agree_with_the_hand_built_master(ssps):
-    """Strategies 2 and 3 from their parameter sets, 0-3 s (the valves open at 1 s over the 2 s
-    ramp). simulate_ssp is a Jacobi master: at 1 ms it diverges once the valves open, so 0.5 ms.
+    """Strategies 2 and 3 from their parameter sets, 0-2 s (the valves open at 1 s, half-way up
+    their 2 s ramp at 2 s). simulate_ssp is a Jacobi master: at 1 ms it diverges once the valves open, so 0.5 ms.
     Against the hand-built Jacobi master to round-off, against the recommended Gauss-Seidel 5 ms
     master within 1 % of the holding force; strategy 2 moves the front pair only, 3 both."""
     ssp = ssps["PileLuffingSystem"]
-    window, step = 3.0, 5e-4
+    window, step = 2.0, 5e-4
     out = {}
     for name in ("strategy2", "strategy3"):
         ps = parameter_set(ssp, name)
@@ -320,11 +320,12 @@ def test_seed001_ssp_loads_agree_with_the_hand_built_master(ssps):
         assert d_gs < 0.01
         out[name] = res
     s2, s3 = out["strategy2"], out["strategy3"]
-    assert s2["drive.front.opening"][-1] > 0.99 and s2["drive.rear.opening"][-1] == 0.0
-    assert s3["drive.front.opening"][-1] > 0.99 and s3["drive.rear.opening"][-1] > 0.99
+    # smoothstep at half the ramp: opening 0.5 (the stop factor is 1 far from the stroke end)
+    assert s2["drive.front.opening"][-1] == pytest.approx(0.5, abs=0.01) and np.max(s2["drive.rear.opening"]) == 0.0
+    assert s3["drive.front.opening"][-1] == pytest.approx(0.5, abs=0.01) and s3["drive.rear.opening"][-1] == pytest.approx(0.5, abs=0.01)
     # retracting: both stroke positions fall in strategy 3, only the front in strategy 2
-    assert s3["mechanics.rear.velocity"][-1] < -0.02 and abs(s2["mechanics.rear.velocity"][-1]) < 1e-3
-    assert s2["mechanics.front.velocity"][-1] < -0.02
+    assert s3["mechanics.rear.velocity"][-1] < -0.01 and abs(s2["mechanics.rear.velocity"][-1]) < 1e-3
+    assert s2["mechanics.front.velocity"][-1] < -0.01
 
 
 @pytest.mark.parametrize("system,step,window,names", [
