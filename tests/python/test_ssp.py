@@ -92,13 +92,14 @@ def test_archives_validate_and_carry_our_fmus(ssps):
     assert r4m == {"mechanics": {"geometry.r4": pytest.approx(0.9 * 1.4, rel=1e-12)}}
 
 
-def _hand_built(system, params, stop, step):
+def _hand_built(system, params, stop, step, scheme="jacobi", start="zero"):
+    """cranemaster's N-FMU master on the pair; by default started as simulate_ssp starts."""
     mech, drive = SYSTEMS[system]
     m = cranemaster.Slave(str(fmu_path(mech)), "mechanics")
     d = cranemaster.Slave(str(fmu_path(drive)), "drive")
     try:
-        return cranemaster.cosimulate_system({"mechanics": m, "drive": d}, stop, step, scheme="jacobi",
-                                             params=params, start="zero")
+        return cranemaster.cosimulate_system({"mechanics": m, "drive": d}, stop, step, scheme=scheme,
+                                             params=params, start=start)
     finally:
         m.free()
         d.free()
@@ -245,15 +246,7 @@ RPM = math.pi / 30.0
 
 def _gauss_seidel_reference(system, params, stop, step):
     """The recommended master (Gauss-Seidel, mechanics first, exchange at the start)."""
-    mech, drive = SYSTEMS[system]
-    m = cranemaster.Slave(str(fmu_path(mech)), "mechanics")
-    d = cranemaster.Slave(str(fmu_path(drive)), "drive")
-    try:
-        return cranemaster.cosimulate_system({"mechanics": m, "drive": d}, stop, step, scheme="gauss-seidel",
-                                             params=params)
-    finally:
-        m.free()
-        d.free()
+    return _hand_built(system, params, stop, step, scheme="gauss-seidel", start="exchange")
 
 
 def test_seed002_ssp_loads_agree_with_the_hand_built_master(ssps):
