@@ -316,3 +316,110 @@ fn rotary_3_starts_at_the_relief_limit_and_clamped_pump_tops_out_near_0_38_rpm()
     eprintln!("clamped: max speed {:.4} rpm (kinematic limit {:.4} rpm)", vmax, top);
     assert!(vmax < top * 1.05 && vmax > top * 0.9, "{} vs {}", vmax, top);
 }
+
+/// Unit vectors and geometry of the tied boom from the FMU's reported boom angle (defaults:
+/// foot (1.5, 2.5) m, mast head (-10, 30) m).
+fn tied_geometry(beta: f64) -> ([f64; 2], [f64; 2], [f64; 2], f64) {
+    let (l, foot, mast) = (96.0, [1.5, 2.5], [-10.0, 30.0]);
+    let e = [beta.cos(), beta.sin()];
+    let n = [beta.sin(), -beta.cos()];
+    let tip = [foot[0] + l * e[0], foot[1] + l * e[1]];
+    let d = [mast[0] - tip[0], mast[1] - tip[1]];
+    let lt = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    (e, n, [d[0] / lt, d[1] / lt], lt)
+}
+
+#[test]
+fn in_plane_static_deflection_and_tie_force_match_the_hand_calculation_for_any_element_count() {
+    // Pinned foot + one tie (truss) at the tip: statically determinate. Moment about the foot:
+    // T L (e x t) = (W + mu g L/2) L cos(beta). Boom shortening from the axial force, tie
+    // stretch T/k_t, compatibility d.t = -T/k_t with d = v n + u e gives the tip deflection v.
+    let (mu, g, w, l, e_mod): (f64, f64, f64, f64, f64) = (550.0, 9.81, (55e3 + 5526.0) * 9.81, 96.0, 1.08e11);
+    let (ea, k_t_num) = (e_mod * 0.0443, e_mod * 0.0084);
+    let mut first = None;
+    for n in [1, 2, 4, 8, 16] {
+        let mut m = init(&slewing_mechanics::INFO, P { ints: &[("boom.elements", n)], ..Default::default() });
+        let beta = get(&mut m, "boom.angle");
+        let (e, nn, t, lt) = tied_geometry(beta);
+        assert!((get(&mut m, "ties.length") - lt).abs() < 1e-9);
+        let cross = e[0] * t[1] - e[1] * t[0];
+        let tie_hand = (w + mu * g * l / 2.0) * beta.cos() / cross;
+        let tie = get(&mut m, "ties.force");
+        assert!((tie / tie_hand - 1.0).abs() < 1e-9, "n = {}: tie {} N vs moment balance {} N", n, tie, tie_hand);
+        // tip equilibrium along the boom: compression N = -(T t + (0, -W)).e, plus the own weight
+        let (a, b) = (nn[0] * t[0] + nn[1] * t[1], e[0] * t[0] + e[1] * t[1]);
+        let n_tip = -(tie_hand * b) + w * beta.sin();
+        let u = -(n_tip * l / ea + mu * g * beta.sin() * l * l / (2.0 * ea));
+        let v_hand = (-tie_hand / (k_t_num / lt) - b * u) / a;
+        let v = get(&mut m, "boom.inplane_tip_deflection");
+        assert!((v / v_hand - 1.0).abs() < 1e-6, "n = {}: in-plane tip {} m vs hand {} m", n, v, v_hand);
+        assert!(v > 0.05, "the loaded boom sags forwards");
+        // the deflected tip (load under it) sits at load.radius = 12 m
+        let drift = v * nn[0] + u * e[0];
+        assert!((get(&mut m, "boom.tip_radius_unloaded") + drift - 12.0).abs() < 1e-8);
+        assert!((get(&mut m, "boom.tip_radius_unloaded") - (1.5 + l * beta.cos())).abs() < 1e-9);
+        // the rope hangs vertically under the statically deflected tip: rope force = weight
+        assert!((get(&mut m, "rope.force") / w - 1.0).abs() < 1e-9);
+        assert!(get(&mut m, "load.swing_radial").abs() < 1e-6);
+        eprintln!("n = {}: beta = {:.4} deg, T = {:.1} kN, v_tip = {:.2} mm (hand {:.2} mm), u = {:.2} mm", n, beta.to_degrees(), tie / 1e3, v * 1e3, v_hand * 1e3, u * 1e3);
+        // nodally exact elements: identical for every element count
+        let f = *first.get_or_insert(v);
+        assert!((v / f - 1.0).abs() < 1e-9);
+    }
+}
+
+/// Smallest root of the Euler-Bernoulli pinned beam with a transverse tip spring k:
+/// E I lambda^3 (cosh sin - sinh cos) = 2 k sinh sin, f = lambda^2 sqrt(EI/mu)/(2 pi).
+fn pinned_spring_beam_frequency(ei: f64, mu: f64, l: f64, k: f64) -> f64 {
+    let f = |x: f64| {
+        let lam = x / l;
+        ei * lam.powi(3) * (x.cosh() * x.sin() - x.sinh() * x.cos()) - 2.0 * k * x.sinh() * x.sin()
+    };
+    let (mut a, mut x) = (1e-3, 1e-3);
+    while f(x).signum() == f(a).signum() {
+        a = x;
+        x += 1e-3;
+        assert!(x < 4.0, "no root");
+    }
+    let mut b = x;
+    for _ in 0..100 {
+        let c = 0.5 * (a + b);
+        if f(c).signum() == f(a).signum() {
+            a = c
+        } else {
+            b = c
+        }
+    }
+    let lam = 0.5 * (a + b) / l;
+    lam * lam * (ei / mu).sqrt() / (2.0 * PI)
+}
+
+#[test]
+fn in_plane_and_lateral_first_frequencies_match_the_continuous_beams_and_converge_from_above() {
+    // Shear made rigid so the Euler-Bernoulli formulas apply. In plane: pinned beam with the
+    // tie (in series with the boom's axial bar, condensed) as a transverse tip spring. Out of
+    // plane: clamped cantilever, f = 1.8751^2/(2 pi) sqrt(EI/(mu L^4)).
+    let (mu, l, e_mod): (f64, f64, f64) = (550.0, 96.0, 1.08e11);
+    let lateral = 1.875_104_068_711_961f64.powi(2) / (2.0 * PI) * (e_mod * 0.0665 / (mu * l.powi(4))).sqrt();
+    let (mut prev_in, mut prev_lat) = (f64::INFINITY, f64::INFINITY);
+    let mut hand_in = 0.0;
+    for n in [1, 2, 4, 8, 16] {
+        let reals = [("boom.shear_area", 1e3), ("boom.shear_area_inplane", 1e3)];
+        let mut m = init(&slewing_mechanics::INFO, P { reals: &reals, ints: &[("boom.elements", n)], ..Default::default() });
+        let (e, nn, t, lt) = tied_geometry(get(&mut m, "boom.angle"));
+        let (a, b) = (nn[0] * t[0] + nn[1] * t[1], e[0] * t[0] + e[1] * t[1]);
+        let (kt, kax) = (e_mod * 0.0084 / lt, e_mod * 0.0443 / l);
+        let k_eff = kt * a * a * kax / (kt * b * b + kax);
+        hand_in = pinned_spring_beam_frequency(e_mod * 0.0838, mu, l, k_eff);
+        let (f_in, f_lat) = (get(&mut m, "boom.inplane_frequency"), get(&mut m, "boom.lateral_frequency"));
+        eprintln!("n = {}: in-plane {:.5} Hz (analytic {:.5}), lateral {:.5} Hz (analytic {:.5})", n, f_in, hand_in, f_lat, lateral);
+        assert!(f_in < prev_in * (1.0 + 1e-9) && f_lat < prev_lat * (1.0 + 1e-9), "consistent mass: from above");
+        if n >= 2 {
+            assert!((f_in / hand_in - 1.0).abs() < 0.02, "n = {}: in-plane {} vs {} Hz", n, f_in, hand_in);
+            assert!((f_lat / lateral - 1.0).abs() < 0.02, "n = {}: lateral {} vs {} Hz", n, f_lat, lateral);
+        }
+        prev_in = f_in;
+        prev_lat = f_lat;
+    }
+    assert!((prev_in / hand_in - 1.0).abs() < 0.002 && (prev_lat / lateral - 1.0).abs() < 0.002);
+}

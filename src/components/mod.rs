@@ -25,6 +25,7 @@ pub mod rope_spring;
 pub mod servo_valve;
 pub mod spool_actuator;
 pub mod slew_profile;
+pub mod tied_boom;
 pub mod timoshenko_beam;
 pub mod volume;
 

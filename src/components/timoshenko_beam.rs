@@ -83,7 +83,7 @@ impl BandMatrix {
         }
     }
     #[inline]
-    fn add_upper(&mut self, i: usize, j: usize, x: f64) {
+    pub fn add_upper(&mut self, i: usize, j: usize, x: f64) {
         debug_assert!(i <= j && j - i <= BAND);
         self.band[i * (BAND + 1) + (j - i)] += x;
     }
@@ -128,8 +128,16 @@ pub struct BandCholesky {
 
 impl BandCholesky {
     pub fn new(a: &BandMatrix) -> Result<Self, String> {
+        let mut c = BandCholesky { n: a.n, l: vec![0.0; a.n * (BAND + 1)] };
+        c.refactor(a)?;
+        Ok(c)
+    }
+    /// Factorise `a` (same size as the factor) into the existing storage: no allocation, so
+    /// an integrator can refactor an iteration matrix every step.
+    pub fn refactor(&mut self, a: &BandMatrix) -> Result<(), String> {
         let n = a.n;
-        let mut l = vec![0.0; n * (BAND + 1)];
+        assert_eq!(n, self.n, "band factor size");
+        let l = &mut self.l;
         for i in 0..n {
             for k in (0..=BAND.min(i)).rev() {
                 let j = i - k; // L[i][j]
@@ -152,7 +160,7 @@ impl BandCholesky {
                 }
             }
         }
-        Ok(BandCholesky { n, l })
+        Ok(())
     }
     /// Solve `A·x = b` in place.
     pub fn solve(&self, x: &mut [f64]) {
@@ -196,6 +204,16 @@ pub struct Cantilever {
 
 impl Cantilever {
     pub fn new(section: BeamSection, length: f64, elements: usize, foot_radius: f64, cos_beta: f64) -> Cantilever {
+        let le = length / elements as f64;
+        let profile: Vec<[f64; 2]> = (0..=elements).map(|k| [foot_radius + k as f64 * le * cos_beta, cos_beta]).collect();
+        Self::with_radius_profile(section, length, elements, &profile)
+    }
+
+    /// As [`Cantilever::new`], with the distance from the slewing axis given per node as
+    /// `[r_k, dr/ds_k]` (`elements + 1` nodes, foot first): the boom axis in its statically
+    /// deflected in-plane shape (Hermite interpolation of r between the nodes).
+    pub fn with_radius_profile(section: BeamSection, length: f64, elements: usize, profile: &[[f64; 2]]) -> Cantilever {
+        assert_eq!(profile.len(), elements + 1, "one [r, dr/ds] per node");
         let n = 2 * elements;
         let le = length / elements as f64;
         let ke = section.stiffness(le);
@@ -204,7 +222,7 @@ impl Cantilever {
         let mut mass = BandMatrix::zeros(n);
         let mut coupling = vec![0.0; n];
         let mut slew_inertia = 0.0;
-        let rigid = |node: usize| [foot_radius + node as f64 * le * cos_beta, cos_beta];
+        let rigid = |node: usize| profile[node];
         for e in 0..elements {
             // global indices of the element DOFs (None = clamped)
             let idx = |a: usize| -> Option<usize> {
@@ -248,6 +266,31 @@ impl Cantilever {
         let s = &self.section;
         self.length.powi(3) / (3.0 * s.youngs_modulus * s.second_moment) + self.length / (s.shear_modulus * s.shear_area)
     }
+}
+
+/// Lowest natural frequency [Hz] of `K x = ω² M x` (K, M banded, K positive definite), by
+/// inverse iteration with the Rayleigh quotient.
+pub fn lowest_frequency(k: &BandMatrix, m: &BandMatrix) -> Result<f64, String> {
+    let n = k.n;
+    let ch = BandCholesky::new(k)?;
+    let mut x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+    let mut y = vec![0.0; n];
+    let mut lam = 0.0;
+    for _ in 0..1000 {
+        m.mul_into(&x, &mut y);
+        ch.solve(&mut y);
+        let nrm = y.iter().map(|a| a * a).sum::<f64>().sqrt();
+        for i in 0..n {
+            x[i] = y[i] / nrm;
+        }
+        let l = k.quad(&x, &x) / m.quad(&x, &x);
+        let done = (l - lam).abs() < 1e-14 * l;
+        lam = l;
+        if done {
+            break;
+        }
+    }
+    Ok(lam.sqrt() / (2.0 * std::f64::consts::PI))
 }
 
 #[cfg(test)]

@@ -29,7 +29,8 @@
 
 use crate::components::rope_spring::RopeSpring;
 use crate::components::slew_profile::TrapezoidProfile;
-use crate::components::timoshenko_beam::{BandCholesky, BeamSection, Cantilever};
+use crate::components::tied_boom::{InPlaneState, TiedBoom};
+use crate::components::timoshenko_beam::{lowest_frequency, BandCholesky, BeamSection, Cantilever};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::Rosenbrock23Dyn;
@@ -90,6 +91,20 @@ pub mod vr {
     pub const PEND_L: u32 = 51;
     pub const TIP_H: u32 = 52;
     pub const J_TOTAL: u32 = 53;
+    pub const BOOM_I_IN: u32 = 54;
+    pub const BOOM_AS_IN: u32 = 55;
+    pub const BOOM_A: u32 = 56;
+    pub const TIE_A: u32 = 57;
+    pub const TIE_E: u32 = 58;
+    pub const MAST_R: u32 = 59;
+    pub const MAST_H: u32 = 60;
+    pub const TIE_F: u32 = 61;
+    pub const TIE_L: u32 = 62;
+    pub const INPLANE_TIP: u32 = 63;
+    pub const BOOM_ANGLE: u32 = 64;
+    pub const INPLANE_FREQ: u32 = 65;
+    pub const LATERAL_FREQ: u32 = 66;
+    pub const TIP_R_STATIC: u32 = 67;
 }
 
 pub static VARIABLES: &[Var] = &[
@@ -147,6 +162,20 @@ pub static VARIABLES: &[Var] = &[
     Var::calculated(vr::PEND_L, "load.pendulum_length", "m", "Static (stretched) rope length = pendulum length"),
     Var::calculated(vr::TIP_H, "boom.tip_height", "m", "Height of the boom tip"),
     Var::calculated(vr::J_TOTAL, "slewing.total_inertia", "kg.m2", "J_s + J_boom + (load + hook) x radius^2 (load carried rigidly)"),
+    Var::param(vr::BOOM_I_IN, "boom.second_moment_inplane", 0.0838, "m4", "Effective second moment of area for in-plane (luffing-plane) bending (seed 002, Table 1: about the element yy axis)").positive(),
+    Var::param(vr::BOOM_AS_IN, "boom.shear_area_inplane", 0.0034, "m2", "Reduced shear area for in-plane bending (seed 002, Table 1: about yy)").positive(),
+    Var::param(vr::BOOM_A, "boom.axial_area", 0.0443, "m2", "Effective area of the boom for its axial stiffness (seed 002, Table 1)").positive(),
+    Var::param(vr::TIE_A, "ties.area", 0.0084, "m2", "Area of the suspension ties, one truss element from the boom tip to the mast head (seed 002, Table 1)").display("cm2").positive(),
+    Var::param(vr::TIE_E, "ties.youngs_modulus", 1.08e11, "Pa", "Young's modulus of the ties (seed 002, Table 1's E)").display("MPa").positive(),
+    Var::param(vr::MAST_R, "mast.head_radius", -10.0, "m", "Horizontal position of the mast head (tie anchor) from the slewing axis, negative = behind the axis (assumption, not in the seed: a rigid luffing mast)").range(-50.0, 50.0),
+    Var::param(vr::MAST_H, "mast.head_height", 30.0, "m", "Height of the mast head (assumption, not in the seed; same reference as boom.foot_height)").range(-10.0, 200.0),
+    Var::calculated(vr::TIE_F, "ties.force", "N", "Static tie tension under boom weight and load (linear theory)").display("kN"),
+    Var::calculated(vr::TIE_L, "ties.length", "m", "Length of the ties from the boom tip to the mast head (unloaded geometry)"),
+    Var::calculated(vr::INPLANE_TIP, "boom.inplane_tip_deflection", "m", "Static in-plane tip deflection normal to the boom axis, forwards/down positive (boom weight + load, tie and boom elasticity)").display("mm"),
+    Var::calculated(vr::BOOM_ANGLE, "boom.angle", "rad", "Unloaded boom angle from the horizontal, chosen so that the statically deflected tip lies at load.radius").display("deg"),
+    Var::calculated(vr::INPLANE_FREQ, "boom.inplane_frequency", "Hz", "Lowest natural frequency of the unloaded tied boom in the luffing plane"),
+    Var::calculated(vr::LATERAL_FREQ, "boom.lateral_frequency", "Hz", "Lowest natural frequency of the unloaded boom out of plane (cantilever on a fixed superstructure)"),
+    Var::calculated(vr::TIP_R_STATIC, "boom.tip_radius_unloaded", "m", "Horizontal distance of the tip from the slewing axis in the unloaded geometry (load.radius minus the static in-plane drift)"),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -184,6 +213,13 @@ pub struct System {
     pub tip_height: f64,
     pub damping: f64,
     pub forcing: Option<TrapezoidProfile>,
+    /// In-plane tied boom and its static state (solved before the run; sets the tip position
+    /// and the deflected radius profile of the lateral problem).
+    pub inplane: TiedBoom,
+    pub inplane_state: InPlaneState,
+    pub boom_angle: f64,
+    pub inplane_frequency: f64,
+    pub lateral_frequency: f64,
 }
 
 /// Preallocated work vectors of the right-hand side.
@@ -323,8 +359,6 @@ impl SlewingMechanics {
         if !(reach > 0.0 && reach < length) {
             return Err(format!("load.radius = {} m must lie between boom.foot_radius = {} m and foot radius + boom.length = {} m", radius, foot_r, foot_r + length));
         }
-        let cos_b = reach / length;
-        let sin_b = (1.0 - cos_b * cos_b).sqrt();
         let section = BeamSection {
             youngs_modulus: v.real(vr::BOOM_E),
             shear_modulus: v.real(vr::BOOM_G),
@@ -332,7 +366,43 @@ impl SlewingMechanics {
             shear_area: v.real(vr::BOOM_AS),
             mass_per_length: v.real(vr::BOOM_MU),
         };
-        let beam = Cantilever::new(section, length, n_el as usize, foot_r, cos_b);
+        let section_in = BeamSection { second_moment: v.real(vr::BOOM_I_IN), shear_area: v.real(vr::BOOM_AS_IN), ..section };
+        let gravity = v.real(vr::GRAVITY);
+        let weight = (v.real(vr::LOAD_M) + v.real(vr::HOOK_M)) * gravity;
+        let foot = [foot_r, v.real(vr::FOOT_H)];
+        let mast = [v.real(vr::MAST_R), v.real(vr::MAST_H)];
+        // In-plane static state: the boom angle is iterated so that the deflected tip (boom
+        // weight, load hanging vertically, tie and axial elasticity) lies at load.radius.
+        let mut reach = reach;
+        let mut solved = None;
+        for _ in 0..50 {
+            if !(reach > 0.0 && reach < length) {
+                return Err(format!("no boom angle puts the loaded tip at load.radius = {} m", radius));
+            }
+            let tb = TiedBoom::new(section_in, length, n_el as usize, reach / length, foot, mast, v.real(vr::TIE_A), v.real(vr::TIE_E), v.real(vr::BOOM_A));
+            let st = tb.static_state(gravity, [0.0, -weight])?;
+            let err = radius - (foot_r + reach + st.tip_displacement[0]);
+            let done = err.abs() < 1e-10 * radius;
+            solved = Some((tb, st));
+            if done {
+                break;
+            }
+            reach += err;
+        }
+        let (inplane, inplane_state) = solved.ok_or("in-plane static state not solved")?;
+        if !(inplane_state.tie_force > 0.0) {
+            return Err(format!("the ties would be in compression ({:.0} N): move mast.head_radius/head_height behind and above the boom", inplane_state.tie_force));
+        }
+        let (a_tie, _) = inplane.tie_projections();
+        if a_tie.abs() < 1e-3 {
+            return Err("the ties run along the boom axis and cannot hold it".into());
+        }
+        let cos_b = reach / length;
+        let sin_b = (1.0 - cos_b * cos_b).sqrt();
+        let boom_angle = sin_b.atan2(cos_b);
+        let beam = Cantilever::with_radius_profile(section, length, n_el as usize, &inplane.radius_profile(foot_r, &inplane_state));
+        let inplane_frequency = inplane.first_frequency()?;
+        let lateral_frequency = lowest_frequency(&beam.stiffness, &beam.mass)?;
         let chol = BandCholesky::new(&beam.mass)?;
         let mut g = beam.coupling.clone();
         chol.solve(&mut g);
@@ -358,12 +428,17 @@ impl SlewingMechanics {
             mass: v.real(vr::LOAD_M) + v.real(vr::HOOK_M),
             rope,
             gear: v.real(vr::GEAR),
-            gravity: v.real(vr::GRAVITY),
+            gravity,
             tip_radius: radius,
-            tip_height: v.real(vr::FOOT_H) + length * sin_b,
+            tip_height: v.real(vr::FOOT_H) + length * sin_b + inplane_state.tip_displacement[1],
             damping: v.real(vr::BOOM_DAMP),
             forcing,
             beam,
+            inplane,
+            inplane_state,
+            boom_angle,
+            inplane_frequency,
+            lateral_frequency,
         };
         // tolerance scales: φ 1 rad, w 10 mm, θ 1 mrad, load 0.1 m; rates 0.01
         let mut nominal = vec![1.0];
@@ -491,6 +566,13 @@ impl SlewingMechanics {
         v.set_real(vr::PEND_L, s.rope.static_length(s.mass * s.gravity));
         v.set_real(vr::TIP_H, s.tip_height);
         v.set_real(vr::J_TOTAL, s.j_super + s.beam.slew_inertia + s.mass * s.tip_radius * s.tip_radius);
+        v.set_real(vr::TIE_F, s.inplane_state.tie_force);
+        v.set_real(vr::TIE_L, s.inplane.tie_length);
+        v.set_real(vr::INPLANE_TIP, s.inplane_state.x[s.inplane.tip_transverse()]);
+        v.set_real(vr::BOOM_ANGLE, s.boom_angle);
+        v.set_real(vr::INPLANE_FREQ, s.inplane_frequency);
+        v.set_real(vr::LATERAL_FREQ, s.lateral_frequency);
+        v.set_real(vr::TIP_R_STATIC, s.tip_radius - s.inplane_state.tip_displacement[0]);
     }
 }
 
