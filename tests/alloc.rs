@@ -1,6 +1,6 @@
 //! Zero heap allocations inside fmi2DoStep in steady operation (a counting global allocator
-//! in this test binary). Reported for every FMU; asserted for every FMU except the two
-//! flexible-boom mechanics FMUs listed in `KNOWN`, whose output evaluation (energy, joint
+//! in this test binary). Reported for every FMU; asserted for every FMU except the
+//! flexible-boom mechanics FMU listed in `KNOWN`, whose output evaluation (energy, joint
 //! reaction) still builds nalgebra temporaries once per step — an open item of the
 //! performance issue, kept visible here instead of hidden.
 
@@ -63,7 +63,7 @@ fn do_step_does_not_allocate_in_steady_operation() {
     for (m, a, b) in &report {
         println!("{:24} {:8.2} allocations and {:10.1} bytes per fmi2DoStep", m, a, b);
     }
-    const KNOWN: &[&str] = &["CraneLuffingMechanics", "SlewingCraneMechanics"];
+    const KNOWN: &[&str] = &["CraneLuffingMechanics"];
     for (m, a, _) in &report {
         if KNOWN.contains(m) {
             assert!(*a < 20.0, "{} allocates {} times per fmi2DoStep (more than before)", m, a);

@@ -423,3 +423,34 @@ fn in_plane_and_lateral_first_frequencies_match_the_continuous_beams_and_converg
     }
     assert!((prev_in / hand_in - 1.0).abs() < 0.002 && (prev_lat / lateral - 1.0).abs() < 0.002);
 }
+
+/// Timing of the mechanics FMU alone (not a test of correctness; run on demand):
+/// `cargo test --release --test seed002_models timing -- --ignored --nocapture`.
+/// Motor torque 150 N m for 1 s then -150 N m for 1 s, 1 ms steps, n = 4…64 elements;
+/// prints µs per doStep and the fitted exponent of cost against n.
+#[test]
+#[ignore]
+fn timing_mechanics_do_step_against_element_count() {
+    let mut pts = vec![];
+    for n in [4, 8, 16, 32, 64] {
+        let mut m = init(&slewing_mechanics::INFO, P { ints: &[("boom.elements", n)], ..Default::default() });
+        let h = 1e-3;
+        let mut t = 0.0;
+        let t0 = std::time::Instant::now();
+        let steps = 2000;
+        for k in 0..steps {
+            set(&mut m, "motor.torque", if k < steps / 2 { 150.0 } else { -150.0 });
+            assert_eq!(m.do_step(t, h), Status::Ok);
+            t += h;
+        }
+        let us = t0.elapsed().as_secs_f64() * 1e6 / steps as f64;
+        let tip = get(&mut m, "boom.tip_displacement");
+        let om = get(&mut m, "slewing.speed");
+        println!("n = {:2}: {:9.2} us/doStep  tip = {:.9e} m  speed = {:.9e} rad/s", n, us, tip, om);
+        pts.push(((n as f64).ln(), us.ln()));
+    }
+    let k = pts.len() as f64;
+    let (sx, sy) = (pts.iter().map(|p| p.0).sum::<f64>() / k, pts.iter().map(|p| p.1).sum::<f64>() / k);
+    let slope = pts.iter().map(|p| (p.0 - sx) * (p.1 - sy)).sum::<f64>() / pts.iter().map(|p| (p.0 - sx).powi(2)).sum::<f64>();
+    println!("fitted exponent (4..64): {:.2}", slope);
+}

@@ -30,11 +30,11 @@
 use crate::components::rope_spring::RopeSpring;
 use crate::components::slew_profile::TrapezoidProfile;
 use crate::components::tied_boom::{InPlaneState, TiedBoom};
-use crate::components::timoshenko_beam::{lowest_frequency, BandCholesky, BeamSection, Cantilever};
+use crate::components::timoshenko_beam::{lowest_frequency, BandCholesky, BandMatrix, BeamSection, Cantilever};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
-use crate::solver::Rosenbrock23Dyn;
-use nalgebra::{DMatrix, DVector};
+use crate::solver::{Rosenbrock23Dyn, SecondOrderLinear};
+use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -105,6 +105,7 @@ pub mod vr {
     pub const INPLANE_FREQ: u32 = 65;
     pub const LATERAL_FREQ: u32 = 66;
     pub const TIP_R_STATIC: u32 = 67;
+    pub const STRUCTURED: u32 = 68;
 }
 
 pub static VARIABLES: &[Var] = &[
@@ -176,6 +177,7 @@ pub static VARIABLES: &[Var] = &[
     Var::calculated(vr::INPLANE_FREQ, "boom.inplane_frequency", "Hz", "Lowest natural frequency of the unloaded tied boom in the luffing plane"),
     Var::calculated(vr::LATERAL_FREQ, "boom.lateral_frequency", "Hz", "Lowest natural frequency of the unloaded boom out of plane (cantilever on a fixed superstructure)"),
     Var::calculated(vr::TIP_R_STATIC, "boom.tip_radius_unloaded", "m", "Horizontal distance of the tip from the slewing axis in the unloaded geometry (load.radius minus the static in-plane drift)"),
+    Var::bool_param(vr::STRUCTURED, "solver.structured_jacobian", true, "Analytic Jacobian with the bordered-banded solve of the iteration matrix (cost linear in the element count); false = the Jacobian differenced column by column with a dense solve (reference path)"),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -312,6 +314,38 @@ impl System {
         Diag { alpha, rope_force: tension, required_torque: req }
     }
 
+    /// Rope force on the load for `d = p_load − p_tip` and its rate.
+    fn rope_force(&self, d: [f64; 3], dd: [f64; 3]) -> [f64; 3] {
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let e = [d[0] / l, d[1] / l, d[2] / l];
+        let ldot = e[0] * dd[0] + e[1] * dd[1] + e[2] * dd[2];
+        let t = self.rope.tension(l, ldot);
+        [-t * e[0], -t * e[1], -t * e[2]]
+    }
+
+    /// `∂F/∂d` and `∂F/∂ḋ` of the rope force (central differences of a closed-form function).
+    fn rope_jacobian(&self, d: [f64; 3], dd: [f64; 3]) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+        let (mut jd, mut jv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let hp = 1e-6 * l.max(1e-3);
+        let hv = 1e-6;
+        for j in 0..3 {
+            let (mut a, mut b) = (d, d);
+            a[j] += hp;
+            b[j] -= hp;
+            let (fa, fb) = (self.rope_force(a, dd), self.rope_force(b, dd));
+            let (mut av, mut bv) = (dd, dd);
+            av[j] += hv;
+            bv[j] -= hv;
+            let (ga, gb) = (self.rope_force(d, av), self.rope_force(d, bv));
+            for i in 0..3 {
+                jd[i][j] = (fa[i] - fb[i]) / (2.0 * hp);
+                jv[i][j] = (ga[i] - gb[i]) / (2.0 * hv);
+            }
+        }
+        (jd, jv)
+    }
+
     /// Energy and angular momentum about the slewing axis.
     pub fn invariants(&self, y: &[f64]) -> (f64, f64) {
         let nq = self.nq();
@@ -337,6 +371,252 @@ impl System {
     }
 }
 
+/// Structured iteration matrix of the Rosenbrock step. In mass form `r(p, v, a) = 𝓜(p)·a −
+/// F(p, v) = 0` the exact Jacobian is `J = −𝓜⁻¹·∂r/∂(p, v)` (at the current accelerations), so
+/// the second-order Schur system becomes `H·k_v = 𝓜·b_v − hd·(∂r/∂p)·b_p` with
+/// `H = 𝓜 + hd·∂r/∂v + hd²·∂r/∂p`. H is the banded boom block `M + hd·βK + hd²(K − Ω²M)` (plus
+/// the rope at the tip DOF) bordered by four rows and columns (φ, x, y, z): φ couples to every
+/// node, the load only to the tip. Block elimination on the border: five band solves to
+/// prepare, one per solve, a 4×4 Schur complement, i.e. O(n) work and no allocation.
+#[derive(Clone, Debug)]
+struct JacWs {
+    b: BandMatrix,
+    chol: BandCholesky,
+    /// Border columns of H in the q rows (φ dense; x, y, z only at the tip), and B⁻¹ of them.
+    e_phi: Vec<f64>,
+    e_tip: [f64; 3],
+    y_cols: [Vec<f64>; 4],
+    /// Border row φ of H in the q columns, and the load rows' tip entries.
+    f_phi: Vec<f64>,
+    f_tip: [f64; 3],
+    s4_inv: Matrix4<f64>,
+    /// ∂r/∂p pieces for the right-hand side: row φ (q part, x, y), load rows [x, y, z, q_tip],
+    /// tip row [x, y, z, q_tip] (on top of K − Ω²M).
+    rp_phi_q: Vec<f64>,
+    rp_phi_xy: [f64; 2],
+    rp_load: [[f64; 4]; 3],
+    rp_tip: [f64; 4],
+    om2: f64,
+    j_phi: f64,
+    xy: [f64; 2],
+    forcing: bool,
+    w: Vec<f64>,
+    t1: Vec<f64>,
+    t2: Vec<f64>,
+}
+
+impl JacWs {
+    fn new(sys: &System) -> Result<Self, String> {
+        let nq = sys.nq();
+        let z = || vec![0.0; nq];
+        Ok(JacWs {
+            b: sys.beam.mass.clone(),
+            chol: BandCholesky::new(&sys.beam.mass)?,
+            e_phi: z(),
+            e_tip: [0.0; 3],
+            y_cols: [z(), z(), z(), z()],
+            f_phi: z(),
+            f_tip: [0.0; 3],
+            s4_inv: Matrix4::identity(),
+            rp_phi_q: z(),
+            rp_phi_xy: [0.0; 2],
+            rp_load: [[0.0; 4]; 3],
+            rp_tip: [0.0; 4],
+            om2: 0.0,
+            j_phi: 0.0,
+            xy: [0.0; 2],
+            forcing: false,
+            w: z(),
+            t1: z(),
+            t2: z(),
+        })
+    }
+}
+
+/// The model's [`SecondOrderLinear`] for one step: the system (immutable) and the workspace.
+struct Structured<'a> {
+    sys: &'a System,
+    ws: &'a mut JacWs,
+}
+
+impl SecondOrderLinear for Structured<'_> {
+    fn prepare(&mut self, _t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool {
+        let s = self.sys;
+        let ws = &mut *self.ws;
+        let nq = s.nq();
+        let np = s.npos();
+        let tip = s.beam.tip();
+        let (pos, vel) = y.as_slice().split_at(np);
+        let q = &pos[1..1 + nq];
+        let (x, yy, z) = (pos[1 + nq], pos[2 + nq], pos[3 + nq]);
+        let om = vel[0];
+        let qd = &vel[1..1 + nq];
+        let (xd, yd, zd) = (vel[1 + nq], vel[2 + nq], vel[3 + nq]);
+        let acc = &f0.as_slice()[np..];
+        let (alpha, ax, ay) = (acc[0], acc[1 + nq], acc[2 + nq]);
+        let m = s.mass;
+        let forcing = s.forcing.is_some();
+        ws.forcing = forcing;
+        ws.om2 = om * om;
+        ws.xy = [x, yy];
+        // Mq in t1, Mq̇ in t2
+        s.beam.mass.mul_into(q, &mut ws.t1);
+        s.beam.mass.mul_into(qd, &mut ws.t2);
+        let qmq: f64 = q.iter().zip(&ws.t1).map(|(a, b)| a * b).sum();
+        let qmqd: f64 = q.iter().zip(&ws.t2).map(|(a, b)| a * b).sum();
+        ws.j_phi = s.j_super + s.beam.slew_inertia + qmq + m * (x * x + yy * yy);
+        // rope Jacobians
+        let d = [x - s.tip_radius, yy - q[tip], z - s.tip_height];
+        let dd = [xd, yd - qd[tip], zd];
+        let (jd, jv) = s.rope_jacobian(d, dd);
+        // ∂r/∂p and ∂r/∂v on the border
+        let fz = if forcing { 0.0 } else { 1.0 };
+        for i in 0..nq {
+            ws.rp_phi_q[i] = fz * (2.0 * alpha * ws.t1[i] + 2.0 * om * ws.t2[i]);
+            ws.f_phi[i] = fz * (s.beam.coupling[i] + hd * 2.0 * om * ws.t1[i]) + hd * hd * ws.rp_phi_q[i];
+            ws.e_phi[i] = s.beam.coupling[i] - hd * 2.0 * om * ws.t1[i];
+        }
+        ws.rp_phi_xy = [fz * (2.0 * m * x * alpha + m * ay + 2.0 * m * om * xd), fz * (2.0 * m * yy * alpha - m * ax + 2.0 * m * om * yd)];
+        let rv_phi_om = fz * 2.0 * (qmqd + m * (x * xd + yy * yd));
+        let rv_phi_xy = [fz * 2.0 * m * om * x, fz * 2.0 * m * om * yy];
+        let mut rv_load = [[0.0; 4]; 3];
+        let mut rv_load_om = [0.0; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                ws.rp_load[i][j] = -jd[i][j];
+                rv_load[i][j] = -jv[i][j];
+            }
+            ws.rp_load[i][3] = jd[i][1];
+            rv_load[i][3] = jv[i][1];
+        }
+        ws.rp_load[0][0] -= m * om * om;
+        ws.rp_load[1][1] -= m * om * om;
+        ws.rp_load[0][1] -= m * alpha;
+        ws.rp_load[1][0] += m * alpha;
+        rv_load[0][1] -= 2.0 * m * om;
+        rv_load[1][0] += 2.0 * m * om;
+        rv_load_om[0] = -m * (2.0 * yd + 2.0 * om * x);
+        rv_load_om[1] = -m * (-2.0 * xd + 2.0 * om * yy);
+        let mut rv_tip = [0.0; 4];
+        for j in 0..3 {
+            ws.rp_tip[j] = jd[1][j];
+            rv_tip[j] = jv[1][j];
+        }
+        ws.rp_tip[3] = -jd[1][1];
+        rv_tip[3] = -jv[1][1];
+        // banded block B = M + hd βK + hd²(K − Ω²M) + tip rope terms
+        let (mb, kb) = (&s.beam.mass.band, &s.beam.stiffness.band);
+        let (c1, c2) = (hd * s.damping + hd * hd, 1.0 - hd * hd * om * om);
+        for (k, bk) in ws.b.band.iter_mut().enumerate() {
+            *bk = c2 * mb[k] + c1 * kb[k];
+        }
+        ws.b.band[tip * (crate::components::timoshenko_beam::BAND + 1)] += hd * rv_tip[3] + hd * hd * ws.rp_tip[3];
+        if ws.chol.refactor(&ws.b).is_err() {
+            return false;
+        }
+        for j in 0..3 {
+            ws.e_tip[j] = hd * rv_tip[j] + hd * hd * ws.rp_tip[j];
+            ws.f_tip[j] = hd * rv_load[j][3] + hd * hd * ws.rp_load[j][3];
+        }
+        // Y = B⁻¹E
+        ws.y_cols[0].copy_from_slice(&ws.e_phi);
+        ws.chol.solve(&mut ws.y_cols[0]);
+        for j in 0..3 {
+            let col = &mut ws.y_cols[j + 1];
+            col.iter_mut().for_each(|v| *v = 0.0);
+            col[tip] = ws.e_tip[j];
+            ws.chol.solve(col);
+        }
+        // D4 (border-border block of H)
+        let mut d4 = Matrix4::zeros();
+        if forcing {
+            d4[(0, 0)] = 1.0;
+        } else {
+            d4[(0, 0)] = ws.j_phi + hd * rv_phi_om;
+            d4[(0, 1)] = -m * yy + hd * rv_phi_xy[0] + hd * hd * ws.rp_phi_xy[0];
+            d4[(0, 2)] = m * x + hd * rv_phi_xy[1] + hd * hd * ws.rp_phi_xy[1];
+        }
+        let m_load_phi = [-m * yy, m * x, 0.0];
+        for i in 0..3 {
+            d4[(i + 1, 0)] = m_load_phi[i] + hd * rv_load_om[i];
+            for j in 0..3 {
+                d4[(i + 1, j + 1)] = if i == j { m } else { 0.0 } + hd * rv_load[i][j] + hd * hd * ws.rp_load[i][j];
+            }
+        }
+        // S4 = D4 − F·Y
+        for k in 0..4 {
+            let fy: f64 = ws.f_phi.iter().zip(&ws.y_cols[k]).map(|(a, b)| a * b).sum();
+            d4[(0, k)] -= fy;
+            for i in 0..3 {
+                d4[(i + 1, k)] -= ws.f_tip[i] * ws.y_cols[k][tip];
+            }
+        }
+        match d4.try_inverse() {
+            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
+                ws.s4_inv = inv;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn solve(&mut self, hd: f64, xv: &mut DVector<f64>) {
+        let s = self.sys;
+        let ws = &mut *self.ws;
+        let nq = s.nq();
+        let np = s.npos();
+        let tip = s.beam.tip();
+        let m = s.mass;
+        let x = xv.as_mut_slice();
+        let (bp, bv) = x.split_at_mut(np);
+        let (bpq, bvq) = (&bp[1..1 + nq], &bv[1..1 + nq]);
+        let bpl = [bp[1 + nq], bp[2 + nq], bp[3 + nq], bpq[tip]];
+        let bvl = [bv[1 + nq], bv[2 + nq], bv[3 + nq]];
+        let [xx, yy] = ws.xy;
+        // q part of 𝓜 b_v − hd (∂r/∂p) b_p: c bv_φ + M bv_q − hd[(K − Ω²M) bp_q + tip terms]
+        s.beam.mass.mul_into(bvq, &mut ws.w);
+        s.beam.stiffness.mul_into(bpq, &mut ws.t1);
+        s.beam.mass.mul_into(bpq, &mut ws.t2);
+        for i in 0..nq {
+            ws.w[i] += s.beam.coupling[i] * bv[0] - hd * (ws.t1[i] - ws.om2 * ws.t2[i]);
+        }
+        ws.w[tip] -= hd * (ws.rp_tip[0] * bpl[0] + ws.rp_tip[1] * bpl[1] + ws.rp_tip[2] * bpl[2] + ws.rp_tip[3] * bpl[3]);
+        // border part
+        let mut rb = Vector4::zeros();
+        if ws.forcing {
+            rb[0] = bv[0];
+        } else {
+            let cb: f64 = s.beam.coupling.iter().zip(bvq).map(|(a, b)| a * b).sum();
+            let rpq: f64 = ws.rp_phi_q.iter().zip(bpq).map(|(a, b)| a * b).sum();
+            rb[0] = ws.j_phi * bv[0] + cb - m * yy * bvl[0] + m * xx * bvl[1] - hd * (rpq + ws.rp_phi_xy[0] * bpl[0] + ws.rp_phi_xy[1] * bpl[1]);
+        }
+        let m_load_phi = [-m * yy, m * xx, 0.0];
+        for i in 0..3 {
+            let rp: f64 = (0..4).map(|j| ws.rp_load[i][j] * bpl[j]).sum();
+            rb[i + 1] = m_load_phi[i] * bv[0] + m * bvl[i] - hd * rp;
+        }
+        // block elimination: w ← B⁻¹ r_q, z_b = S4⁻¹ (r_b − F w), z_q = w − Y z_b
+        ws.chol.solve(&mut ws.w);
+        let fw: f64 = ws.f_phi.iter().zip(&ws.w).map(|(a, b)| a * b).sum();
+        rb[0] -= fw;
+        for i in 0..3 {
+            rb[i + 1] -= ws.f_tip[i] * ws.w[tip];
+        }
+        let zb = ws.s4_inv * rb;
+        for i in 0..nq {
+            ws.w[i] -= ws.y_cols[0][i] * zb[0] + ws.y_cols[1][i] * zb[1] + ws.y_cols[2][i] * zb[2] + ws.y_cols[3][i] * zb[3];
+        }
+        bv[0] = zb[0];
+        bv[1..1 + nq].copy_from_slice(&ws.w);
+        bv[1 + nq] = zb[1];
+        bv[2 + nq] = zb[2];
+        bv[3 + nq] = zb[3];
+        for i in 0..np {
+            bp[i] += hd * bv[i];
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct SlewingMechanics {
     pub sys: System,
@@ -344,6 +624,9 @@ pub struct SlewingMechanics {
     y: DVector<f64>,
     solver: Rosenbrock23Dyn,
     offsets: (f64, f64),
+    jac: JacWs,
+    structured: bool,
+    out: DVector<f64>,
 }
 
 impl SlewingMechanics {
@@ -450,7 +733,11 @@ impl SlewingMechanics {
         nominal.extend(nominal_v);
         let n = nominal.len();
         let solver = Rosenbrock23Dyn::new(v.real(vr::RTOL), &nominal, 0.05).with_second_order(n / 2);
+        let jac = JacWs::new(&sys)?;
         let mut me = SlewingMechanics {
+            jac,
+            structured: v.boolean(vr::STRUCTURED),
+            out: DVector::zeros(n),
             sc: Scratch { rq: vec![0.0; nq], u: vec![0.0; nq], tmp: vec![0.0; nq], tmp2: vec![0.0; nq] },
             y: DVector::zeros(n),
             solver,
@@ -528,14 +815,12 @@ impl SlewingMechanics {
         Ok(y)
     }
 
-    fn diag(&mut self, t: f64, v: &Values) -> (Diag, Vec<f64>) {
-        let mut out = vec![0.0; self.y.len()];
-        let d = self.sys.rhs(&mut self.sc, t, self.y.as_slice(), v.real(vr::TORQUE), v.real(vr::TIP_FORCE), &mut out);
-        (d, out)
+    fn diag(&mut self, t: f64, v: &Values) -> Diag {
+        self.sys.rhs(&mut self.sc, t, self.y.as_slice(), v.real(vr::TORQUE), v.real(vr::TIP_FORCE), self.out.as_mut_slice())
     }
 
     fn write_outputs(&mut self, t: f64, v: &mut Values) {
-        let (d, _) = self.diag(t, v);
+        let d = self.diag(t, v);
         let s = &self.sys;
         let nq = s.nq();
         let np = s.npos();
@@ -592,7 +877,12 @@ impl Model for SlewingMechanics {
         let mut f = |t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
             sys.rhs(sc, t, y.as_slice(), torque, f_tip, out.as_mut_slice());
         };
-        let r = self.solver.integrate(&mut f, time, time + step, &mut self.y);
+        let r = if self.structured {
+            let mut lin = Structured { sys, ws: &mut self.jac };
+            self.solver.integrate_structured(&mut f, &mut lin, time, time + step, &mut self.y)
+        } else {
+            self.solver.integrate(&mut f, time, time + step, &mut self.y)
+        };
         let t_end = match &r {
             Ok(()) => time + step,
             Err((_, t)) => *t,
@@ -617,5 +907,56 @@ impl Model for SlewingMechanics {
         self.y.copy_from_slice(&d[..n]);
         self.solver.h_next = d[n];
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The structured solve of W·k = b equals a dense solve with the Jacobian differenced
+    /// column by column, on a moving, swinging, deflected state (driven and forced).
+    #[test]
+    fn structured_solve_matches_the_differenced_dense_jacobian() {
+        for (forcing, hd) in [(false, 0.003), (false, 0.1), (true, 0.003), (true, 0.1)] {
+            let mut v = Values::from_table(VARIABLES);
+            v.set_boolean(vr::FORCING, forcing);
+            let mut me = SlewingMechanics::new(&v).unwrap();
+            let n = me.y.len();
+            let np = n / 2;
+            let nq = me.sys.nq();
+            let mut y = me.y.clone();
+            for i in 0..n {
+                y[i] += 1e-2 * ((i as f64) * 0.77).sin() * if i < np { 1.0 } else { 0.3 };
+            }
+            y[np] = 0.05; // Ω
+            y[1 + nq] += 0.8; // radial swing
+            let (torque, t) = (120.0, 3.0);
+            let sys = me.sys.clone();
+            let mut sc = me.sc.clone();
+            let mut f0 = DVector::zeros(n);
+            sys.rhs(&mut sc, t, y.as_slice(), torque, 0.0, f0.as_mut_slice());
+            let mut jac = DMatrix::zeros(n, n);
+            let mut fp = DVector::zeros(n);
+            let mut fm = DVector::zeros(n);
+            for j in 0..n {
+                let h = 1e-4 * y[j].abs().max(1e-3); // central: truncation ~1e-8, round-off small
+                let mut yp = y.clone();
+                yp[j] += h;
+                sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fp.as_mut_slice());
+                yp[j] -= 2.0 * h;
+                sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fm.as_mut_slice());
+                jac.set_column(j, &((&fp - &fm) / (2.0 * h)));
+            }
+            let w = DMatrix::identity(n, n) - &jac * hd;
+            let b = DVector::from_iterator(n, (0..n).map(|i| ((i as f64) * 1.3).cos()));
+            let dense = w.lu().solve(&b).unwrap();
+            let mut lin = Structured { sys: &sys, ws: &mut me.jac };
+            assert!(lin.prepare(t, &y, &f0, hd));
+            let mut k = b.clone();
+            lin.solve(hd, &mut k);
+            let err = (&k - &dense).amax() / dense.amax();
+            assert!(err < 1e-6, "forcing {}: structured vs dense relative error {:e}", forcing, err);
+        }
     }
 }

@@ -14,4 +14,4 @@ pub use rosenbrock::{Rosenbrock23, SolveError, Tolerances};
 /// Dynamic-size variant (state dimension chosen by a parameter, e.g. the number of beam
 /// elements), with its workspace allocated once at construction.
 mod rosenbrock_dyn;
-pub use rosenbrock_dyn::Rosenbrock23Dyn;
+pub use rosenbrock_dyn::{Rosenbrock23Dyn, SecondOrderLinear};

@@ -277,6 +277,130 @@ impl Rosenbrock23Dyn {
     }
 }
 
+/// Model-supplied linear algebra for a second-order system `y = [p, v]`, `ṗ = v`: the model
+/// knows its Jacobian `J = [[0, I], [A_p, A_v]]` (analytically, or in structured form) and solves
+/// `W·k = b` with `W = I − hd·J` itself, e.g. through a banded or bordered factorisation.
+/// Used by [`Rosenbrock23Dyn::integrate_structured`].
+pub trait SecondOrderLinear {
+    /// Build and factorise the iteration matrix for `hd = h·d` at `(t, y)`, `f0 = f(t, y)`.
+    /// Return false when it is singular (the step is then rejected and retried smaller).
+    fn prepare(&mut self, t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool;
+    /// Overwrite `x = [b_p; b_v]` with the solution `[k_p; k_v]` of `W·k = b`.
+    fn solve(&mut self, hd: f64, x: &mut DVector<f64>);
+}
+
+impl Rosenbrock23Dyn {
+    /// As [`Rosenbrock23Dyn::integrate`] (same method, step control and saved state), but the
+    /// Jacobian is not differenced: `lin` prepares and solves `W = I − hd·J` (only `∂f/∂t` is
+    /// differenced, one right-hand side per step). Needs the second-order structure
+    /// ([`Rosenbrock23Dyn::with_second_order`]); the dense workspace is not used.
+    pub fn integrate_structured<F, L>(&mut self, f: &mut F, lin: &mut L, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
+        L: SecondOrderLinear,
+    {
+        let n = self.dim();
+        assert_eq!(y.len(), n, "state dimension does not match the integrator");
+        assert!(self.second_order.is_some(), "integrate_structured needs the second-order structure");
+        let mut t = t0;
+        let span = t1 - t0;
+        if span <= 0.0 {
+            return Ok(());
+        }
+        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
+        h = h.min(self.h_max);
+        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, .. } = self;
+        let rel = *rel;
+        let (h_min, h_max, max_steps) = (*h_min, *h_max, *max_steps);
+        f(t, y, &mut ws.f0);
+        *n_rhs += 1;
+        if !ws.f0.iter().all(|x| x.is_finite()) {
+            return Err((SolveError::NonFinite { time: t }, t));
+        }
+        let mut steps = 0usize;
+        while t < t1 {
+            let remaining = t1 - t;
+            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
+                (remaining, true)
+            } else if h > 0.5 * remaining {
+                (0.5 * remaining, true)
+            } else {
+                (h, false)
+            };
+            steps += 1;
+            if steps > max_steps {
+                return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
+            }
+            let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
+            f(t + dt, y, &mut ws.ft);
+            for i in 0..n {
+                ws.ft[i] = (ws.ft[i] - ws.f0[i]) / dt;
+            }
+            *n_rhs += 1;
+            let hd = h_try * D;
+            let ok = lin.prepare(t, y, &ws.f0, hd);
+            let errn = if ok {
+                for i in 0..n {
+                    ws.k1[i] = ws.f0[i] + ws.ft[i] * hd;
+                }
+                lin.solve(hd, &mut ws.k1);
+                for i in 0..n {
+                    ws.ytmp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
+                }
+                f(t + 0.5 * h_try, &ws.ytmp, &mut ws.f1);
+                for i in 0..n {
+                    ws.k2[i] = ws.f1[i] - ws.k1[i];
+                }
+                lin.solve(hd, &mut ws.k2);
+                for i in 0..n {
+                    ws.k2[i] += ws.k1[i];
+                    ws.ynew[i] = y[i] + ws.k2[i] * h_try;
+                }
+                f(t + h_try, &ws.ynew, &mut ws.f2);
+                for i in 0..n {
+                    ws.k3[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * hd;
+                }
+                lin.solve(hd, &mut ws.k3);
+                *n_rhs += 2;
+                let mut s = 0.0;
+                let mut finite = true;
+                for i in 0..n {
+                    let e = (ws.k1[i] - ws.k2[i] * 2.0 + ws.k3[i]) * (h_try / 6.0);
+                    let sc = abs[i] + rel * y[i].abs().max(ws.ynew[i].abs());
+                    s += (e / sc) * (e / sc);
+                    finite &= ws.ynew[i].is_finite() && ws.f2[i].is_finite();
+                }
+                let e = (s / n as f64).sqrt();
+                if finite && e.is_finite() {
+                    e
+                } else {
+                    f64::INFINITY
+                }
+            } else {
+                f64::INFINITY
+            };
+            if errn <= 1.0 {
+                t = if clipped && h_try == remaining { t1 } else { t + h_try };
+                y.copy_from(&ws.ynew);
+                std::mem::swap(&mut ws.f0, &mut ws.f2);
+                *n_steps += 1;
+                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
+                let h_prop = (h_try * fac).min(h_max);
+                h = if clipped { h.max(h_prop) } else { h_prop };
+            } else {
+                *n_rejected += 1;
+                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
+                h = h_try * fac;
+                if h < h_min {
+                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
+                }
+            }
+        }
+        *h_next = h;
+        Ok(())
+    }
+}
+
 /// In-place LU with partial pivoting. Returns false when singular.
 fn lu_factor(a: &mut DMatrix<f64>, piv: &mut [usize]) -> bool {
     let n = a.nrows();
