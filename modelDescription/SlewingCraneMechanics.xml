@@ -1,7 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SlewingCraneMechanics" guid="{dfbf1908-cc52-456f-4aa5-4e5b72272216}" description="Seed 002 mobile crane slewing: rigid superstructure, flexible 96 m boom (Timoshenko elements, floating frame), load swinging on the elastic hoist rope; input motor torque, output motor speed, tip displacement, load swing, rope force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SlewingCraneMechanics" guid="{12911f29-c34e-6cb0-0fe2-3a874b346230}" description="Seed 002 mobile crane slewing: rigid superstructure, flexible 96 m boom (Timoshenko elements, floating frame), load swinging on the elastic hoist rope; input motor torque, output motor speed, tip displacement, load swing, rope force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="slewing_crane_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="J">
       <BaseUnit kg="1" m="2" s="-2"/>
       <DisplayUnit name="kJ" factor="0.001"/>
@@ -46,6 +49,7 @@
     <Unit name="m2">
       <BaseUnit m="2"/>
       <DisplayUnit name="mm2" factor="1000000.0"/>
+      <DisplayUnit name="cm2" factor="10000.0"/>
     </Unit>
     <Unit name="m4">
       <BaseUnit m="4"/>
@@ -291,6 +295,74 @@
     <ScalarVariable name="slewing.total_inertia" valueReference="53" description="J_s + J_boom + (load + hook) x radius^2 (load carried rigidly)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="kg.m2"/>
     </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="boom.second_moment_inplane" valueReference="54" description="Effective second moment of area for in-plane (luffing-plane) bending (seed 002, Table 1: about the element yy axis)" causality="parameter" variability="fixed">
+      <Real unit="m4" min="0.0" start="0.0838"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="boom.shear_area_inplane" valueReference="55" description="Reduced shear area for in-plane bending (seed 002, Table 1: about yy)" causality="parameter" variability="fixed">
+      <Real unit="m2" min="0.0" start="0.0034"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="boom.axial_area" valueReference="56" description="Effective area of the boom for its axial stiffness (seed 002, Table 1)" causality="parameter" variability="fixed">
+      <Real unit="m2" min="0.0" start="0.0443"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="ties.area" valueReference="57" description="Area of the suspension ties, one truss element from the boom tip to the mast head (seed 002, Table 1)" causality="parameter" variability="fixed">
+      <Real unit="m2" displayUnit="cm2" min="0.0" start="0.0084"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="ties.youngs_modulus" valueReference="58" description="Young&apos;s modulus of the ties (seed 002, Table 1&apos;s E)" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="MPa" min="0.0" start="108000000000.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="mast.head_radius" valueReference="59" description="Horizontal position of the mast head (tie anchor) from the slewing axis, negative = behind the axis (assumption, not in the seed: a rigid luffing mast)" causality="parameter" variability="fixed">
+      <Real unit="m" min="-50.0" max="50.0" start="-10.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="mast.head_height" valueReference="60" description="Height of the mast head (assumption, not in the seed; same reference as boom.foot_height)" causality="parameter" variability="fixed">
+      <Real unit="m" min="-10.0" max="200.0" start="30.0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="ties.force" valueReference="61" description="Static tie tension under boom weight and load (linear theory)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="N" displayUnit="kN"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="ties.length" valueReference="62" description="Length of the ties from the boom tip to the mast head (unloaded geometry)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="boom.inplane_tip_deflection" valueReference="63" description="Static in-plane tip deflection normal to the boom axis, forwards/down positive (boom weight + load, tie and boom elasticity)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="boom.angle" valueReference="64" description="Unloaded boom angle from the horizontal, chosen so that the statically deflected tip lies at load.radius" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="boom.inplane_frequency" valueReference="65" description="Lowest natural frequency of the unloaded tied boom in the luffing plane" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="boom.lateral_frequency" valueReference="66" description="Lowest natural frequency of the unloaded boom out of plane (cantilever on a fixed superstructure)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="boom.tip_radius_unloaded" valueReference="67" description="Horizontal distance of the tip from the slewing axis in the unloaded geometry (load.radius minus the static in-plane drift)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="solver.structured_jacobian" valueReference="68" description="Analytic Jacobian with the bordered-banded solve of the iteration matrix (cost linear in the element count); false = the Jacobian differenced column by column with a dense solve (reference path)" causality="parameter" variability="fixed">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="boom.geometric_stiffness" valueReference="69" description="Lateral problem with the static axial forces: geometric (P-Delta) stiffness of the boom compression from the in-plane state (softening) and the string stiffness T/l of the tensioned ties at the tip (stiffening); false = linear theory as in the seed-002 equations" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="boom.axial_force_foot" valueReference="70" description="Static axial compression of the boom at the foot (tie + load + boom weight)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="N" displayUnit="kN"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -331,6 +403,14 @@
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="71"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -55,6 +55,24 @@ def forced(ramp, speed=0.5 * RPM, mech_params=None):
         m.free()
 
 
+STATIC_KEYS = ["boom.angle", "ties.force", "ties.length", "boom.inplane_tip_deflection", "boom.tip_radius_unloaded",
+               "boom.tip_height", "boom.inplane_frequency", "boom.lateral_frequency", "boom.slew_inertia",
+               "boom.axial_force_foot"]
+
+
+def static(n, extra=None):
+    """Static in-plane state and first frequencies of the mechanics FMU with n elements."""
+    s = cm.Slave(cm.fmu_path(MECH))
+    try:
+        s.fmu.setupExperiment(startTime=0.0)
+        s.set_by_name(dict({"boom.elements": n}, **(extra or {})))
+        s.fmu.enterInitializationMode()
+        s.fmu.exitInitializationMode()
+        return s.get(STATIC_KEYS)
+    finally:
+        s.free()
+
+
 def crossing(t, cond):
     idx = np.flatnonzero(cond)
     return float(t[idx[0]]) if idx.size else float("nan")
@@ -131,7 +149,13 @@ def main():
         r = runs["rotary 1"] if sp == 0.5 else pair(sp * RPM)
         sweep.append((sp, float(np.max(np.abs(r["boom.tip_displacement"]))) * 1e3))
     # element-count convergence of the peak tip displacement (rotary 1)
-    counts = [2, 4, 8] if quick else [2, 4, 8, 16]
+    counts = [2, 4, 8] if quick else [2, 4, 8, 16, 32]
+    statics = [(n, static(n)) for n in [1, 2, 4, 8, 16, 32]]
+    geo = {"boom.geometric_stiffness": True}
+    static_geo = static(8, geo)
+    print("== rotary 1 with geometric stiffness")
+    run_geo = pair(w, mech_params=geo)
+    sum_geo = summary("rotary 1, geometric stiffness", run_geo, w)
     conv = []
     for n in counts:
         print("== %d elements" % n)
@@ -197,7 +221,22 @@ def main():
            "| peak tip [mm] | " + " | ".join("%.0f" % x for _, x in sweep) + " |", "",
            "Element-count convergence (rotary 1, peak tip displacement):", "",
            "| elements | " + " | ".join(str(n) for n, _ in conv) + " |", "|---|" + "---|" * len(conv),
-           "| peak tip [mm] | " + " | ".join("%.1f" % x for _, x in conv) + " |", ""]
+           "| peak tip [mm] | " + " | ".join("%.1f" % x for _, x in conv) + " |", "",
+           "Static state before the run (in plane: pinned foot, one tie truss to the mast head; boom angle iterated so "
+           "that the deflected tip is at the 12 m load radius) and first natural frequencies of the unloaded boom:", "",
+           "| elements | boom angle [deg] | tie force [kN] | in-plane tip deflection [mm] | unloaded tip radius [m] | tip height [m] | "
+           "in-plane f1 [Hz] | lateral f1 [Hz] | boom slew inertia [kg m2] |", "|---|---|---|---|---|---|---|---|---|"]
+    for n, st in statics:
+        md.append("| %d | %.4f | %.2f | %.2f | %.4f | %.4f | %.5f | %.5f | %.6g |" % (
+            n, math.degrees(st["boom.angle"]), st["ties.force"] / 1e3, st["boom.inplane_tip_deflection"] * 1e3,
+            st["boom.tip_radius_unloaded"], st["boom.tip_height"], st["boom.inplane_frequency"], st["boom.lateral_frequency"],
+            st["boom.slew_inertia"]))
+    md += ["", "Geometric stiffness (`boom.geometric_stiffness = true`, off by default): axial compression at the foot "
+           "%.0f kN (P-Delta, softening) and tie string stiffness T/l at the tip; lateral f1 %.5f Hz instead of %.5f Hz (8 elements). "
+           "Rotary 1: peak tip %.0f mm at %.1f s (linear theory: %.0f mm), accel./brake %.0f / %.0f mm, rise %.2f s, stop %.2f s."
+           % (static_geo["boom.axial_force_foot"] / 1e3, static_geo["boom.lateral_frequency"], dict(statics)[8]["boom.lateral_frequency"],
+              sum_geo["max_tip_mm"], sum_geo["t_max_tip_s"], by["rotary 1"]["max_tip_mm"], sum_geo["max_tip_accel_mm"],
+              sum_geo["max_tip_brake_mm"], sum_geo["t95_s"], sum_geo["t_stop5_s"]), ""]
     with open(os.path.join(ROOT, "docs", "seed002_results.md"), "w") as f:
         f.write("\n".join(md))
     print("\n".join(md))
@@ -223,7 +262,8 @@ def main():
     fig("fig7_speed", "Slewing speed (seed Fig. 7)", "speed [rpm]", [(a, b, "slewing.speed") for a, b, _ in rot],
         [(a, b, "slewing.speed") for a, b, _ in frc], 1 / RPM)
     fig("fig8_tip", "Lateral boom-tip displacement in body yy (seed Fig. 8)", "tip displacement [mm]",
-        [(a, b, "boom.tip_displacement") for a, b, _ in rot], [(a, b, "boom.tip_displacement") for a, b, _ in frc], 1e3)
+        [(a, b, "boom.tip_displacement") for a, b, _ in rot] + [("rotary 1, geometric stiffness", run_geo, "boom.tip_displacement")],
+        [(a, b, "boom.tip_displacement") for a, b, _ in frc], 1e3)
     fig("fig11_torque", "Motor output torque (seed Fig. 11)", "torque [N m]", [(a, b, "motor.torque") for a, b, _ in rot])
     plt.figure(figsize=(8, 4.5))
     for a, b, _ in rot:

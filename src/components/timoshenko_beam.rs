@@ -253,6 +253,33 @@ impl Cantilever {
         let rigid_mode = (1..=elements).flat_map(|k| rigid(k)).collect();
         Cantilever { section, length, elements, stiffness, mass, coupling, rigid_mode, slew_inertia }
     }
+    /// Add the geometric (P-Δ) stiffness of the axial forces, `compression[e]` per element
+    /// (positive = compression, softening), with the consistent Euler–Bernoulli matrix
+    /// `N/(30 L)·[36, 3L, −36, 3L; 3L, 4L², −3L, −L²; …]`, and a lateral spring `tip_spring` at
+    /// the tip (e.g. the string stiffness T/ℓ of a tensioned tie).
+    pub fn add_geometric_stiffness(&mut self, compression: &[f64], tip_spring: f64) {
+        assert_eq!(compression.len(), self.elements);
+        let l = self.length / self.elements as f64;
+        let kg = [[36.0, 3.0 * l, -36.0, 3.0 * l], [3.0 * l, 4.0 * l * l, -3.0 * l, -l * l], [-36.0, -3.0 * l, 36.0, -3.0 * l], [3.0 * l, -l * l, -3.0 * l, 4.0 * l * l]];
+        for (e, n) in compression.iter().enumerate() {
+            let c = -n / (30.0 * l);
+            for a in 0..4 {
+                for b in 0..4 {
+                    let (na, nb) = (e + a / 2, e + b / 2);
+                    if na == 0 || nb == 0 {
+                        continue;
+                    }
+                    let (i, j) = (2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2);
+                    if i <= j {
+                        self.stiffness.add_upper(i, j, c * kg[a][b]);
+                    }
+                }
+            }
+        }
+        let t = self.tip();
+        self.stiffness.add_upper(t, t, tip_spring);
+    }
+
     pub fn dofs(&self) -> usize {
         2 * self.elements
     }
@@ -320,6 +347,32 @@ mod tests {
             let j = 550.0 * 96.0 * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
             assert!((c.slew_inertia / j - 1.0).abs() < 1e-12, "{} vs {}", c.slew_inertia, j);
         }
+    }
+
+    #[test]
+    fn geometric_stiffness_gives_the_beam_column_tip_deflection() {
+        // Cantilever under axial compression P and a lateral tip force F (shear rigid):
+        // w = F (tan kL − kL)/(P k), k = sqrt(P/EI).
+        let e = 1.08e11;
+        let s = BeamSection { youngs_modulus: e, shear_modulus: 1e20, second_moment: 0.0665, shear_area: 1.0, mass_per_length: 550.0 };
+        let p = 1.0e6;
+        let k = (p / (e * 0.0665)).sqrt();
+        let hand = (((k * 96.0).tan() - k * 96.0) / (p * k)) * 1.0;
+        let mut prev = 0.0;
+        for n in [4, 8, 16] {
+            let mut c = Cantilever::new(s, 96.0, n, 1.5, 0.1);
+            c.add_geometric_stiffness(&vec![p; n], 0.0);
+            let ch = BandCholesky::new(&c.stiffness).unwrap();
+            let mut x = vec![0.0; c.dofs()];
+            x[c.tip()] = 1.0;
+            ch.solve(&mut x);
+            let w = x[c.tip()];
+            assert!((w / hand - 1.0).abs() < 0.01, "n = {}: {} vs {}", n, w, hand);
+            assert!((w - hand).abs() <= (prev - hand).abs() + 1e-15 || n == 4, "converges");
+            prev = w;
+        }
+        // softer than without the axial force
+        assert!(hand > 96f64.powi(3) / (3.0 * e * 0.0665) * 1.5);
     }
 
     #[test]

@@ -106,6 +106,8 @@ pub mod vr {
     pub const LATERAL_FREQ: u32 = 66;
     pub const TIP_R_STATIC: u32 = 67;
     pub const STRUCTURED: u32 = 68;
+    pub const GEOM: u32 = 69;
+    pub const BOOM_N_FOOT: u32 = 70;
 }
 
 pub static VARIABLES: &[Var] = &[
@@ -178,6 +180,8 @@ pub static VARIABLES: &[Var] = &[
     Var::calculated(vr::LATERAL_FREQ, "boom.lateral_frequency", "Hz", "Lowest natural frequency of the unloaded boom out of plane (cantilever on a fixed superstructure)"),
     Var::calculated(vr::TIP_R_STATIC, "boom.tip_radius_unloaded", "m", "Horizontal distance of the tip from the slewing axis in the unloaded geometry (load.radius minus the static in-plane drift)"),
     Var::bool_param(vr::STRUCTURED, "solver.structured_jacobian", true, "Analytic Jacobian with the bordered-banded solve of the iteration matrix (cost linear in the element count); false = the Jacobian differenced column by column with a dense solve (reference path)"),
+    Var::bool_param(vr::GEOM, "boom.geometric_stiffness", false, "Lateral problem with the static axial forces: geometric (P-Delta) stiffness of the boom compression from the in-plane state (softening) and the string stiffness T/l of the tensioned ties at the tip (stiffening); false = linear theory as in the seed-002 equations"),
+    Var::calculated(vr::BOOM_N_FOOT, "boom.axial_force_foot", "N", "Static axial compression of the boom at the foot (tie + load + boom weight)").display("kN"),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -220,6 +224,7 @@ pub struct System {
     pub inplane: TiedBoom,
     pub inplane_state: InPlaneState,
     pub boom_angle: f64,
+    pub axial_foot: f64,
     pub inplane_frequency: f64,
     pub lateral_frequency: f64,
 }
@@ -683,7 +688,18 @@ impl SlewingMechanics {
         let cos_b = reach / length;
         let sin_b = (1.0 - cos_b * cos_b).sqrt();
         let boom_angle = sin_b.atan2(cos_b);
-        let beam = Cantilever::with_radius_profile(section, length, n_el as usize, &inplane.radius_profile(foot_r, &inplane_state));
+        let mut beam = Cantilever::with_radius_profile(section, length, n_el as usize, &inplane.radius_profile(foot_r, &inplane_state));
+        // static axial compression along the boom: at the tip −(T t̂ + (0, −W))·ê, growing with
+        // the boom's own weight towards the foot
+        let t_dir = inplane.tie_dir;
+        let n_tip = -(inplane_state.tie_force * (t_dir[0] * cos_b + t_dir[1] * sin_b)) + weight * sin_b;
+        let mu_g = v.real(vr::BOOM_MU) * gravity * sin_b;
+        let le = length / n_el as f64;
+        let axial_foot = n_tip + mu_g * length;
+        if v.boolean(vr::GEOM) {
+            let comp: Vec<f64> = (0..n_el as usize).map(|e| n_tip + mu_g * (length - (e as f64 + 0.5) * le)).collect();
+            beam.add_geometric_stiffness(&comp, inplane_state.tie_force / inplane.tie_length);
+        }
         let inplane_frequency = inplane.first_frequency()?;
         let lateral_frequency = lowest_frequency(&beam.stiffness, &beam.mass)?;
         let chol = BandCholesky::new(&beam.mass)?;
@@ -720,6 +736,7 @@ impl SlewingMechanics {
             inplane,
             inplane_state,
             boom_angle,
+            axial_foot,
             inplane_frequency,
             lateral_frequency,
         };
@@ -855,6 +872,7 @@ impl SlewingMechanics {
         v.set_real(vr::TIE_L, s.inplane.tie_length);
         v.set_real(vr::INPLANE_TIP, s.inplane_state.x[s.inplane.tip_transverse()]);
         v.set_real(vr::BOOM_ANGLE, s.boom_angle);
+        v.set_real(vr::BOOM_N_FOOT, s.axial_foot);
         v.set_real(vr::INPLANE_FREQ, s.inplane_frequency);
         v.set_real(vr::LATERAL_FREQ, s.lateral_frequency);
         v.set_real(vr::TIP_R_STATIC, s.tip_radius - s.inplane_state.tip_displacement[0]);
