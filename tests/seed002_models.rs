@@ -425,8 +425,8 @@ fn in_plane_and_lateral_first_frequencies_match_the_continuous_beams_and_converg
 }
 
 /// Timing of the mechanics FMU alone (not a test of correctness; run on demand):
-/// `cargo test --release --test seed002_models timing -- --ignored --nocapture`.
-/// Motor torque 150 N m for 1 s then -150 N m for 1 s, 1 ms steps, n = 4…64 elements;
+/// `[STEP=0.01] cargo test --release --test seed002_models timing -- --ignored --nocapture`.
+/// Motor torque 150 N m for 1 s then -150 N m for 1 s, 1 ms steps (or STEP), n = 4…64 elements;
 /// prints µs per doStep and the fitted exponent of cost against n.
 #[test]
 #[ignore]
@@ -434,10 +434,10 @@ fn timing_mechanics_do_step_against_element_count() {
     let mut pts = vec![];
     for n in [4, 8, 16, 32, 64] {
         let mut m = init(&slewing_mechanics::INFO, P { ints: &[("boom.elements", n)], ..Default::default() });
-        let h = 1e-3;
+        let h: f64 = std::env::var("STEP").ok().and_then(|x| x.parse().ok()).unwrap_or(1e-3);
         let mut t = 0.0;
         let t0 = std::time::Instant::now();
-        let steps = 2000;
+        let steps = (2.0 / h).round() as usize;
         for k in 0..steps {
             set(&mut m, "motor.torque", if k < steps / 2 { 150.0 } else { -150.0 });
             assert_eq!(m.do_step(t, h), Status::Ok);
@@ -453,4 +453,30 @@ fn timing_mechanics_do_step_against_element_count() {
     let (sx, sy) = (pts.iter().map(|p| p.0).sum::<f64>() / k, pts.iter().map(|p| p.1).sum::<f64>() / k);
     let slope = pts.iter().map(|p| (p.0 - sx) * (p.1 - sy)).sum::<f64>() / pts.iter().map(|p| (p.0 - sx).powi(2)).sum::<f64>();
     println!("fitted exponent (4..64): {:.2}", slope);
+}
+
+/// Timing of the drive FMU alone against a rigid slewing inertia (J = 1.73e7 kg m², i = 3500),
+/// command 0.5 rpm for 10 s then 0, 20 s (not a test; run on demand):
+/// `[STEP=0.01] [RTOL=1e-5] cargo test --release --test seed002_models timing_drive -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn timing_drive_do_step_against_a_rigid_inertia() {
+    let h: f64 = std::env::var("STEP").ok().and_then(|x| x.parse().ok()).unwrap_or(1e-3);
+    let rtol: f64 = std::env::var("RTOL").ok().and_then(|x| x.parse().ok()).unwrap_or(1e-6);
+    let mut d = init(&slewing_drive::INFO, P { reals: &[("solver.relative_tolerance", rtol)], ..Default::default() });
+    let (j, i) = (1.73e7, 3500.0);
+    let mut peak: f64 = 0.0;
+    let (mut om, mut t) = (0.0, 0.0);
+    let steps = (20.0 / h).round() as usize;
+    let t0 = std::time::Instant::now();
+    for k in 0..steps {
+        set(&mut d, "motor.speed", i * om);
+        set(&mut d, "controller.setpoint", if t < 10.0 { 0.5 * RPM } else { 0.0 });
+        assert_eq!(d.do_step(t, h), Status::Ok, "step {}", k);
+        om += i * get(&mut d, "motor.torque") / j * h;
+        peak = peak.max(om);
+        t += h;
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / steps as f64;
+    println!("drive: step {} s, rtol {:e}: {:.2} us/doStep, real-time factor {:.0}, peak speed {:.5} rpm, final {:.5} rpm", h, rtol, us, h * 1e6 / us, peak / RPM, om / RPM);
 }
