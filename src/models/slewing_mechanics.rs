@@ -19,9 +19,13 @@
 //!
 //! The load rows and the boom rows are eliminated analytically, so each right-hand side needs
 //! one banded solve with the (constant) mass matrix. The boom's in-plane (luffing-plane)
-//! deflection decouples from slewing in this linear theory and is not modelled; the tip is rigid
-//! radially and vertically, the ties act in the luffing plane (no slewing stiffness). Damping is
-//! neglected as in the seed (optional stiffness-proportional boom damping).
+//! deflection decouples from slewing in this linear theory: its static state (pinned foot, one
+//! tie truss to the mast head, boom weight and load; `components::tied_boom`) is solved before
+//! the run and sets the boom angle for the loaded radius, the tip position and the deflected
+//! radius profile of the lateral problem; the in-plane DOFs are not integrated. Optional:
+//! geometric stiffness of the static boom compression and the tie's string stiffness in the
+//! lateral problem. Damping is neglected as in the seed (optional stiffness-proportional boom
+//! damping). The integrator uses an analytic Jacobian with a bordered-banded solve (`JacWs`).
 //!
 //! Kinematic forcing (seed Fig. 7–9): with `forcing.enabled` the slewing motion follows a
 //! trapezoidal speed profile instead of the motor torque, and `slewing.required_torque` reports

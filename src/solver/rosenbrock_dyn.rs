@@ -7,9 +7,12 @@
 //! construction ([`Rosenbrock23Dyn::new`]); a step does not allocate. The right-hand side writes
 //! into a caller-provided vector: `f(t, y, out)`.
 //!
-//! Structure: the Jacobian is dense (the slewing mechanics has an arrow structure, superstructure
-//! and load coupled to every boom node, so a band solver would not apply to the whole system; the
-//! model exploits the band structure of the beam mass matrix inside its right-hand side instead).
+//! Structure: [`Rosenbrock23Dyn::integrate`] differences a dense Jacobian column by column.
+//! [`Rosenbrock23Dyn::integrate_structured`] (same method and step control) lets the model supply
+//! the linear algebra of `W = I − hd·J` through [`SecondOrderLinear`] instead, e.g. an analytic
+//! Jacobian with a bordered-banded solve (the seed-002 slewing mechanics: superstructure and load
+//! coupled to every boom node), so a step costs O(n) instead of O(n²) right-hand-side work and an
+//! O(n³) factorisation.
 
 use super::SolveError;
 use nalgebra::{DMatrix, DVector};
