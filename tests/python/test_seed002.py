@@ -183,3 +183,39 @@ def test_kinematic_forcing_profile_and_under_prediction(rotary1):
     forced = np.max(np.abs(r["boom.tip_displacement"]))
     closed = np.max(np.abs(rotary1["boom.tip_displacement"]))
     assert forced < closed, (forced, closed)
+
+
+def test_static_in_plane_state_is_exposed_and_balances_the_moment_about_the_foot():
+    """Calculated parameters of the in-plane static state through fmpy: the tie force balances
+    the moment of boom weight and load about the foot pin (defaults: foot (1.5, 2.5) m, mast head
+    (-10, 30) m), the deflected tip sits at the 12 m load radius, and the geometric stiffness
+    lowers the lateral frequency (compression softens more than the tie's string stiffens)."""
+    def static(extra=None):
+        s = cm.Slave(cm.fmu_path(MECH))
+        try:
+            s.fmu.setupExperiment(startTime=0.0)
+            if extra:
+                s.set_by_name(extra)
+            s.fmu.enterInitializationMode()
+            s.fmu.exitInitializationMode()
+            return s.get(["boom.angle", "ties.force", "boom.inplane_tip_deflection", "boom.tip_radius_unloaded",
+                          "boom.lateral_frequency", "boom.inplane_frequency"])
+        finally:
+            s.free()
+
+    st = static()
+    b, L = st["boom.angle"], 96.0
+    e = np.array([math.cos(b), math.sin(b)])
+    tip = np.array([1.5, 2.5]) + L * e
+    t = np.array([-10.0, 30.0]) - tip
+    t /= np.linalg.norm(t)
+    w, mu_g = (55e3 + 5526.0) * 9.81, 550.0 * 9.81
+    hand = (w + mu_g * L / 2) * math.cos(b) / (e[0] * t[1] - e[1] * t[0])
+    assert st["ties.force"] == pytest.approx(hand, rel=1e-9)
+    assert 0.05 < st["boom.inplane_tip_deflection"] < 1.0
+    assert st["boom.tip_radius_unloaded"] == pytest.approx(1.5 + L * math.cos(b), abs=1e-9)
+    assert st["boom.tip_radius_unloaded"] < 12.0
+    geo = static({"boom.geometric_stiffness": True})
+    assert geo["ties.force"] == pytest.approx(st["ties.force"], rel=1e-12)
+    assert geo["boom.lateral_frequency"] < 0.9 * st["boom.lateral_frequency"]
+    assert geo["boom.inplane_frequency"] == pytest.approx(st["boom.inplane_frequency"], rel=1e-12)
