@@ -19,9 +19,13 @@
 //!
 //! The load rows and the boom rows are eliminated analytically, so each right-hand side needs
 //! one banded solve with the (constant) mass matrix. The boom's in-plane (luffing-plane)
-//! deflection decouples from slewing in this linear theory and is not modelled; the tip is rigid
-//! radially and vertically, the ties act in the luffing plane (no slewing stiffness). Damping is
-//! neglected as in the seed (optional stiffness-proportional boom damping).
+//! deflection decouples from slewing in this linear theory: its static state (pinned foot, one
+//! tie truss to the mast head, boom weight and load; `components::tied_boom`) is solved before
+//! the run and sets the boom angle for the loaded radius, the tip position and the deflected
+//! radius profile of the lateral problem; the in-plane DOFs are not integrated. Optional:
+//! geometric stiffness of the static boom compression and the tie's string stiffness in the
+//! lateral problem. Damping is neglected as in the seed (optional stiffness-proportional boom
+//! damping). The integrator uses an analytic Jacobian with a bordered-banded solve (`JacWs`).
 //!
 //! Kinematic forcing (seed Fig. 7–9): with `forcing.enabled` the slewing motion follows a
 //! trapezoidal speed profile instead of the motor torque, and `slewing.required_torque` reports
@@ -29,11 +33,12 @@
 
 use crate::components::rope_spring::RopeSpring;
 use crate::components::slew_profile::TrapezoidProfile;
-use crate::components::timoshenko_beam::{BandCholesky, BeamSection, Cantilever};
+use crate::components::tied_boom::{InPlaneState, TiedBoom};
+use crate::components::timoshenko_beam::{lowest_frequency, BandCholesky, BandMatrix, BeamSection, Cantilever};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
-use crate::solver::Rosenbrock23Dyn;
-use nalgebra::{DMatrix, DVector};
+use crate::solver::{Rosenbrock23Dyn, SecondOrderLinear};
+use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -90,6 +95,23 @@ pub mod vr {
     pub const PEND_L: u32 = 51;
     pub const TIP_H: u32 = 52;
     pub const J_TOTAL: u32 = 53;
+    pub const BOOM_I_IN: u32 = 54;
+    pub const BOOM_AS_IN: u32 = 55;
+    pub const BOOM_A: u32 = 56;
+    pub const TIE_A: u32 = 57;
+    pub const TIE_E: u32 = 58;
+    pub const MAST_R: u32 = 59;
+    pub const MAST_H: u32 = 60;
+    pub const TIE_F: u32 = 61;
+    pub const TIE_L: u32 = 62;
+    pub const INPLANE_TIP: u32 = 63;
+    pub const BOOM_ANGLE: u32 = 64;
+    pub const INPLANE_FREQ: u32 = 65;
+    pub const LATERAL_FREQ: u32 = 66;
+    pub const TIP_R_STATIC: u32 = 67;
+    pub const STRUCTURED: u32 = 68;
+    pub const GEOM: u32 = 69;
+    pub const BOOM_N_FOOT: u32 = 70;
 }
 
 pub static VARIABLES: &[Var] = &[
@@ -147,6 +169,23 @@ pub static VARIABLES: &[Var] = &[
     Var::calculated(vr::PEND_L, "load.pendulum_length", "m", "Static (stretched) rope length = pendulum length"),
     Var::calculated(vr::TIP_H, "boom.tip_height", "m", "Height of the boom tip"),
     Var::calculated(vr::J_TOTAL, "slewing.total_inertia", "kg.m2", "J_s + J_boom + (load + hook) x radius^2 (load carried rigidly)"),
+    Var::param(vr::BOOM_I_IN, "boom.second_moment_inplane", 0.0838, "m4", "Effective second moment of area for in-plane (luffing-plane) bending (seed 002, Table 1: about the element yy axis)").positive(),
+    Var::param(vr::BOOM_AS_IN, "boom.shear_area_inplane", 0.0034, "m2", "Reduced shear area for in-plane bending (seed 002, Table 1: about yy)").positive(),
+    Var::param(vr::BOOM_A, "boom.axial_area", 0.0443, "m2", "Effective area of the boom for its axial stiffness (seed 002, Table 1)").positive(),
+    Var::param(vr::TIE_A, "ties.area", 0.0084, "m2", "Area of the suspension ties, one truss element from the boom tip to the mast head (seed 002, Table 1)").display("cm2").positive(),
+    Var::param(vr::TIE_E, "ties.youngs_modulus", 1.08e11, "Pa", "Young's modulus of the ties (seed 002, Table 1's E)").display("MPa").positive(),
+    Var::param(vr::MAST_R, "mast.head_radius", -10.0, "m", "Horizontal position of the mast head (tie anchor) from the slewing axis, negative = behind the axis (assumption, not in the seed: a rigid luffing mast)").range(-50.0, 50.0),
+    Var::param(vr::MAST_H, "mast.head_height", 30.0, "m", "Height of the mast head (assumption, not in the seed; same reference as boom.foot_height)").range(-10.0, 200.0),
+    Var::calculated(vr::TIE_F, "ties.force", "N", "Static tie tension under boom weight and load (linear theory)").display("kN"),
+    Var::calculated(vr::TIE_L, "ties.length", "m", "Length of the ties from the boom tip to the mast head (unloaded geometry)"),
+    Var::calculated(vr::INPLANE_TIP, "boom.inplane_tip_deflection", "m", "Static in-plane tip deflection normal to the boom axis, forwards/down positive (boom weight + load, tie and boom elasticity)").display("mm"),
+    Var::calculated(vr::BOOM_ANGLE, "boom.angle", "rad", "Unloaded boom angle from the horizontal, chosen so that the statically deflected tip lies at load.radius").display("deg"),
+    Var::calculated(vr::INPLANE_FREQ, "boom.inplane_frequency", "Hz", "Lowest natural frequency of the unloaded tied boom in the luffing plane"),
+    Var::calculated(vr::LATERAL_FREQ, "boom.lateral_frequency", "Hz", "Lowest natural frequency of the unloaded boom out of plane (cantilever on a fixed superstructure)"),
+    Var::calculated(vr::TIP_R_STATIC, "boom.tip_radius_unloaded", "m", "Horizontal distance of the tip from the slewing axis in the unloaded geometry (load.radius minus the static in-plane drift)"),
+    Var::bool_param(vr::STRUCTURED, "solver.structured_jacobian", true, "Analytic Jacobian with the bordered-banded solve of the iteration matrix (cost linear in the element count); false = the Jacobian differenced column by column with a dense solve (reference path)"),
+    Var::bool_param(vr::GEOM, "boom.geometric_stiffness", false, "Lateral problem with the static axial forces: geometric (P-Delta) stiffness of the boom compression from the in-plane state (softening) and the string stiffness T/l of the tensioned ties at the tip (stiffening); false = linear theory as in the seed-002 equations"),
+    Var::calculated(vr::BOOM_N_FOOT, "boom.axial_force_foot", "N", "Static axial compression of the boom at the foot (tie + load + boom weight)").display("kN"),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -184,6 +223,14 @@ pub struct System {
     pub tip_height: f64,
     pub damping: f64,
     pub forcing: Option<TrapezoidProfile>,
+    /// In-plane tied boom and its static state (solved before the run; sets the tip position
+    /// and the deflected radius profile of the lateral problem).
+    pub inplane: TiedBoom,
+    pub inplane_state: InPlaneState,
+    pub boom_angle: f64,
+    pub axial_foot: f64,
+    pub inplane_frequency: f64,
+    pub lateral_frequency: f64,
 }
 
 /// Preallocated work vectors of the right-hand side.
@@ -276,6 +323,38 @@ impl System {
         Diag { alpha, rope_force: tension, required_torque: req }
     }
 
+    /// Rope force on the load for `d = p_load − p_tip` and its rate.
+    fn rope_force(&self, d: [f64; 3], dd: [f64; 3]) -> [f64; 3] {
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let e = [d[0] / l, d[1] / l, d[2] / l];
+        let ldot = e[0] * dd[0] + e[1] * dd[1] + e[2] * dd[2];
+        let t = self.rope.tension(l, ldot);
+        [-t * e[0], -t * e[1], -t * e[2]]
+    }
+
+    /// `∂F/∂d` and `∂F/∂ḋ` of the rope force (central differences of a closed-form function).
+    fn rope_jacobian(&self, d: [f64; 3], dd: [f64; 3]) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+        let (mut jd, mut jv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let hp = 1e-6 * l.max(1e-3);
+        let hv = 1e-6;
+        for j in 0..3 {
+            let (mut a, mut b) = (d, d);
+            a[j] += hp;
+            b[j] -= hp;
+            let (fa, fb) = (self.rope_force(a, dd), self.rope_force(b, dd));
+            let (mut av, mut bv) = (dd, dd);
+            av[j] += hv;
+            bv[j] -= hv;
+            let (ga, gb) = (self.rope_force(d, av), self.rope_force(d, bv));
+            for i in 0..3 {
+                jd[i][j] = (fa[i] - fb[i]) / (2.0 * hp);
+                jv[i][j] = (ga[i] - gb[i]) / (2.0 * hv);
+            }
+        }
+        (jd, jv)
+    }
+
     /// Energy and angular momentum about the slewing axis.
     pub fn invariants(&self, y: &[f64]) -> (f64, f64) {
         let nq = self.nq();
@@ -301,6 +380,252 @@ impl System {
     }
 }
 
+/// Structured iteration matrix of the Rosenbrock step. In mass form `r(p, v, a) = 𝓜(p)·a −
+/// F(p, v) = 0` the exact Jacobian is `J = −𝓜⁻¹·∂r/∂(p, v)` (at the current accelerations), so
+/// the second-order Schur system becomes `H·k_v = 𝓜·b_v − hd·(∂r/∂p)·b_p` with
+/// `H = 𝓜 + hd·∂r/∂v + hd²·∂r/∂p`. H is the banded boom block `M + hd·βK + hd²(K − Ω²M)` (plus
+/// the rope at the tip DOF) bordered by four rows and columns (φ, x, y, z): φ couples to every
+/// node, the load only to the tip. Block elimination on the border: five band solves to
+/// prepare, one per solve, a 4×4 Schur complement, i.e. O(n) work and no allocation.
+#[derive(Clone, Debug)]
+struct JacWs {
+    b: BandMatrix,
+    chol: BandCholesky,
+    /// Border columns of H in the q rows (φ dense; x, y, z only at the tip), and B⁻¹ of them.
+    e_phi: Vec<f64>,
+    e_tip: [f64; 3],
+    y_cols: [Vec<f64>; 4],
+    /// Border row φ of H in the q columns, and the load rows' tip entries.
+    f_phi: Vec<f64>,
+    f_tip: [f64; 3],
+    s4_inv: Matrix4<f64>,
+    /// ∂r/∂p pieces for the right-hand side: row φ (q part, x, y), load rows [x, y, z, q_tip],
+    /// tip row [x, y, z, q_tip] (on top of K − Ω²M).
+    rp_phi_q: Vec<f64>,
+    rp_phi_xy: [f64; 2],
+    rp_load: [[f64; 4]; 3],
+    rp_tip: [f64; 4],
+    om2: f64,
+    j_phi: f64,
+    xy: [f64; 2],
+    forcing: bool,
+    w: Vec<f64>,
+    t1: Vec<f64>,
+    t2: Vec<f64>,
+}
+
+impl JacWs {
+    fn new(sys: &System) -> Result<Self, String> {
+        let nq = sys.nq();
+        let z = || vec![0.0; nq];
+        Ok(JacWs {
+            b: sys.beam.mass.clone(),
+            chol: BandCholesky::new(&sys.beam.mass)?,
+            e_phi: z(),
+            e_tip: [0.0; 3],
+            y_cols: [z(), z(), z(), z()],
+            f_phi: z(),
+            f_tip: [0.0; 3],
+            s4_inv: Matrix4::identity(),
+            rp_phi_q: z(),
+            rp_phi_xy: [0.0; 2],
+            rp_load: [[0.0; 4]; 3],
+            rp_tip: [0.0; 4],
+            om2: 0.0,
+            j_phi: 0.0,
+            xy: [0.0; 2],
+            forcing: false,
+            w: z(),
+            t1: z(),
+            t2: z(),
+        })
+    }
+}
+
+/// The model's [`SecondOrderLinear`] for one step: the system (immutable) and the workspace.
+struct Structured<'a> {
+    sys: &'a System,
+    ws: &'a mut JacWs,
+}
+
+impl SecondOrderLinear for Structured<'_> {
+    fn prepare(&mut self, _t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool {
+        let s = self.sys;
+        let ws = &mut *self.ws;
+        let nq = s.nq();
+        let np = s.npos();
+        let tip = s.beam.tip();
+        let (pos, vel) = y.as_slice().split_at(np);
+        let q = &pos[1..1 + nq];
+        let (x, yy, z) = (pos[1 + nq], pos[2 + nq], pos[3 + nq]);
+        let om = vel[0];
+        let qd = &vel[1..1 + nq];
+        let (xd, yd, zd) = (vel[1 + nq], vel[2 + nq], vel[3 + nq]);
+        let acc = &f0.as_slice()[np..];
+        let (alpha, ax, ay) = (acc[0], acc[1 + nq], acc[2 + nq]);
+        let m = s.mass;
+        let forcing = s.forcing.is_some();
+        ws.forcing = forcing;
+        ws.om2 = om * om;
+        ws.xy = [x, yy];
+        // Mq in t1, Mq̇ in t2
+        s.beam.mass.mul_into(q, &mut ws.t1);
+        s.beam.mass.mul_into(qd, &mut ws.t2);
+        let qmq: f64 = q.iter().zip(&ws.t1).map(|(a, b)| a * b).sum();
+        let qmqd: f64 = q.iter().zip(&ws.t2).map(|(a, b)| a * b).sum();
+        ws.j_phi = s.j_super + s.beam.slew_inertia + qmq + m * (x * x + yy * yy);
+        // rope Jacobians
+        let d = [x - s.tip_radius, yy - q[tip], z - s.tip_height];
+        let dd = [xd, yd - qd[tip], zd];
+        let (jd, jv) = s.rope_jacobian(d, dd);
+        // ∂r/∂p and ∂r/∂v on the border
+        let fz = if forcing { 0.0 } else { 1.0 };
+        for i in 0..nq {
+            ws.rp_phi_q[i] = fz * (2.0 * alpha * ws.t1[i] + 2.0 * om * ws.t2[i]);
+            ws.f_phi[i] = fz * (s.beam.coupling[i] + hd * 2.0 * om * ws.t1[i]) + hd * hd * ws.rp_phi_q[i];
+            ws.e_phi[i] = s.beam.coupling[i] - hd * 2.0 * om * ws.t1[i];
+        }
+        ws.rp_phi_xy = [fz * (2.0 * m * x * alpha + m * ay + 2.0 * m * om * xd), fz * (2.0 * m * yy * alpha - m * ax + 2.0 * m * om * yd)];
+        let rv_phi_om = fz * 2.0 * (qmqd + m * (x * xd + yy * yd));
+        let rv_phi_xy = [fz * 2.0 * m * om * x, fz * 2.0 * m * om * yy];
+        let mut rv_load = [[0.0; 4]; 3];
+        let mut rv_load_om = [0.0; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                ws.rp_load[i][j] = -jd[i][j];
+                rv_load[i][j] = -jv[i][j];
+            }
+            ws.rp_load[i][3] = jd[i][1];
+            rv_load[i][3] = jv[i][1];
+        }
+        ws.rp_load[0][0] -= m * om * om;
+        ws.rp_load[1][1] -= m * om * om;
+        ws.rp_load[0][1] -= m * alpha;
+        ws.rp_load[1][0] += m * alpha;
+        rv_load[0][1] -= 2.0 * m * om;
+        rv_load[1][0] += 2.0 * m * om;
+        rv_load_om[0] = -m * (2.0 * yd + 2.0 * om * x);
+        rv_load_om[1] = -m * (-2.0 * xd + 2.0 * om * yy);
+        let mut rv_tip = [0.0; 4];
+        for j in 0..3 {
+            ws.rp_tip[j] = jd[1][j];
+            rv_tip[j] = jv[1][j];
+        }
+        ws.rp_tip[3] = -jd[1][1];
+        rv_tip[3] = -jv[1][1];
+        // banded block B = M + hd βK + hd²(K − Ω²M) + tip rope terms
+        let (mb, kb) = (&s.beam.mass.band, &s.beam.stiffness.band);
+        let (c1, c2) = (hd * s.damping + hd * hd, 1.0 - hd * hd * om * om);
+        for (k, bk) in ws.b.band.iter_mut().enumerate() {
+            *bk = c2 * mb[k] + c1 * kb[k];
+        }
+        ws.b.band[tip * (crate::components::timoshenko_beam::BAND + 1)] += hd * rv_tip[3] + hd * hd * ws.rp_tip[3];
+        if ws.chol.refactor(&ws.b).is_err() {
+            return false;
+        }
+        for j in 0..3 {
+            ws.e_tip[j] = hd * rv_tip[j] + hd * hd * ws.rp_tip[j];
+            ws.f_tip[j] = hd * rv_load[j][3] + hd * hd * ws.rp_load[j][3];
+        }
+        // Y = B⁻¹E
+        ws.y_cols[0].copy_from_slice(&ws.e_phi);
+        ws.chol.solve(&mut ws.y_cols[0]);
+        for j in 0..3 {
+            let col = &mut ws.y_cols[j + 1];
+            col.iter_mut().for_each(|v| *v = 0.0);
+            col[tip] = ws.e_tip[j];
+            ws.chol.solve(col);
+        }
+        // D4 (border-border block of H)
+        let mut d4 = Matrix4::zeros();
+        if forcing {
+            d4[(0, 0)] = 1.0;
+        } else {
+            d4[(0, 0)] = ws.j_phi + hd * rv_phi_om;
+            d4[(0, 1)] = -m * yy + hd * rv_phi_xy[0] + hd * hd * ws.rp_phi_xy[0];
+            d4[(0, 2)] = m * x + hd * rv_phi_xy[1] + hd * hd * ws.rp_phi_xy[1];
+        }
+        let m_load_phi = [-m * yy, m * x, 0.0];
+        for i in 0..3 {
+            d4[(i + 1, 0)] = m_load_phi[i] + hd * rv_load_om[i];
+            for j in 0..3 {
+                d4[(i + 1, j + 1)] = if i == j { m } else { 0.0 } + hd * rv_load[i][j] + hd * hd * ws.rp_load[i][j];
+            }
+        }
+        // S4 = D4 − F·Y
+        for k in 0..4 {
+            let fy: f64 = ws.f_phi.iter().zip(&ws.y_cols[k]).map(|(a, b)| a * b).sum();
+            d4[(0, k)] -= fy;
+            for i in 0..3 {
+                d4[(i + 1, k)] -= ws.f_tip[i] * ws.y_cols[k][tip];
+            }
+        }
+        match d4.try_inverse() {
+            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
+                ws.s4_inv = inv;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn solve(&mut self, hd: f64, xv: &mut DVector<f64>) {
+        let s = self.sys;
+        let ws = &mut *self.ws;
+        let nq = s.nq();
+        let np = s.npos();
+        let tip = s.beam.tip();
+        let m = s.mass;
+        let x = xv.as_mut_slice();
+        let (bp, bv) = x.split_at_mut(np);
+        let (bpq, bvq) = (&bp[1..1 + nq], &bv[1..1 + nq]);
+        let bpl = [bp[1 + nq], bp[2 + nq], bp[3 + nq], bpq[tip]];
+        let bvl = [bv[1 + nq], bv[2 + nq], bv[3 + nq]];
+        let [xx, yy] = ws.xy;
+        // q part of 𝓜 b_v − hd (∂r/∂p) b_p: c bv_φ + M bv_q − hd[(K − Ω²M) bp_q + tip terms]
+        s.beam.mass.mul_into(bvq, &mut ws.w);
+        s.beam.stiffness.mul_into(bpq, &mut ws.t1);
+        s.beam.mass.mul_into(bpq, &mut ws.t2);
+        for i in 0..nq {
+            ws.w[i] += s.beam.coupling[i] * bv[0] - hd * (ws.t1[i] - ws.om2 * ws.t2[i]);
+        }
+        ws.w[tip] -= hd * (ws.rp_tip[0] * bpl[0] + ws.rp_tip[1] * bpl[1] + ws.rp_tip[2] * bpl[2] + ws.rp_tip[3] * bpl[3]);
+        // border part
+        let mut rb = Vector4::zeros();
+        if ws.forcing {
+            rb[0] = bv[0];
+        } else {
+            let cb: f64 = s.beam.coupling.iter().zip(bvq).map(|(a, b)| a * b).sum();
+            let rpq: f64 = ws.rp_phi_q.iter().zip(bpq).map(|(a, b)| a * b).sum();
+            rb[0] = ws.j_phi * bv[0] + cb - m * yy * bvl[0] + m * xx * bvl[1] - hd * (rpq + ws.rp_phi_xy[0] * bpl[0] + ws.rp_phi_xy[1] * bpl[1]);
+        }
+        let m_load_phi = [-m * yy, m * xx, 0.0];
+        for i in 0..3 {
+            let rp: f64 = (0..4).map(|j| ws.rp_load[i][j] * bpl[j]).sum();
+            rb[i + 1] = m_load_phi[i] * bv[0] + m * bvl[i] - hd * rp;
+        }
+        // block elimination: w ← B⁻¹ r_q, z_b = S4⁻¹ (r_b − F w), z_q = w − Y z_b
+        ws.chol.solve(&mut ws.w);
+        let fw: f64 = ws.f_phi.iter().zip(&ws.w).map(|(a, b)| a * b).sum();
+        rb[0] -= fw;
+        for i in 0..3 {
+            rb[i + 1] -= ws.f_tip[i] * ws.w[tip];
+        }
+        let zb = ws.s4_inv * rb;
+        for i in 0..nq {
+            ws.w[i] -= ws.y_cols[0][i] * zb[0] + ws.y_cols[1][i] * zb[1] + ws.y_cols[2][i] * zb[2] + ws.y_cols[3][i] * zb[3];
+        }
+        bv[0] = zb[0];
+        bv[1..1 + nq].copy_from_slice(&ws.w);
+        bv[1 + nq] = zb[1];
+        bv[2 + nq] = zb[2];
+        bv[3 + nq] = zb[3];
+        for i in 0..np {
+            bp[i] += hd * bv[i];
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct SlewingMechanics {
     pub sys: System,
@@ -308,6 +633,9 @@ pub struct SlewingMechanics {
     y: DVector<f64>,
     solver: Rosenbrock23Dyn,
     offsets: (f64, f64),
+    jac: JacWs,
+    structured: bool,
+    out: DVector<f64>,
 }
 
 impl SlewingMechanics {
@@ -323,8 +651,6 @@ impl SlewingMechanics {
         if !(reach > 0.0 && reach < length) {
             return Err(format!("load.radius = {} m must lie between boom.foot_radius = {} m and foot radius + boom.length = {} m", radius, foot_r, foot_r + length));
         }
-        let cos_b = reach / length;
-        let sin_b = (1.0 - cos_b * cos_b).sqrt();
         let section = BeamSection {
             youngs_modulus: v.real(vr::BOOM_E),
             shear_modulus: v.real(vr::BOOM_G),
@@ -332,7 +658,54 @@ impl SlewingMechanics {
             shear_area: v.real(vr::BOOM_AS),
             mass_per_length: v.real(vr::BOOM_MU),
         };
-        let beam = Cantilever::new(section, length, n_el as usize, foot_r, cos_b);
+        let section_in = BeamSection { second_moment: v.real(vr::BOOM_I_IN), shear_area: v.real(vr::BOOM_AS_IN), ..section };
+        let gravity = v.real(vr::GRAVITY);
+        let weight = (v.real(vr::LOAD_M) + v.real(vr::HOOK_M)) * gravity;
+        let foot = [foot_r, v.real(vr::FOOT_H)];
+        let mast = [v.real(vr::MAST_R), v.real(vr::MAST_H)];
+        // In-plane static state: the boom angle is iterated so that the deflected tip (boom
+        // weight, load hanging vertically, tie and axial elasticity) lies at load.radius.
+        let mut reach = reach;
+        let mut solved = None;
+        for _ in 0..50 {
+            if !(reach > 0.0 && reach < length) {
+                return Err(format!("no boom angle puts the loaded tip at load.radius = {} m", radius));
+            }
+            let tb = TiedBoom::new(section_in, length, n_el as usize, reach / length, foot, mast, v.real(vr::TIE_A), v.real(vr::TIE_E), v.real(vr::BOOM_A));
+            let st = tb.static_state(gravity, [0.0, -weight])?;
+            let err = radius - (foot_r + reach + st.tip_displacement[0]);
+            let done = err.abs() < 1e-10 * radius;
+            solved = Some((tb, st));
+            if done {
+                break;
+            }
+            reach += err;
+        }
+        let (inplane, inplane_state) = solved.ok_or("in-plane static state not solved")?;
+        if !(inplane_state.tie_force > 0.0) {
+            return Err(format!("the ties would be in compression ({:.0} N): move mast.head_radius/head_height behind and above the boom", inplane_state.tie_force));
+        }
+        let (a_tie, _) = inplane.tie_projections();
+        if a_tie.abs() < 1e-3 {
+            return Err("the ties run along the boom axis and cannot hold it".into());
+        }
+        let cos_b = reach / length;
+        let sin_b = (1.0 - cos_b * cos_b).sqrt();
+        let boom_angle = sin_b.atan2(cos_b);
+        let mut beam = Cantilever::with_radius_profile(section, length, n_el as usize, &inplane.radius_profile(foot_r, &inplane_state));
+        // static axial compression along the boom: at the tip −(T t̂ + (0, −W))·ê, growing with
+        // the boom's own weight towards the foot
+        let t_dir = inplane.tie_dir;
+        let n_tip = -(inplane_state.tie_force * (t_dir[0] * cos_b + t_dir[1] * sin_b)) + weight * sin_b;
+        let mu_g = v.real(vr::BOOM_MU) * gravity * sin_b;
+        let le = length / n_el as f64;
+        let axial_foot = n_tip + mu_g * length;
+        if v.boolean(vr::GEOM) {
+            let comp: Vec<f64> = (0..n_el as usize).map(|e| n_tip + mu_g * (length - (e as f64 + 0.5) * le)).collect();
+            beam.add_geometric_stiffness(&comp, inplane_state.tie_force / inplane.tie_length);
+        }
+        let inplane_frequency = inplane.first_frequency()?;
+        let lateral_frequency = lowest_frequency(&beam.stiffness, &beam.mass)?;
         let chol = BandCholesky::new(&beam.mass)?;
         let mut g = beam.coupling.clone();
         chol.solve(&mut g);
@@ -358,12 +731,18 @@ impl SlewingMechanics {
             mass: v.real(vr::LOAD_M) + v.real(vr::HOOK_M),
             rope,
             gear: v.real(vr::GEAR),
-            gravity: v.real(vr::GRAVITY),
+            gravity,
             tip_radius: radius,
-            tip_height: v.real(vr::FOOT_H) + length * sin_b,
+            tip_height: v.real(vr::FOOT_H) + length * sin_b + inplane_state.tip_displacement[1],
             damping: v.real(vr::BOOM_DAMP),
             forcing,
             beam,
+            inplane,
+            inplane_state,
+            boom_angle,
+            axial_foot,
+            inplane_frequency,
+            lateral_frequency,
         };
         // tolerance scales: φ 1 rad, w 10 mm, θ 1 mrad, load 0.1 m; rates 0.01
         let mut nominal = vec![1.0];
@@ -375,7 +754,11 @@ impl SlewingMechanics {
         nominal.extend(nominal_v);
         let n = nominal.len();
         let solver = Rosenbrock23Dyn::new(v.real(vr::RTOL), &nominal, 0.05).with_second_order(n / 2);
+        let jac = JacWs::new(&sys)?;
         let mut me = SlewingMechanics {
+            jac,
+            structured: v.boolean(vr::STRUCTURED),
+            out: DVector::zeros(n),
             sc: Scratch { rq: vec![0.0; nq], u: vec![0.0; nq], tmp: vec![0.0; nq], tmp2: vec![0.0; nq] },
             y: DVector::zeros(n),
             solver,
@@ -453,14 +836,12 @@ impl SlewingMechanics {
         Ok(y)
     }
 
-    fn diag(&mut self, t: f64, v: &Values) -> (Diag, Vec<f64>) {
-        let mut out = vec![0.0; self.y.len()];
-        let d = self.sys.rhs(&mut self.sc, t, self.y.as_slice(), v.real(vr::TORQUE), v.real(vr::TIP_FORCE), &mut out);
-        (d, out)
+    fn diag(&mut self, t: f64, v: &Values) -> Diag {
+        self.sys.rhs(&mut self.sc, t, self.y.as_slice(), v.real(vr::TORQUE), v.real(vr::TIP_FORCE), self.out.as_mut_slice())
     }
 
     fn write_outputs(&mut self, t: f64, v: &mut Values) {
-        let (d, _) = self.diag(t, v);
+        let d = self.diag(t, v);
         let s = &self.sys;
         let nq = s.nq();
         let np = s.npos();
@@ -491,6 +872,14 @@ impl SlewingMechanics {
         v.set_real(vr::PEND_L, s.rope.static_length(s.mass * s.gravity));
         v.set_real(vr::TIP_H, s.tip_height);
         v.set_real(vr::J_TOTAL, s.j_super + s.beam.slew_inertia + s.mass * s.tip_radius * s.tip_radius);
+        v.set_real(vr::TIE_F, s.inplane_state.tie_force);
+        v.set_real(vr::TIE_L, s.inplane.tie_length);
+        v.set_real(vr::INPLANE_TIP, s.inplane_state.x[s.inplane.tip_transverse()]);
+        v.set_real(vr::BOOM_ANGLE, s.boom_angle);
+        v.set_real(vr::BOOM_N_FOOT, s.axial_foot);
+        v.set_real(vr::INPLANE_FREQ, s.inplane_frequency);
+        v.set_real(vr::LATERAL_FREQ, s.lateral_frequency);
+        v.set_real(vr::TIP_R_STATIC, s.tip_radius - s.inplane_state.tip_displacement[0]);
     }
 }
 
@@ -510,7 +899,12 @@ impl Model for SlewingMechanics {
         let mut f = |t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
             sys.rhs(sc, t, y.as_slice(), torque, f_tip, out.as_mut_slice());
         };
-        let r = self.solver.integrate(&mut f, time, time + step, &mut self.y);
+        let r = if self.structured {
+            let mut lin = Structured { sys, ws: &mut self.jac };
+            self.solver.integrate_structured(&mut f, &mut lin, time, time + step, &mut self.y)
+        } else {
+            self.solver.integrate(&mut f, time, time + step, &mut self.y)
+        };
         let t_end = match &r {
             Ok(()) => time + step,
             Err((_, t)) => *t,
@@ -535,5 +929,56 @@ impl Model for SlewingMechanics {
         self.y.copy_from_slice(&d[..n]);
         self.solver.h_next = d[n];
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The structured solve of W·k = b equals a dense solve with the Jacobian differenced
+    /// column by column, on a moving, swinging, deflected state (driven and forced).
+    #[test]
+    fn structured_solve_matches_the_differenced_dense_jacobian() {
+        for (forcing, hd) in [(false, 0.003), (false, 0.1), (true, 0.003), (true, 0.1)] {
+            let mut v = Values::from_table(VARIABLES);
+            v.set_boolean(vr::FORCING, forcing);
+            let mut me = SlewingMechanics::new(&v).unwrap();
+            let n = me.y.len();
+            let np = n / 2;
+            let nq = me.sys.nq();
+            let mut y = me.y.clone();
+            for i in 0..n {
+                y[i] += 1e-2 * ((i as f64) * 0.77).sin() * if i < np { 1.0 } else { 0.3 };
+            }
+            y[np] = 0.05; // Ω
+            y[1 + nq] += 0.8; // radial swing
+            let (torque, t) = (120.0, 3.0);
+            let sys = me.sys.clone();
+            let mut sc = me.sc.clone();
+            let mut f0 = DVector::zeros(n);
+            sys.rhs(&mut sc, t, y.as_slice(), torque, 0.0, f0.as_mut_slice());
+            let mut jac = DMatrix::zeros(n, n);
+            let mut fp = DVector::zeros(n);
+            let mut fm = DVector::zeros(n);
+            for j in 0..n {
+                let h = 1e-4 * y[j].abs().max(1e-3); // central: truncation ~1e-8, round-off small
+                let mut yp = y.clone();
+                yp[j] += h;
+                sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fp.as_mut_slice());
+                yp[j] -= 2.0 * h;
+                sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fm.as_mut_slice());
+                jac.set_column(j, &((&fp - &fm) / (2.0 * h)));
+            }
+            let w = DMatrix::identity(n, n) - &jac * hd;
+            let b = DVector::from_iterator(n, (0..n).map(|i| ((i as f64) * 1.3).cos()));
+            let dense = w.lu().solve(&b).unwrap();
+            let mut lin = Structured { sys: &sys, ws: &mut me.jac };
+            assert!(lin.prepare(t, &y, &f0, hd));
+            let mut k = b.clone();
+            lin.solve(hd, &mut k);
+            let err = (&k - &dense).amax() / dense.amax();
+            assert!(err < 1e-6, "forcing {}: structured vs dense relative error {:e}", forcing, err);
+        }
     }
 }
