@@ -137,7 +137,7 @@ fn mechanics_conserves_energy_under_a_constant_force() {
     // E_mech - F*l is a constant of motion of the model. A constant force is only a weak
     // support (the boom slowly drifts towards an end stop, whose damping would dissipate), so
     // the check covers 8 s, 1.3 swing periods, with the piston clear of the stops.
-    let mut m = instance(&crane_mechanics::INFO, &[("rope.damping", 0.0), ("payload.initial_swing_angle", 5f64.to_radians())], &[], &[]);
+    let mut m = instance(&crane_mechanics::INFO, &[("rope.damping", 0.0), ("boom.damping_ratio", 0.0), ("payload.initial_swing_angle", 5f64.to_radians())], &[], &[]);
     let f0 = get(&mut m, "cylinder.initial_force");
     set(&mut m, "cylinder.force", f0);
     let e = |m: &mut Instance| get(m, "mechanics.energy") - f0 * get(m, "cylinder.length");
@@ -167,7 +167,8 @@ const AB: f64 = std::f64::consts::PI / 4.0 * (0.32 * 0.32 - 0.22 * 0.22);
 
 #[test]
 fn drive_starts_in_equilibrium_with_the_initial_force() {
-    let mut d = drive(&[("cylinder.initial_force", 1.0e6)], &[]);
+    // Leak-free: pb locked at its preload, pa carries the force, spool centred.
+    let mut d = drive(&[("cylinder.initial_force", 1.0e6), ("cylinder.leakage_coefficient", 0.0)], &[]);
     set(&mut d, "cylinder.position", 0.5);
     let mut t = 0.0;
     steps(&mut d, &mut t, 500, 1e-3);
@@ -175,13 +176,32 @@ fn drive_starts_in_equilibrium_with_the_initial_force() {
     assert!((get(&mut d, "cylinder.pressure_b") - 1e6).abs() < 1e-6);
     assert!((get(&mut d, "cylinder.pressure_a") - (1e6 + 1e6 * AB) / AA).abs() < 1e-6);
     assert_eq!(get(&mut d, "valve.spool_position"), 0.0);
+    // With leakage (default) the rest state is the valve bridge's: pa + pb = ps, the spool open
+    // just enough that P->a and b->T both pass the leakage flow CL (pa - pb), held by the PI
+    // integrator; nothing drifts.
+    let cl = 2e-12;
+    let mut d = drive(&[("cylinder.initial_force", 1.0e6)], &[]);
+    set(&mut d, "cylinder.position", 0.5);
+    let mut t = 0.0;
+    steps(&mut d, &mut t, 2000, 1e-3);
+    let pa = (1.0e6 + 25e6 * AB) / (AA + AB);
+    let pb = 25e6 - pa;
+    let ql = cl * (pa - pb);
+    let bv = 1.795e-3 / (5e-3 * 3.5e6f64.sqrt());
+    assert!((get(&mut d, "cylinder.force") / 1.0e6 - 1.0).abs() < 1e-9, "{}", get(&mut d, "cylinder.force"));
+    assert!((get(&mut d, "cylinder.pressure_a") / pa - 1.0).abs() < 1e-9, "pa {} vs {}", get(&mut d, "cylinder.pressure_a"), pa);
+    assert!((get(&mut d, "cylinder.pressure_b") / pb - 1.0).abs() < 1e-9);
+    assert!((get(&mut d, "cylinder.leakage_flow") / ql - 1.0).abs() < 1e-9);
+    assert!((get(&mut d, "valve.flow_a") / ql - 1.0).abs() < 1e-6 && (get(&mut d, "valve.flow_b") / ql - 1.0).abs() < 1e-6);
+    let xv = ql / (bv * (25e6 - pa).sqrt());
+    assert!((get(&mut d, "valve.spool_position") / xv - 1.0).abs() < 1e-3, "xv {} vs {}", get(&mut d, "valve.spool_position"), xv);
 }
 
 #[test]
 fn valve_flows_follow_the_turbulent_law_at_steady_piston_speed() {
     // Controller off, spool at 60 %; the piston extends at v: steady chamber pressures from
     // Qa = Bv xv sqrt(ps - pa) = Aa v and Qb = Bv xv sqrt(pb - pT) = Ab v.
-    let mut d = drive(&[], &[("controller.enabled", false)]);
+    let mut d = drive(&[("cylinder.leakage_coefficient", 0.0)], &[("controller.enabled", false)]);
     set(&mut d, "valve.command", 0.6);
     let (v, h) = (0.02, 1e-3);
     set(&mut d, "cylinder.velocity", v);
@@ -208,38 +228,71 @@ fn valve_flows_follow_the_turbulent_law_at_steady_piston_speed() {
 }
 
 #[test]
-fn relief_valves_cap_the_chamber_pressures() {
-    // Valve closed, piston pushed in (a compressed) or pulled out (b compressed): the
-    // pressure rises to the setting plus R*A*|v| and stays there.
-    for (v, name, q, area) in [(-0.01, "cylinder.pressure_a", "relief_valve_1.flow", AA), (0.01, "cylinder.pressure_b", "relief_valve_2.flow", AB)] {
-        let mut d = drive(&[], &[("controller.enabled", false)]);
-        set(&mut d, "cylinder.velocity", v);
-        let mut x = 1.4;
-        let mut t = 0.0;
-        let cap = 28e6 + 5.4e8 * area * v.abs();
-        let mut peak: f64 = 0.0;
-        for _ in 0..4000 {
-            set(&mut d, "cylinder.position", x);
-            assert_eq!(d.do_step(t, 1e-3), Status::Ok);
-            t += 1e-3;
-            x += v * 1e-3;
-            peak = peak.max(get(&mut d, name));
-        }
-        assert!((get(&mut d, name) / cap - 1.0).abs() < 1e-4, "{} = {} vs {}", name, get(&mut d, name), cap);
-        assert!(peak < cap * 1.001, "overshoot {}", peak);
-        assert!((get(&mut d, q) / (area * v.abs()) - 1.0).abs() < 1e-4);
+fn cross_port_relief_valves_cap_the_pressure_difference_and_feed_the_other_chamber() {
+    let (pr, r) = (15e6, 5.4e8);
+    // s1: spool fully open P->a, b->T, piston blocked. pa rises until s1 opens; its flow goes
+    // into chamber b and leaves through b->T: Q(P->a) = Qr1 = Q(b->T) (+ the leakage, off here).
+    let mut d = drive(&[("cylinder.leakage_coefficient", 0.0), ("relief_valve_1.set_pressure", pr)], &[("controller.enabled", false)]);
+    set(&mut d, "valve.command", 1.0);
+    set(&mut d, "cylinder.position", 1.4);
+    let mut t = 0.0;
+    let mut peak: f64 = 0.0;
+    // (the common mode pa + pb settles through the valve edges with tau ~ 0.2 s)
+    for _ in 0..6000 {
+        steps(&mut d, &mut t, 1, 1e-3);
+        peak = peak.max(get(&mut d, "cylinder.pressure_a") - get(&mut d, "cylinder.pressure_b"));
     }
+    let (pa, pb, q1) = (get(&mut d, "cylinder.pressure_a"), get(&mut d, "cylinder.pressure_b"), get(&mut d, "relief_valve_1.flow"));
+    eprintln!("s1: pa {} pb {} Qr1 {} Qa {} Qb {}", pa, pb, q1, get(&mut d, "valve.flow_a"), get(&mut d, "valve.flow_b"));
+    assert!(q1 > 1e-4, "s1 passes flow: {}", q1);
+    assert!(((pa - pb) - (pr + r * q1)).abs() < 1e3, "pa - pb = {} vs setting + R Q = {}", pa - pb, pr + r * q1);
+    assert!(peak < pr + r * q1 + 2e5, "overshoot {}", peak);
+    assert!((get(&mut d, "valve.flow_a") / q1 - 1.0).abs() < 1e-6, "P->a feeds s1");
+    assert!((get(&mut d, "valve.flow_b") / q1 - 1.0).abs() < 1e-6, "s1 discharges into b, b->T returns it");
+    assert_eq!(get(&mut d, "relief_valve_2.flow"), 0.0);
+    // Hand calculation of the steady flow: Bv xv sqrt(ps - pa) = Q = Bv xv sqrt(pb), pa - pb = pr + R Q.
+    let bvx = 1.795e-3 / 3.5e6f64.sqrt();
+    let q = {
+        let (mut lo, mut hi) = (0.0, 1e-2);
+        for _ in 0..200 {
+            let m = 0.5 * (lo + hi);
+            let pb = (m / bvx).powi(2);
+            let pa = pb + pr + r * m;
+            if bvx * (25e6 - pa).max(0.0).sqrt() > m { lo = m } else { hi = m }
+        }
+        lo
+    };
+    assert!((q1 / q - 1.0).abs() < 1e-3, "Qr1 {} vs hand {}", q1, q);
+    // s2: valve closed, the load pulls the piston out at v: chamber b is compressed, its whole
+    // displaced flow Ab v crosses s2 into chamber a (which cavitates: Aa v > Ab v).
+    let v = 0.01;
+    let mut d = drive(&[("cylinder.leakage_coefficient", 0.0), ("relief_valve_2.set_pressure", pr)], &[("controller.enabled", false)]);
+    set(&mut d, "cylinder.velocity", v);
+    let mut x = 1.4;
+    let mut t = 0.0;
+    for _ in 0..3000 {
+        set(&mut d, "cylinder.position", x);
+        assert_eq!(d.do_step(t, 1e-3), Status::Ok);
+        t += 1e-3;
+        x += v * 1e-3;
+    }
+    let (pa, pb, q2) = (get(&mut d, "cylinder.pressure_a"), get(&mut d, "cylinder.pressure_b"), get(&mut d, "relief_valve_2.flow"));
+    eprintln!("s2: pa {} pb {} Qr2 {}", pa, pb, q2);
+    assert!((q2 / (AB * v) - 1.0).abs() < 1e-4, "Qr2 {} vs Ab v {}", q2, AB * v);
+    assert!(((pb - pa) / (pr + r * AB * v) - 1.0).abs() < 1e-4, "pb - pa {} vs {}", pb - pa, pr + r * AB * v);
+    assert!(pa < 0.0 && pa > -1.01e5, "chamber a at the cavitation limit: {}", pa);
+    assert_eq!(get(&mut d, "relief_valve_1.flow"), 0.0);
 }
 
 #[test]
 fn pi_controller_integrates_the_angle_error() {
     // Piston held, a constant error e: vy = Kp (e + e t / Tp), the spool follows it.
-    let mut d = drive(&[], &[]);
+    let mut d = drive(&[("cylinder.leakage_coefficient", 0.0)], &[]);
     let e = 1e-3;
     set(&mut d, "boom.desired_angle", 0.174_532_925_199_432_95 + e);
     let mut t = 0.0;
     steps(&mut d, &mut t, 2000, 1e-3);
-    let vy = 0.25 * (e + e * t / 5.0);
+    let vy = 0.08 * (e + e * t / 5.0);
     assert!((get(&mut d, "controller.command") - vy).abs() < 1e-9 * vy.max(1.0), "{} vs {}", get(&mut d, "controller.command"), vy);
     assert!((get(&mut d, "valve.spool_position") - vy).abs() < 0.01 * vy, "spool {} vs {}", get(&mut d, "valve.spool_position"), vy);
     // Kp is tunable between steps.

@@ -5,7 +5,9 @@
 //! turbulent flows (eqs. 19–20); spool with second-order dynamics (eq. 23) driven by the PI
 //! angle controller (eqs. 21–22) or, with `controller.enabled = false`, by the external
 //! normalised command `valve.command`; chamber pressures by continuity with the hydraulic
-//! capacities C = V/E (eq. 24); port relief valves s1 (line a) and s2 (line b) to tank;
+//! capacities C = V/E (eq. 24); cross-port relief valves s1 (line a to line b) and s2 (b to a);
+//! laminar internal leakage across the piston (a to b, a parameter, 0 = the seed's leak-free
+//! assumption (3));
 //! cylinder force with viscous damping (eq. 27). States: p_a, p_b, x_v, u_v, ξ.
 //! Inputs: piston velocity and position (the position is extrapolated with the velocity
 //! inside the step), measured and desired boom angle.
@@ -66,6 +68,8 @@ pub mod vr {
     pub const PB0: u32 = 41;
     pub const RTOL: u32 = 42;
     pub const BV: u32 = 43;
+    pub const LEAK: u32 = 44;
+    pub const Q_LEAK: u32 = 45;
 }
 
 const V: &[u32] = &[vr::VELOCITY];
@@ -83,8 +87,8 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::PB, "cylinder.pressure_b", "Pa", "Pressure in chamber b (rod side) and its line").display("MPa"),
     Var::output(vr::QA, "valve.flow_a", "m3/s", "Valve flow Qa into chamber a (seed 000, eq. 19)").display("L/min"),
     Var::output(vr::QB, "valve.flow_b", "m3/s", "Valve flow Qb out of chamber b (seed 000, eq. 20)").display("L/min"),
-    Var::output(vr::QR1, "relief_valve_1.flow", "m3/s", "Flow Qr1 of relief valve s1 from line a to tank").display("L/min"),
-    Var::output(vr::QR2, "relief_valve_2.flow", "m3/s", "Flow Qr2 of relief valve s2 from line b to tank").display("L/min"),
+    Var::output(vr::QR1, "relief_valve_1.flow", "m3/s", "Flow Qr1 of cross-port relief valve s1 from line a into line b (opens when pa - pb exceeds its setting)").display("L/min"),
+    Var::output(vr::QR2, "relief_valve_2.flow", "m3/s", "Flow Qr2 of cross-port relief valve s2 from line b into line a (opens when pb - pa exceeds its setting)").display("L/min"),
     Var::output(vr::XV, "valve.spool_position", "m", "Spool position xv (positive: P-a, b-T open)").display("mm"),
     Var::output(vr::UV, "valve.spool_velocity", "m/s", "Spool velocity uv (seed 000, eq. 23)").display("mm/s"),
     Var::output(vr::VY, "controller.command", "m", "Spool command vy after the stroke limit (PI output, eq. 21-22, or the external command)").display("mm").depends(CTRL),
@@ -100,10 +104,10 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::W_V, "valve.natural_frequency", 125.7, "rad/s", "Natural frequency of the spool dynamics sqrt(cv/mv) (assumption: mv = 0.1 kg, cv = 1.58 kN/m)").positive(),
     Var::param(vr::Z_V, "valve.damping_ratio", 0.7, "", "Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)").positive(),
     Var::bool_param(vr::ENABLED, "controller.enabled", true, "true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)"),
-    Var::tunable(vr::KP, "controller.gain", 0.25, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21; assumption: crossover 0.85 rad/s)").min(0.0).max(100.0),
+    Var::tunable(vr::KP, "controller.gain", 0.08, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.08 m/rad: about 6 dB gain margin on the lightly damped 1.06 Hz hydraulic-boom mode at 60 deg (docs/seed000.md)").min(0.0).max(100.0),
     Var::tunable(vr::TP, "controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive(),
-    Var::param(vr::PR1, "relief_valve_1.set_pressure", 28e6, "Pa", "Setting of relief valve s1 on line a (assumption: above the supply pressure)").display("MPa").positive(),
-    Var::param(vr::PR2, "relief_valve_2.set_pressure", 28e6, "Pa", "Setting of relief valve s2 on line b").display("MPa").positive(),
+    Var::param(vr::PR1, "relief_valve_1.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)").display("MPa").positive(),
+    Var::param(vr::PR2, "relief_valve_2.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa").display("MPa").positive(),
     Var::param(vr::R_RELIEF, "relief_valve.resistance", 5.4e8, "Pa.s/m3", "Pressure rise per flow above the setting of s1 and s2 (1/Kr, Kr = 1.85e-9 m3/(s*Pa) from seed 002)").positive(),
     Var::param(vr::BETA, "oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus E of oil and hoses (assumption, seed 002)").display("MPa").positive(),
     Var::param(vr::D_PIS, "cylinder.piston_diameter", 0.32, "m", "Bore (assumption: Aa = 0.0804 m2)").display("mm").positive(),
@@ -112,16 +116,18 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::VA0, "cylinder.dead_volume_a", 5e-3, "m3", "Oil volume of chamber a at position 0, including its line (assumption)").display("L").positive(),
     Var::param(vr::VB0, "cylinder.dead_volume_b", 5e-3, "m3", "Oil volume of chamber b at full stroke, including its line (assumption)").display("L").positive(),
     Var::param(vr::DAMPING, "cylinder.damping", 5e4, "N.s/m", "Viscous damping coefficient c of the cylinder (seed 000, eq. 27; assumption)").min(0.0),
-    Var::param(vr::F0, "cylinder.initial_force", 1.116e6, "N", "Cylinder force at the start (static holding force; take the mechanics FMU's calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa").display("kN"),
-    Var::param(vr::PB0, "cylinder.initial_pressure_b", 1e6, "Pa", "Pressure in chamber b at the start (assumption: 1 MPa preload)").display("MPa").min(0.0),
+    Var::param(vr::F0, "cylinder.initial_force", 1.116e6, "N", "Cylinder force at the start (static holding force; take the mechanics FMU's calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa, or with leakage and the PI on, the valve bridge's rest state pa0 + pb0 = ps + pT").display("kN"),
+    Var::param(vr::PB0, "cylinder.initial_pressure_b", 1e6, "Pa", "Pressure in chamber b at the start when the circuit is leak-free or the controller is off (assumption: 1 MPa preload); otherwise the rest state follows from the valve bridge").display("MPa").min(0.0),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
     Var::calculated(vr::BV, "valve.flow_coefficient", "", "Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)"),
+    Var::param(vr::LEAK, "cylinder.leakage_coefficient", 2e-12, "m3/(s.Pa)", "Laminar internal leakage between the chambers (piston seal and valve null leakage lumped), a to b: Q_L = C_L*(pa - pb). Assumption: 2e-12 = 1.2 L/min at 10 MPa; it is the only hydraulic damping of the zero-lapped valve at null; 0 = leak-free (seed assumption (3))").display("cm3/(s.bar)").min(0.0).max(1e-8),
+    Var::output(vr::Q_LEAK, "cylinder.leakage_flow", "m3/s", "Internal leakage flow across the piston from chamber a to chamber b").display("L/min"),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "CraneLuffingDrive",
     identifier: "crane_luffing_drive",
-    description: "Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with port relief valves; inputs piston motion and boom angles, output cylinder force",
+    description: "Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with cross-port relief valves and internal leakage; inputs piston motion and boom angles, output cylinder force",
     source: "seed 000 (Dynamic responses of hydraulic crane during luffing motion), Section 3.3, eqs. 19-27; parameters from shared/seed-models.md section 1",
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 60.0, step_size: 1e-3, tolerance: 1e-6 },
@@ -165,6 +171,8 @@ pub struct CraneDrive {
     enabled: bool,
     relief1: ReliefValve,
     relief2: ReliefValve,
+    /// Laminar internal leakage coefficient across the piston C_L [m³/(s·Pa)].
+    leakage: f64,
     oil: Volume,
     cyl: Cylinder,
     ps: f64,
@@ -195,12 +203,28 @@ impl CraneDrive {
         }
         let xv_max = v.real(vr::XV_MAX);
         let bv = v.real(vr::Q_NOM) / (xv_max * v.real(vr::DP_NOM).sqrt());
-        let pb0 = v.real(vr::PB0);
-        let pa0 = (v.real(vr::F0) + pb0 * cyl.annulus_area()) / cyl.cap_area();
+        let leakage = v.real(vr::LEAK);
+        let enabled = v.boolean(vr::ENABLED);
+        let f0 = v.real(vr::F0);
+        let (aa, ab) = (cyl.cap_area(), cyl.annulus_area());
+        // Start at rest. Leak-free: pb is locked at its preload, pa carries the force. With
+        // leakage and the PI on, the rest state is the valve bridge's: the spool stays open by
+        // xv0 so that both metering edges pass the leakage flow, Bv xv0 √(ps − pa) = Bv xv0 √(pb − pT),
+        // i.e. pa + pb = ps + pT, and pa Aa − pb Ab = F0.
+        let (pa0, pb0) = if leakage > 0.0 && enabled {
+            let pa = (f0 + (ps + pt) * ab) / (aa + ab);
+            (pa, ps + pt - pa)
+        } else {
+            let pb = v.real(vr::PB0);
+            ((f0 + pb * ab) / aa, pb)
+        };
+        if leakage > 0.0 && enabled && !(pa0 > pt && pa0 < ps) {
+            return Err(format!("cylinder.initial_force = {} N cannot be held at rest with supply.pressure = {} Pa (needs pa = {:.4e} Pa)", f0, ps, pa0));
+        }
         let (pr1, pr2) = (v.real(vr::PR1), v.real(vr::PR2));
-        if pa0 < 0.0 || pa0 >= pr1 || pb0 >= pr2 {
+        if pa0 < 0.0 || pa0 - pb0 >= pr1 || pb0 - pa0 >= pr2 {
             return Err(format!(
-                "cylinder.initial_force = {} N with cylinder.initial_pressure_b = {} Pa needs pa = {:.4e} Pa, outside [0, relief_valve_1.set_pressure = {} Pa)",
+                "cylinder.initial_force = {} N with cylinder.initial_pressure_b = {} Pa needs pa = {:.4e} Pa: negative, or pa - pb not below relief_valve_1.set_pressure = {} Pa",
                 v.real(vr::F0),
                 pb0,
                 pa0,
@@ -215,6 +239,7 @@ impl CraneDrive {
             enabled: v.boolean(vr::ENABLED),
             relief1: ReliefValve { set_pressure: pr1, resistance: v.real(vr::R_RELIEF) },
             relief2: ReliefValve { set_pressure: pr2, resistance: v.real(vr::R_RELIEF) },
+            leakage: v.real(vr::LEAK),
             oil: Volume { bulk_modulus: v.real(vr::BETA), cavitation_pressure: -1e5 },
             cyl,
             ps,
@@ -224,8 +249,22 @@ impl CraneDrive {
             x: SVector::zeros(),
             solver: Rosenbrock23::new(Tolerances::from_nominal(rtol, [1e6, 1e6, 1e-3, 1e-1, 1e-2]), 0.05),
         };
-        d.x = SVector::<f64, 5>::from([pa0, pb0, 0.0, 0.0, 0.0]);
+        d.x = d.rest_state();
         Ok(d)
+    }
+
+    /// Initial state (p_a, p_b, x_v, u_v, ξ): at rest; with leakage and the PI on, the spool
+    /// open by the x_v0 that feeds the leakage, and the integrator holding that command.
+    fn rest_state(&self) -> SVector<f64, 5> {
+        let (pa, pb) = (self.pa0, self.pb0);
+        let ql = self.leakage * (pa - pb);
+        if ql == 0.0 || !self.enabled || self.pi.gain <= 0.0 {
+            return SVector::<f64, 5>::from([pa, pb, 0.0, 0.0, 0.0]);
+        }
+        let v = &self.valve;
+        let xv = if ql > 0.0 { ql / (v.flow_coefficient * v.root(self.ps - pa)) } else { ql / (v.flow_coefficient * v.root(pa - self.pt)) };
+        let xv = xv.clamp(-v.max_opening, v.max_opening);
+        SVector::<f64, 5>::from([pa, pb, xv, 0.0, xv * self.pi.reset_time / self.pi.gain])
     }
 
     pub fn cylinder(&self) -> &Cylinder {
@@ -247,8 +286,9 @@ impl CraneDrive {
         DriveFlows {
             qa: q.into_a,
             qb: q.out_of_b,
-            qr1: self.relief1.flow(pa, self.pt),
-            qr2: self.relief2.flow(pb, self.pt),
+            // Cross-port: s1 opens on pa − pb and discharges into line b, s2 the reverse.
+            qr1: self.relief1.flow(pa, pb),
+            qr2: self.relief2.flow(pb, pa),
             supply: q.supply,
             vy: vy.clamp(-self.valve.max_opening, self.valve.max_opening),
             error,
@@ -262,9 +302,10 @@ impl CraneDrive {
         let (aa, ab) = (self.cyl.cap_area(), self.cyl.annulus_area());
         let (dxv, duv) = self.spool.rates(x[2], x[3], q.vy);
         let dxi = if self.enabled { self.pi.integrator_rate(q.error, x[4]) } else { 0.0 };
+        let ql = self.leakage * (x[0] - x[1]);
         SVector::<f64, 5>::from([
-            self.oil.pressure_rate(x[0], self.cyl.cap_volume(pos), q.qa - q.qr1, aa * v),  // eq. 24, chamber a
-            self.oil.pressure_rate(x[1], self.cyl.rod_volume(pos), -q.qb - q.qr2, -ab * v), // eq. 24, chamber b
+            self.oil.pressure_rate(x[0], self.cyl.cap_volume(pos), q.qa - q.qr1 + q.qr2 - ql, aa * v),  // eq. 24, chamber a
+            self.oil.pressure_rate(x[1], self.cyl.rod_volume(pos), -q.qb - q.qr2 + q.qr1 + ql, -ab * v), // eq. 24, chamber b
             dxv,
             duv, // eq. 23
             dxi, // eq. 21-22
@@ -298,12 +339,13 @@ impl CraneDrive {
         v.set_real(vr::Q_SUPPLY, q.supply);
         v.set_real(vr::ENERGY, self.oil_energy(&self.x, pos));
         v.set_real(vr::BV, self.valve.flow_coefficient);
+        v.set_real(vr::Q_LEAK, self.leakage * (self.x[0] - self.x[1]));
     }
 }
 
 impl Model for CraneDrive {
     fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
-        self.x = SVector::<f64, 5>::from([self.pa0, self.pb0, 0.0, 0.0, 0.0]);
+        self.x = self.rest_state();
         self.solver.h_next = 0.0;
         let inp = Self::inputs(v);
         self.write_outputs(v, &inp, inp.position);

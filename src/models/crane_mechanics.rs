@@ -71,6 +71,7 @@ pub mod vr {
     pub const FREQ2: u32 = 43;
     pub const ROPE_K: u32 = 44;
     pub const PEND_L: u32 = 45;
+    pub const BOOM_ZETA: u32 = 46;
 }
 
 pub static VARIABLES: &[Var] = &[
@@ -120,6 +121,7 @@ pub static VARIABLES: &[Var] = &[
     Var::calculated(vr::FREQ2, "boom.frequency_2", "Hz", "Second bending frequency of the boom model clamped at the foot, without payload"),
     Var::calculated(vr::ROPE_K, "rope.stiffness", "N/m", "Rope stiffness E*A/l0"),
     Var::calculated(vr::PEND_L, "payload.pendulum_length", "m", "Statically stretched rope length l0 + m*g/k (pendulum length)"),
+    Var::param(vr::BOOM_ZETA, "boom.damping_ratio", 0.015, "", "Structural damping of the boom: ratio of critical damping of its first clamped bending mode, stiffness-proportional (Rayleigh, C = beta*K with beta = 2*zeta/omega_1; higher modes more). Assumption: 1.5 %, typical of welded steel booms; 0 = undamped (seed assumption (2), energy checks)").range(0.0, 0.5),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -187,6 +189,8 @@ pub struct CraneMechanics {
     /// Number of generalised coordinates nb + 2.
     ng: usize,
     initial_force: f64,
+    /// Stiffness-proportional structural damping coefficient β [s] (C = β K).
+    beta: f64,
     /// Clamped bending frequencies [Hz] (computed once).
     frequencies: Vec<f64>,
     y: DVector<f64>,
@@ -265,12 +269,15 @@ impl CraneMechanics {
             nb,
             ng,
             initial_force: 0.0,
+            beta: 0.0,
             frequencies: Vec::new(),
             y: DVector::zeros(2 * ng),
             solver: Rosenbrock23Dyn::new(rtol, &nominal, 0.05),
             work: Work { qb: DVector::zeros(nb), acc: DVector::zeros(nb), kq: DVector::zeros(nq) },
         };
         m.frequencies = m.boom.clamped_frequencies();
+        // Rayleigh: ζ_k = β ω_k / 2, so β = 2 ζ_1 / ω_1.
+        m.beta = 2.0 * v.real(vr::BOOM_ZETA) / (2.0 * std::f64::consts::PI * m.frequencies[0]);
         m.solve_static()?;
         Ok(m)
     }
@@ -336,6 +343,9 @@ impl CraneMechanics {
         // Generalised forces on the boom.
         let fq = self.boom.gravity_vector.dot(&q);
         w.kq.gemv(1.0, &self.boom.stiffness, &q, 0.0);
+        if self.beta > 0.0 {
+            w.kq.gemv(self.beta, &self.boom.stiffness, &qd, 1.0); // structural damping β K q̇
+        }
         w.qb[0] = -g * self.boom.first_moment * c + g * s * fq + f * dl_dth + f_tip.dot(&perp(tip));
         for i in 0..nq {
             w.qb[1 + i] = -g * c * self.boom.gravity_vector[i] - w.kq[i];
@@ -377,6 +387,15 @@ impl CraneMechanics {
         }
         dy[ng + nb] = fp.x / self.payload_mass;
         dy[ng + nb + 1] = fp.y / self.payload_mass;
+    }
+
+    /// State derivative y' at `y` under cylinder force `force` (allocates; for analysis and
+    /// monolithic linearisation outside doStep).
+    pub fn derivatives(&self, y: &DVector<f64>, force: f64) -> DVector<f64> {
+        let mut w = self.work.clone();
+        let mut dy = DVector::zeros(y.len());
+        self.rhs(y, force, &mut dy, &mut w);
+        dy
     }
 
     /// Full evaluation for outputs: accelerations, foot reaction.
