@@ -1,8 +1,8 @@
 //! Zero heap allocations inside fmi2DoStep in steady operation (a counting global allocator
-//! in this test binary). Reported for every FMU; asserted for every FMU except the two
-//! flexible-boom mechanics FMUs listed in `KNOWN`, whose output evaluation (energy, joint
-//! reaction) still builds nalgebra temporaries once per step — an open item of the
-//! performance issue, kept visible here instead of hidden.
+//! in this test binary). Reported for every FMU; asserted for every FMU except those listed
+//! in `KNOWN` (the seed-002 flexible-boom mechanics, whose output evaluation still builds
+//! nalgebra temporaries once per step) — an open item of the performance issue, kept
+//! visible here instead of hidden.
 
 use crane_fmu::fmi::instance::{Instance, Logger, Status};
 use crane_fmu::fmi::vars::Causality;
@@ -63,7 +63,7 @@ fn do_step_does_not_allocate_in_steady_operation() {
     for (m, a, b) in &report {
         println!("{:24} {:8.2} allocations and {:10.1} bytes per fmi2DoStep", m, a, b);
     }
-    const KNOWN: &[&str] = &["CraneLuffingMechanics", "SlewingCraneMechanics"];
+    const KNOWN: &[&str] = &["SlewingCraneMechanics"];
     for (m, a, _) in &report {
         if KNOWN.contains(m) {
             assert!(*a < 20.0, "{} allocates {} times per fmi2DoStep (more than before)", m, a);

@@ -21,8 +21,9 @@ use crate::components::end_stop::EndStop;
 use crate::components::flexible_boom::{FlexibleBoom, ShapeAt};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
-use crate::solver::Rosenbrock23Dyn;
-use nalgebra::{DMatrix, DVector, Vector2};
+use crate::solver::bordered_band::{Band, BorderedBand};
+use crate::solver::{Rosenbrock23Dyn, StructuredJacobian};
+use nalgebra::{DVector, Vector2};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -102,7 +103,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::BOOM_L, "boom.length", 30.0, "m", "Boom length L from the foot to the rope sheave at the tip (assumption: mid-size truck crane)").positive(),
     Var::param(vr::BOOM_M, "boom.mass", 8000.0, "kg", "Boom mass, uniformly distributed along L (assumption)").positive(),
     Var::param(vr::BOOM_EI, "boom.bending_stiffness", 8.4e8, "N.m2", "Bending stiffness EI in the luffing plane, uniform (assumption: first clamped bending mode 1.1 Hz)").positive(),
-    Var::int_param(vr::ELEMENTS, "boom.elements", 6, "Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %").range(1.0, 40.0),
+    Var::int_param(vr::ELEMENTS, "boom.elements", 6, "Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %").range(1.0, 128.0),
     Var::param(vr::ANGLE0, "boom.initial_angle", 0.174_532_925_199_432_95, "rad", "Boom angle at the start; boom, rope and payload start in static equilibrium there").display("deg").range(-0.3, 1.45),
     Var::param(vr::PAYLOAD_M, "payload.mass", 5300.0, "kg", "Payload point mass including the hook block (assumption)").positive(),
     Var::param(vr::SWING0, "payload.initial_swing_angle", 0.0, "rad", "Initial swing angle of the payload (released at rest; 0 = hanging still)").display("deg").range(-0.5, 0.5),
@@ -165,6 +166,25 @@ struct Work {
     kq: DVector<f64>,
 }
 
+/// Most coordinates touched by the cylinder and the rope: θ, 4 eye DOFs, the tip DOF, payload.
+const NLOC: usize = 8;
+
+/// Work of the structured Jacobian (allocated once; see [`MechJacobian`]).
+#[derive(Clone, Debug)]
+struct JacWork {
+    /// W's acceleration block S = M − hd·D − hd²·K_Q in the order (q, θ, x_L, y_L).
+    s: BorderedBand,
+    /// ∂Q_b/∂g_a and ∂Q_b/∂ġ_a of the local (cylinder, end stop, rope) forces.
+    kloc: [[f64; NLOC]; NLOC],
+    dloc: [[f64; NLOC]; NLOC],
+    /// Gravity stiffness: ∂Q_θ/∂θ and g·sin θ (∂Q_θ/∂q = ∂Q_q/∂θ = g sin θ f).
+    k_tt: f64,
+    g_sin: f64,
+    hd: f64,
+    ytmp: DVector<f64>,
+    r: Vec<f64>,
+}
+
 #[derive(Clone, Debug)]
 pub struct CraneMechanics {
     boom: FlexibleBoom,
@@ -180,10 +200,23 @@ pub struct CraneMechanics {
     stroke: f64,
     theta0: f64,
     swing0: f64,
-    /// Inverse of the boom block [[J0, cᵀ], [c, M_ee]] of the mass matrix.
-    mb_inv: DMatrix<f64>,
-    /// Boom block of the mass matrix (for the kinetic energy).
-    mb: DMatrix<f64>,
+    /// Elastic mass and stiffness matrices in band storage (half bandwidth 3).
+    mee: Band,
+    kband: Band,
+    /// LU of M_ee, X = M_ee⁻¹ c and the Schur complement J0 − cᵀX of the boom mass block
+    /// [[J0, cᵀ], [c, M_ee]] (arrow structure: O(n) solve).
+    mee_lu: Band,
+    x_c: Vec<f64>,
+    m_schur: f64,
+    /// Generalised coordinates the cylinder and the rope act on (deduplicated), their count,
+    /// and the slot of θ, of each eye DOF, of the tip DOF and of the payload (x, y).
+    loc: [usize; NLOC],
+    nloc: usize,
+    eye_slot: [usize; 4],
+    tip_slot: usize,
+    /// Nominal magnitudes of the states (difference increments of the local Jacobian).
+    nominal: Vec<f64>,
+    jw: Option<JacWork>,
     /// Number of boom coordinates 1 + 2n.
     nb: usize,
     /// Number of generalised coordinates nb + 2.
@@ -211,8 +244,8 @@ fn rot(s: f64, c: f64, v: Vector2<f64>) -> Vector2<f64> {
 impl CraneMechanics {
     pub fn new(v: &Values) -> Result<Self, String> {
         let n_el = v.integer(vr::ELEMENTS);
-        if !(1..=40).contains(&n_el) {
-            return Err(format!("boom.elements = {} must be in [1, 40]", n_el));
+        if !(1..=128).contains(&n_el) {
+            return Err(format!("boom.elements = {} must be in [1, 128]", n_el));
         }
         let length = v.real(vr::BOOM_L);
         let eye_s = v.real(vr::EYE_S);
@@ -223,16 +256,18 @@ impl CraneMechanics {
         let nq = boom.dofs();
         let nb = 1 + nq;
         let ng = nb + 2;
-        let mut mb = DMatrix::zeros(nb, nb);
-        mb[(0, 0)] = boom.inertia_foot;
-        for i in 0..nq {
-            mb[(0, 1 + i)] = boom.coupling[i];
-            mb[(1 + i, 0)] = boom.coupling[i];
-            for j in 0..nq {
-                mb[(1 + i, 1 + j)] = boom.mass[(i, j)];
-            }
+        let mee = Band::from_dense(&boom.mass, 3);
+        let kband = Band::from_dense(&boom.stiffness, 3);
+        let mut mee_lu = mee.clone();
+        if !mee_lu.factor() {
+            return Err("boom mass matrix is singular".into());
         }
-        let mb_inv = mb.clone().cholesky().ok_or("boom mass matrix is not positive definite")?.inverse();
+        let mut x_c: Vec<f64> = boom.coupling.iter().copied().collect();
+        mee_lu.solve(&mut x_c);
+        let m_schur = boom.inertia_foot - boom.coupling.iter().zip(&x_c).map(|(a, b)| a * b).sum::<f64>();
+        if !(m_schur > 0.0) {
+            return Err("boom mass matrix is not positive definite".into());
+        }
         let rope = ElasticRope { length: v.real(vr::ROPE_L), area: v.real(vr::ROPE_A), youngs_modulus: v.real(vr::ROPE_E), damping: v.real(vr::ROPE_D) };
         let rtol = v.real(vr::RTOL);
         // Nominal magnitudes (absolute tolerance = rel * nominal): angle 1 rad, deflections
@@ -250,6 +285,36 @@ impl CraneMechanics {
             nominal[ng + nb + k] = 1.0;
         }
         let eye_shape = boom.shape_at(eye_s);
+        // Local coordinates: θ, eye DOFs, tip DOF, payload (deduplicated).
+        let mut loc = [0usize; NLOC];
+        let mut nloc = 1;
+        let slot_of = |g: usize, loc: &mut [usize; NLOC], nloc: &mut usize| -> usize {
+            if let Some(k) = loc[..*nloc].iter().position(|&x| x == g) {
+                return k;
+            }
+            loc[*nloc] = g;
+            *nloc += 1;
+            *nloc - 1
+        };
+        let mut eye_slot = [usize::MAX; 4];
+        for k in 0..4 {
+            if let Some(i) = eye_shape.dofs[k] {
+                eye_slot[k] = slot_of(1 + i, &mut loc, &mut nloc);
+            }
+        }
+        let tip_slot = slot_of(1 + boom.tip_dof(), &mut loc, &mut nloc);
+        slot_of(nb, &mut loc, &mut nloc);
+        slot_of(nb + 1, &mut loc, &mut nloc);
+        let jw = JacWork {
+            s: BorderedBand::zeros(nq, 3, 3),
+            kloc: [[0.0; NLOC]; NLOC],
+            dloc: [[0.0; NLOC]; NLOC],
+            k_tt: 0.0,
+            g_sin: 0.0,
+            hd: 0.0,
+            ytmp: DVector::zeros(2 * ng),
+            r: vec![0.0; ng],
+        };
         let mut m = CraneMechanics {
             boom,
             rope,
@@ -264,8 +329,17 @@ impl CraneMechanics {
             stroke: v.real(vr::STROKE),
             theta0: v.real(vr::ANGLE0),
             swing0: v.real(vr::SWING0),
-            mb_inv,
-            mb,
+            mee,
+            kband,
+            mee_lu,
+            x_c,
+            m_schur,
+            loc,
+            nloc,
+            eye_slot,
+            tip_slot,
+            nominal: nominal.clone(),
+            jw: Some(jw),
             nb,
             ng,
             initial_force: 0.0,
@@ -296,19 +370,17 @@ impl CraneMechanics {
         (self.solver.n_steps, self.solver.n_rejected, self.solver.n_rhs)
     }
 
-    /// Generalised forces on the boom coordinates (into `w.qb`) and the payload force, at
-    /// state `y` under cylinder force `force`. With `static_payload`, the rope carries exactly
-    /// the payload weight vertically (static initialisation).
-    fn forces(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> (MechEval, Vector2<f64>) {
+    /// Generalised forces of the cylinder (with its end stops) and of the rope, at the local
+    /// coordinates `self.loc` (into `out`, by slot); O(1). Also the geometric quantities.
+    fn local_forces(&self, y: &DVector<f64>, force: f64, out: &mut [f64; NLOC]) -> MechEval {
         let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
         let th = y[0];
         let om = y[ng];
-        let q = y.rows(1, nq);
-        let qd = y.rows(ng + 1, nq);
+        let q = &y.as_slice()[1..1 + nq];
+        let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
         let (s, c) = th.sin_cos();
-        let g = self.gravity;
         // Cylinder eye on the deformed boom.
-        let (wp, dwp) = self.eye_shape.eval(q.as_slice());
+        let (wp, dwp) = self.eye_shape.eval(q);
         let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
         let d = p - self.base;
         let l = d.norm();
@@ -328,8 +400,7 @@ impl CraneMechanics {
         let f = force + stop;
         // Rope between the tip and the payload.
         let it = self.boom.tip_dof();
-        let wt = q[it];
-        let tip = rot(s, c, Vector2::new(self.boom.length, wt));
+        let tip = rot(s, c, Vector2::new(self.boom.length, q[it]));
         let e2 = Vector2::new(-s, c);
         let tip_v = perp(tip) * om + e2 * qd[it];
         let rl = Vector2::new(y[nb], y[nb + 1]);
@@ -340,24 +411,17 @@ impl CraneMechanics {
         let lr_dot = e.dot(&(vl - tip_v));
         let tension = self.rope.tension(lr, lr_dot);
         let f_tip = e * tension;
-        // Generalised forces on the boom.
-        let fq = self.boom.gravity_vector.dot(&q);
-        w.kq.gemv(1.0, &self.boom.stiffness, &q, 0.0);
-        if self.beta > 0.0 {
-            w.kq.gemv(self.beta, &self.boom.stiffness, &qd, 1.0); // structural damping β K q̇
-        }
-        w.qb[0] = -g * self.boom.first_moment * c + g * s * fq + f * dl_dth + f_tip.dot(&perp(tip));
-        for i in 0..nq {
-            w.qb[1 + i] = -g * c * self.boom.gravity_vector[i] - w.kq[i];
-        }
+        *out = [0.0; NLOC];
+        out[0] = f * dl_dth + f_tip.dot(&perp(tip)); // virtual work of cylinder and rope on θ
         for k in 0..4 {
-            if let Some(i) = self.eye_shape.dofs[k] {
-                w.qb[1 + i] += f * dl_dq[k];
+            if self.eye_shape.dofs[k].is_some() {
+                out[self.eye_slot[k]] += f * dl_dq[k]; // eq. 7-18: F ∂l/∂q at the eye
             }
         }
-        w.qb[1 + it] += f_tip.dot(&e2);
-        let f_payload = -f_tip + Vector2::new(0.0, -self.payload_mass * g);
-        let ev = MechEval {
+        out[self.tip_slot] += f_tip.dot(&e2);
+        out[self.nloc - 2] = -f_tip.x;
+        out[self.nloc - 1] = -f_tip.y;
+        MechEval {
             length: l,
             velocity: ldot,
             lever_arm: dl_dth,
@@ -370,15 +434,56 @@ impl CraneMechanics {
             swing_angle: (rl.x - tip.x).atan2(tip.y - rl.y),
             foot: Vector2::zeros(),
             angular_acceleration: 0.0,
-        };
+        }
+    }
+
+    /// Generalised forces on the boom coordinates (into `w.qb`; `w.kq` = K q + β K q̇) and the
+    /// payload force, at state `y` under cylinder force `force`: gravity, elasticity and
+    /// structural damping (band, O(n)) plus the local cylinder and rope forces.
+    fn forces(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> (MechEval, Vector2<f64>) {
+        let (ng, nq) = (self.ng, self.nb - 1);
+        let mut loc = [0.0; NLOC];
+        let ev = self.local_forces(y, force, &mut loc);
+        let q = &y.as_slice()[1..1 + nq];
+        let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
+        let (s, c) = y[0].sin_cos();
+        let g = self.gravity;
+        let fq = self.boom.gravity_vector.dot(&y.rows(1, nq));
+        w.kq.fill(0.0);
+        self.kband.mul_add(1.0, q, w.kq.as_mut_slice());
+        if self.beta > 0.0 {
+            self.kband.mul_add(self.beta, qd, w.kq.as_mut_slice()); // structural damping β K q̇
+        }
+        w.qb[0] = -g * self.boom.first_moment * c + g * s * fq;
+        for i in 0..nq {
+            w.qb[1 + i] = -g * c * self.boom.gravity_vector[i] - w.kq[i];
+        }
+        for k in 0..self.nloc - 2 {
+            w.qb[self.loc[k]] += loc[k];
+        }
+        let f_payload = Vector2::new(loc[self.nloc - 2], loc[self.nloc - 1] - self.payload_mass * g);
         (ev, f_payload)
+    }
+
+    /// Boom accelerations from the boom forces: [[J0, cᵀ], [c, M_ee]] a = Q (arrow solve).
+    fn boom_accelerations(&self, w: &mut Work) {
+        let nq = self.nb - 1;
+        let a = w.acc.as_mut_slice();
+        a[1..].copy_from_slice(&w.qb.as_slice()[1..]);
+        self.mee_lu.solve(&mut a[1..]);
+        let cy: f64 = self.boom.coupling.iter().zip(&a[1..]).map(|(c, y)| c * y).sum();
+        let a0 = (w.qb[0] - cy) / self.m_schur;
+        a[0] = a0;
+        for i in 0..nq {
+            a[1 + i] -= self.x_c[i] * a0;
+        }
     }
 
     /// y' = (ġ, M⁻¹Q) into `dy`.
     fn rhs(&self, y: &DVector<f64>, force: f64, dy: &mut DVector<f64>, w: &mut Work) {
         let (nb, ng) = (self.nb, self.ng);
         let (_, fp) = self.forces(y, force, w);
-        w.acc.gemv(1.0, &self.mb_inv, &w.qb, 0.0);
+        self.boom_accelerations(w);
         for i in 0..ng {
             dy[i] = y[ng + i];
         }
@@ -398,26 +503,29 @@ impl CraneMechanics {
         dy
     }
 
-    /// Full evaluation for outputs: accelerations, foot reaction.
+    /// Full evaluation for outputs: accelerations, foot reaction (allocates a work copy).
     pub fn evaluate(&self, y: &DVector<f64>, force: f64) -> MechEval {
         let mut w = self.work.clone();
-        let (mut ev, _) = self.forces(y, force, &mut w);
-        w.acc.gemv(1.0, &self.mb_inv, &w.qb, 0.0);
+        self.evaluate_with(y, force, &mut w)
+    }
+
+    fn evaluate_with(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> MechEval {
+        let (mut ev, _) = self.forces(y, force, w);
+        self.boom_accelerations(w);
         let (ng, nq) = (self.ng, self.nb - 1);
         let th = y[0];
         let om = y[ng];
         let (s, c) = th.sin_cos();
         let al = w.acc[0];
-        let q = y.rows(1, nq);
         let f = &self.boom.gravity_vector;
-        let (fq, fqd, fqdd) = (f.dot(&q), f.dot(&y.rows(ng + 1, nq)), f.dot(&w.acc.rows(1, nq)));
+        let (fq, fqd, fqdd) = (f.dot(&y.rows(1, nq)), f.dot(&y.rows(ng + 1, nq)), f.dot(&w.acc.rows(1, nq)));
         // Momentum of the boom: ∫μ r ds = R(θ)(S1, fᵀq); m a_G = its second derivative.
         let rm = rot(s, c, Vector2::new(self.boom.first_moment, fq));
         let rmd = rot(s, c, Vector2::new(0.0, fqd));
         let rmdd = rot(s, c, Vector2::new(0.0, fqdd));
         let ma = -rm * (om * om) + perp(rm) * al + perp(rmd) * (2.0 * om) + rmdd;
         // Cylinder force on the boom at P, along C→P.
-        let (wp, dwp) = self.eye_shape.eval(q.as_slice());
+        let (wp, dwp) = self.eye_shape.eval(&y.as_slice()[1..1 + nq]);
         let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
         let u = (p - self.base).normalize();
         let f_cyl = u * (force + ev.stop_force);
@@ -429,22 +537,51 @@ impl CraneMechanics {
 
     /// Total mechanical energy [J] (kinetic + gravity + elastic).
     pub fn energy(&self, y: &DVector<f64>) -> f64 {
+        let ev = self.evaluate(y, 0.0);
+        self.energy_with(y, &ev)
+    }
+
+    /// Energy with the geometry `ev` of the same state (no allocation, O(n)).
+    fn energy_with(&self, y: &DVector<f64>, ev: &MechEval) -> f64 {
         let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
-        let vb = y.rows(ng, nb);
-        let kin_b = 0.5 * (vb.transpose() * &self.mb * vb)[0];
+        let quad = |b: &Band, x: &[f64]| -> f64 {
+            let mut s = 0.0;
+            for i in 0..x.len() {
+                for j in i.saturating_sub(b.kb)..=(i + b.kb).min(x.len() - 1) {
+                    s += x[i] * b.get(i, j) * x[j];
+                }
+            }
+            s
+        };
+        let om = y[ng];
+        let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
+        let q = &y.as_slice()[1..1 + nq];
+        let cqd: f64 = self.boom.coupling.iter().zip(qd).map(|(c, v)| c * v).sum();
+        let kin_b = 0.5 * (self.boom.inertia_foot * om * om + 2.0 * om * cqd + quad(&self.mee, qd));
         let vl = Vector2::new(y[ng + nb], y[ng + nb + 1]);
         let kin_l = 0.5 * self.payload_mass * vl.norm_squared();
-        let q = y.rows(1, nq);
         let (s, c) = y[0].sin_cos();
         let g = self.gravity;
-        let pot_b = g * (s * self.boom.first_moment + c * self.boom.gravity_vector.dot(&q));
-        let el = 0.5 * (q.transpose() * &self.boom.stiffness * q)[0];
-        let ev = self.evaluate(y, 0.0);
+        let pot_b = g * (s * self.boom.first_moment + c * self.boom.gravity_vector.dot(&y.rows(1, nq)));
+        let el = 0.5 * quad(&self.kband, q);
         let rope = self.rope.energy(ev.rope_length);
         let x = ev.length - self.l_min;
         let pen = (-x).max(0.0) + (x - self.stroke).max(0.0);
         let stop = 0.5 * self.stop.stiffness * pen * pen;
         kin_b + kin_l + pot_b + el + rope + stop + self.payload_mass * g * y[nb + 1]
+    }
+
+    /// Combined index (q, θ, x_L, y_L) of the bordered-band matrix for coordinate `g`.
+    #[inline]
+    fn cidx(&self, g: usize) -> usize {
+        let nq = self.nb - 1;
+        if g == 0 {
+            nq
+        } else if g < self.nb {
+            g - 1
+        } else {
+            nq + 1 + (g - self.nb)
+        }
     }
 
     /// Static equilibrium at θ0: elastic deflection, rope stretch, payload position and the
@@ -500,8 +637,12 @@ impl CraneMechanics {
         Ok(())
     }
 
-    fn write_outputs(&self, v: &mut Values, force: f64) {
-        let ev = self.evaluate(&self.y, force);
+    fn write_outputs(&mut self, v: &mut Values, force: f64) {
+        let empty = Work { qb: DVector::zeros(0), acc: DVector::zeros(0), kq: DVector::zeros(0) };
+        let mut w = std::mem::replace(&mut self.work, empty);
+        let ev = self.evaluate_with(&self.y, force, &mut w);
+        let energy = self.energy_with(&self.y, &ev);
+        self.work = w;
         let (nb, ng) = (self.nb, self.ng);
         v.set_real(vr::VELOCITY, ev.velocity);
         v.set_real(vr::POSITION, ev.length - self.l_min);
@@ -520,7 +661,7 @@ impl CraneMechanics {
         v.set_real(vr::PAYLOAD_X, self.y[nb]);
         v.set_real(vr::PAYLOAD_Y, self.y[nb + 1]);
         v.set_real(vr::LEVER_ARM, ev.lever_arm);
-        v.set_real(vr::ENERGY, self.energy(&self.y));
+        v.set_real(vr::ENERGY, energy);
         v.set_real(vr::F0, self.initial_force);
         let fr = &self.frequencies;
         v.set_real(vr::FREQ1, fr[0]);
@@ -541,17 +682,22 @@ impl Model for CraneMechanics {
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let force = v.real(vr::FORCE);
+        // Move the state, integrator and work out of self (zero-size placeholders: no
+        // allocation), so that the right-hand side and the Jacobian can borrow the model.
         let mut y = std::mem::replace(&mut self.y, DVector::zeros(0));
         let mut solver = std::mem::replace(&mut self.solver, Rosenbrock23Dyn::new(1.0, &[], 1.0));
         let empty = Work { qb: DVector::zeros(0), acc: DVector::zeros(0), kq: DVector::zeros(0) };
         let mut work = std::mem::replace(&mut self.work, empty);
+        let mut jw = self.jw.take().expect("Jacobian work present between steps");
         let r = {
             let this = &*self;
             let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| this.rhs(y, force, dy, &mut work);
-            solver.integrate(&mut f, time, time + step, &mut y)
+            let mut jac = MechJacobian { m: this, w: &mut jw, force };
+            solver.integrate_structured(&mut f, &mut jac, time, time + step, &mut y)
         };
         self.solver = solver;
         self.work = work;
+        self.jw = Some(jw);
         self.y = y;
         self.write_outputs(v, force);
         match r {
@@ -573,5 +719,172 @@ impl Model for CraneMechanics {
         self.y.copy_from_slice(&d[..n]);
         self.solver.h_next = d[n];
         Ok(())
+    }
+}
+
+/// The structured Jacobian of the mechanics: y = (g, ġ), y' = (ġ, M⁻¹Q(g, ġ)), so
+/// `W = I − hd·J` reduces to `S kv = M bv + hd K_Q bp`, `kp = bp + hd kv` with
+/// `S = M − hd·D_Q − hd²·K_Q` (K_Q = ∂Q/∂g, D_Q = ∂Q/∂ġ). Elasticity, structural damping and
+/// the mass matrix are constant (band), gravity couples θ to every node (border row/column,
+/// analytic), and only the cylinder, end stops and rope are nonlinear: they act on at most 8
+/// coordinates and are differenced there (16 evaluations of O(1)). S is bordered-banded
+/// (interior q banded, border θ, x_L, y_L) and solved in O(n).
+struct MechJacobian<'a> {
+    m: &'a CraneMechanics,
+    w: &'a mut JacWork,
+    force: f64,
+}
+
+impl StructuredJacobian for MechJacobian<'_> {
+    fn autonomous(&self) -> bool {
+        true // the force is held over the communication step
+    }
+
+    fn factor(&mut self, _t: f64, y: &DVector<f64>, _f0: &DVector<f64>, hd: f64) -> bool {
+        let (m, w) = (self.m, &mut *self.w);
+        let (ng, nq, nl) = (m.ng, m.nb - 1, m.nloc);
+        // Local forces: forward differences (increments as in Rosenbrock23Dyn::integrate).
+        w.ytmp.copy_from(y);
+        let mut base = [0.0; NLOC];
+        let mut pert = [0.0; NLOC];
+        m.local_forces(&w.ytmp, self.force, &mut base);
+        for a in 0..nl {
+            for vel in [false, true] {
+                let k = m.loc[a] + if vel { ng } else { 0 };
+                let x0 = w.ytmp[k];
+                let d = 1e-7 * x0.abs().max(m.nominal[k] * 1e-2).max(1e-10);
+                w.ytmp[k] = x0 + d;
+                m.local_forces(&w.ytmp, self.force, &mut pert);
+                w.ytmp[k] = x0;
+                for b in 0..nl {
+                    let v = (pert[b] - base[b]) / d;
+                    if vel {
+                        w.dloc[b][a] = v;
+                    } else {
+                        w.kloc[b][a] = v;
+                    }
+                }
+            }
+        }
+        // Gravity (analytic): Q_θ = −g S1 cos θ + g sin θ fᵀq, Q_q = −g cos θ f.
+        let g = m.gravity;
+        let (s, c) = y[0].sin_cos();
+        let fq = m.boom.gravity_vector.dot(&y.rows(1, nq));
+        w.k_tt = g * m.boom.first_moment * s + g * c * fq;
+        w.g_sin = g * s;
+        w.hd = hd;
+        // S = M − hd D − hd² K_Q: elastic block M_ee + (hd² + hd β) K (band) ...
+        let h2 = hd * hd;
+        w.s.band.assign_combination(1.0, &m.mee, h2 + hd * m.beta, &m.kband);
+        w.s.col.fill(0.0);
+        w.s.row.fill(0.0);
+        w.s.corner.fill(0.0);
+        // ... border θ: J0, c (mass coupling) and gravity ...
+        let ct = m.cidx(0);
+        w.s.add(ct, ct, m.boom.inertia_foot - h2 * w.k_tt);
+        for i in 0..nq {
+            let v = m.boom.coupling[i] - h2 * w.g_sin * m.boom.gravity_vector[i];
+            w.s.add(i, ct, v);
+            w.s.add(ct, i, v);
+        }
+        // ... payload mass ...
+        for k in 0..2 {
+            let cp = m.cidx(m.nb + k);
+            w.s.add(cp, cp, m.payload_mass);
+        }
+        // ... and the local cylinder/rope block.
+        for b in 0..nl {
+            for a in 0..nl {
+                let v = -hd * w.dloc[b][a] - h2 * w.kloc[b][a];
+                if v != 0.0 {
+                    w.s.add(m.cidx(m.loc[b]), m.cidx(m.loc[a]), v);
+                }
+            }
+        }
+        w.s.factor()
+    }
+
+    fn solve(&mut self, x: &mut DVector<f64>) {
+        let (m, w) = (self.m, &mut *self.w);
+        let (ng, nb, nq, nl) = (m.ng, m.nb, m.nb - 1, m.nloc);
+        let hd = w.hd;
+        let xs = x.as_mut_slice();
+        {
+            let (bp, bv) = xs.split_at(ng);
+            let r = &mut w.r;
+            // r = M bv + hd K_Q bp, in the combined order (q, θ, x_L, y_L).
+            let (rq, rb) = r.split_at_mut(nq);
+            rq.fill(0.0);
+            m.mee.mul_add(1.0, &bv[1..nb], rq);
+            m.kband.mul_add(-hd, &bp[1..nb], rq);
+            let f = &m.boom.gravity_vector;
+            let cvec = &m.boom.coupling;
+            let mut rt = m.boom.inertia_foot * bv[0] + hd * w.k_tt * bp[0];
+            for i in 0..nq {
+                rq[i] += cvec[i] * bv[0] + hd * w.g_sin * f[i] * bp[0];
+                rt += cvec[i] * bv[1 + i] + hd * w.g_sin * f[i] * bp[1 + i];
+            }
+            rb[0] = rt;
+            rb[1] = m.payload_mass * bv[nb];
+            rb[2] = m.payload_mass * bv[nb + 1];
+            for b in 0..nl {
+                let mut sum = 0.0;
+                for a in 0..nl {
+                    sum += w.kloc[b][a] * bp[m.loc[a]];
+                }
+                r[m.cidx(m.loc[b])] += hd * sum;
+            }
+        }
+        w.s.solve(&mut w.r);
+        for g in 0..ng {
+            let kv = w.r[m.cidx(g)];
+            xs[ng + g] = kv;
+            xs[g] += hd * kv;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(n: i32, swing_deg: f64) -> CraneMechanics {
+        let mut v = Values::from_table(VARIABLES);
+        v.ints[vr::ELEMENTS as usize] = n;
+        v.set_real(vr::SWING0, swing_deg.to_radians());
+        CraneMechanics::new(&v).unwrap()
+    }
+
+    /// The structured Jacobian path (local differences, bordered-band solve) gives the same
+    /// trajectory as the dense difference-Jacobian path of Rosenbrock23Dyn::integrate, with
+    /// about the same number of steps.
+    #[test]
+    fn structured_jacobian_matches_the_dense_difference_jacobian() {
+        for n in [1, 3, 6] {
+            let mut a = model(n, 3.0);
+            let mut b = a.clone();
+            let force = a.initial_force() * 1.02; // the boom starts to rise and vibrate
+            let mut va = Values::from_table(VARIABLES);
+            va.set_real(vr::FORCE, force);
+            let mut vb = va.clone();
+            let (mut t, h) = (0.0, 1e-3);
+            for _ in 0..1500 {
+                assert_eq!(a.do_step(t, h, &mut va), StepOutcome::Ok);
+                // dense path on b
+                let mut y = b.y.clone();
+                let mut w = b.work.clone();
+                let this = b.clone();
+                let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| this.rhs(y, force, dy, &mut w);
+                b.solver.integrate(&mut f, t, t + h, &mut y).unwrap();
+                b.y = y;
+                t += h;
+            }
+            let (sa, sb) = (a.solver_stats(), b.solver_stats());
+            let d = (&a.y - &b.y).component_div(&DVector::from_iterator(a.y.len(), a.nominal.iter().copied())).amax();
+            eprintln!("n = {}: max scaled difference {:.2e}; steps {:?} vs {:?}", n, d, sa, sb);
+            assert!(d < 1e-5, "n = {}: {}", n, d);
+            assert!(a.y[0] > a.theta0 + 1e-3, "the boom moved");
+            assert!((sa.0 as f64) < 1.2 * sb.0 as f64 + 5.0, "steps {:?} vs {:?}", sa, sb);
+        }
     }
 }

@@ -14,6 +14,9 @@
 use super::SolveError;
 use nalgebra::{DMatrix, DVector};
 
+mod structured;
+pub use structured::StructuredJacobian;
+
 #[derive(Clone, Debug)]
 struct Workspace {
     jac: DMatrix<f64>,

@@ -1,0 +1,290 @@
+//! Banded and bordered-banded ("arrow") linear algebra without heap allocation after
+//! construction, for flexible-body models: the beam's elastic coordinates give a banded block,
+//! the few rigid-body / payload coordinates that couple to every node give a dense border.
+//!
+//! [`Band`]: square band matrix, LU without pivoting (the matrices here are mass/stiffness
+//! combinations `M + a·K`, symmetric positive definite up to small local perturbations, so
+//! pivoting is not needed; a vanishing pivot is reported, never divided by).
+//! [`BorderedBand`]: `[[B, E], [F, C]]` with B banded (size n), border size m; factorised
+//! through the Schur complement `C − F B⁻¹ E` (m × m, partial pivoting). Cost O(n·(kb² + m²)).
+//! Index convention of `BorderedBand`: 0..n interior, n..n+m border.
+
+/// Square band matrix of size n with half bandwidth kb (row-major band storage).
+#[derive(Clone, Debug)]
+pub struct Band {
+    pub n: usize,
+    pub kb: usize,
+    a: Vec<f64>,
+}
+
+impl Band {
+    pub fn zeros(n: usize, kb: usize) -> Self {
+        Band { n, kb, a: vec![0.0; n * (2 * kb + 1)] }
+    }
+    #[inline]
+    fn idx(&self, i: usize, j: usize) -> usize {
+        i * (2 * self.kb + 1) + (j + self.kb - i)
+    }
+    #[inline]
+    pub fn in_band(&self, i: usize, j: usize) -> bool {
+        i.abs_diff(j) <= self.kb
+    }
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        if self.in_band(i, j) {
+            self.a[self.idx(i, j)]
+        } else {
+            0.0
+        }
+    }
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.idx(i, j);
+        self.a[k] = v;
+    }
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.idx(i, j);
+        self.a[k] += v;
+    }
+    /// Band part of a dense matrix (entries outside the band must be zero; checked).
+    pub fn from_dense(m: &nalgebra::DMatrix<f64>, kb: usize) -> Self {
+        let n = m.nrows();
+        let mut b = Band::zeros(n, kb);
+        for i in 0..n {
+            for j in 0..n {
+                if b.in_band(i, j) {
+                    b.set(i, j, m[(i, j)]);
+                } else {
+                    assert!(m[(i, j)] == 0.0, "entry ({}, {}) outside the band", i, j);
+                }
+            }
+        }
+        b
+    }
+    /// self = x·a + y·b (same shape).
+    pub fn assign_combination(&mut self, x: f64, a: &Band, y: f64, b: &Band) {
+        for ((s, p), q) in self.a.iter_mut().zip(&a.a).zip(&b.a) {
+            *s = x * p + y * q;
+        }
+    }
+    /// out[i] (+)= alpha · (A x)[i] for a slice x.
+    #[inline]
+    pub fn mul_add(&self, alpha: f64, x: &[f64], out: &mut [f64]) {
+        let (n, kb) = (self.n, self.kb);
+        for i in 0..n {
+            let j0 = i.saturating_sub(kb);
+            let j1 = (i + kb).min(n - 1);
+            let base = self.idx(i, j0);
+            let mut s = 0.0;
+            for (k, j) in (j0..=j1).enumerate() {
+                s += self.a[base + k] * x[j];
+            }
+            out[i] += alpha * s;
+        }
+    }
+    /// In-place LU without pivoting. False if a pivot vanishes or is not finite.
+    pub fn factor(&mut self) -> bool {
+        let (n, kb) = (self.n, self.kb);
+        let scale = self.a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for k in 0..n {
+            let p = self.a[self.idx(k, k)];
+            if !(p.abs() > 1e-14 * scale) || !p.is_finite() {
+                return false;
+            }
+            let i1 = (k + kb).min(n - 1);
+            for i in k + 1..=i1 {
+                let ik = self.idx(i, k);
+                let l = self.a[ik] / p;
+                self.a[ik] = l;
+                if l != 0.0 {
+                    for j in k + 1..=i1.min(k + kb) {
+                        let (ij, kj) = (self.idx(i, j), self.idx(k, j));
+                        self.a[ij] -= l * self.a[kj];
+                    }
+                }
+            }
+        }
+        true
+    }
+    /// x ← A⁻¹ x with the factor of [`Band::factor`].
+    pub fn solve(&self, x: &mut [f64]) {
+        let (n, kb) = (self.n, self.kb);
+        for i in 0..n {
+            let mut s = x[i];
+            for j in i.saturating_sub(kb)..i {
+                s -= self.a[self.idx(i, j)] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for j in i + 1..=(i + kb).min(n - 1) {
+                s -= self.a[self.idx(i, j)] * x[j];
+            }
+            x[i] = s / self.a[self.idx(i, i)];
+        }
+    }
+}
+
+/// `[[B, E], [F, C]]`: band B (n × n), E = `col` (n × m), F = `row` (m × n), C = `corner`.
+#[derive(Clone, Debug)]
+pub struct BorderedBand {
+    pub band: Band,
+    pub m: usize,
+    /// E[i][k] at col[k·n + i].
+    pub col: Vec<f64>,
+    /// F[k][j] at row[k·n + j].
+    pub row: Vec<f64>,
+    /// C[k][l] at corner[k·m + l].
+    pub corner: Vec<f64>,
+    z: Vec<f64>,
+    schur: Vec<f64>,
+    piv: Vec<usize>,
+}
+
+impl BorderedBand {
+    pub fn zeros(n: usize, kb: usize, m: usize) -> Self {
+        BorderedBand { band: Band::zeros(n, kb), m, col: vec![0.0; n * m], row: vec![0.0; n * m], corner: vec![0.0; m * m], z: vec![0.0; n * m], schur: vec![0.0; m * m], piv: vec![0; m] }
+    }
+    pub fn size(&self) -> usize {
+        self.band.n + self.m
+    }
+    /// A[r][c] += v (r, c in 0..n+m). Entries of the interior outside the band must be zero:
+    /// they are ignored (the caller's structure guarantees it).
+    #[inline]
+    pub fn add(&mut self, r: usize, c: usize, v: f64) {
+        let n = self.band.n;
+        match (r < n, c < n) {
+            (true, true) => {
+                if self.band.in_band(r, c) {
+                    self.band.add(r, c, v)
+                } else {
+                    debug_assert!(v.abs() < 1e-300, "({}, {}) outside the band: {}", r, c, v)
+                }
+            }
+            (true, false) => self.col[(c - n) * n + r] += v,
+            (false, true) => self.row[(r - n) * n + c] += v,
+            (false, false) => self.corner[(r - n) * self.m + (c - n)] += v,
+        }
+    }
+    /// Factorise in place (band LU, then the m × m Schur complement with partial pivoting).
+    pub fn factor(&mut self) -> bool {
+        let (n, m) = (self.band.n, self.m);
+        if !self.band.factor() {
+            return false;
+        }
+        self.z.copy_from_slice(&self.col);
+        for k in 0..m {
+            self.band.solve(&mut self.z[k * n..(k + 1) * n]);
+        }
+        for k in 0..m {
+            for l in 0..m {
+                let fz: f64 = self.row[k * n..(k + 1) * n].iter().zip(&self.z[l * n..(l + 1) * n]).map(|(a, b)| a * b).sum();
+                self.schur[k * m + l] = self.corner[k * m + l] - fz;
+            }
+        }
+        // dense LU with partial pivoting of the Schur complement
+        let s = &mut self.schur;
+        for k in 0..m {
+            let mut p = k;
+            for i in k + 1..m {
+                if s[i * m + k].abs() > s[p * m + k].abs() {
+                    p = i;
+                }
+            }
+            self.piv[k] = p;
+            if !(s[p * m + k].abs() > 0.0) || !s[p * m + k].is_finite() {
+                return false;
+            }
+            if p != k {
+                for j in 0..m {
+                    s.swap(k * m + j, p * m + j);
+                }
+            }
+            for i in k + 1..m {
+                let l = s[i * m + k] / s[k * m + k];
+                s[i * m + k] = l;
+                for j in k + 1..m {
+                    s[i * m + j] -= l * s[k * m + j];
+                }
+            }
+        }
+        true
+    }
+    /// x ← A⁻¹ x (x of length n + m), with the factor of [`BorderedBand::factor`].
+    pub fn solve(&self, x: &mut [f64]) {
+        let (n, m) = (self.band.n, self.m);
+        let (xi, xb) = x.split_at_mut(n);
+        self.band.solve(xi);
+        for k in 0..m {
+            let fy: f64 = self.row[k * n..(k + 1) * n].iter().zip(xi.iter()).map(|(a, b)| a * b).sum();
+            xb[k] -= fy;
+        }
+        let s = &self.schur;
+        for k in 0..m {
+            xb.swap(k, self.piv[k]);
+        }
+        for i in 0..m {
+            for j in 0..i {
+                xb[i] -= s[i * m + j] * xb[j];
+            }
+        }
+        for i in (0..m).rev() {
+            for j in i + 1..m {
+                xb[i] -= s[i * m + j] * xb[j];
+            }
+            xb[i] /= s[i * m + i];
+        }
+        for k in 0..m {
+            let zk = &self.z[k * n..(k + 1) * n];
+            for i in 0..n {
+                xi[i] -= zk[i] * xb[k];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    #[test]
+    fn bordered_band_solve_matches_dense() {
+        let (n, kb, m) = (9, 3, 3);
+        let mut a = BorderedBand::zeros(n, kb, m);
+        let mut d = DMatrix::zeros(n + m, n + m);
+        let mut seed = 1u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for r in 0..n + m {
+            for c in 0..n + m {
+                let interior = r < n && c < n;
+                if interior && r.abs_diff(c) > kb {
+                    continue;
+                }
+                let v = rnd() + if r == c { 4.0 } else { 0.0 };
+                a.add(r, c, v);
+                d[(r, c)] = v;
+            }
+        }
+        let x = DVector::from_fn(n + m, |i, _| (i as f64 * 0.7).sin());
+        let b = &d * &x;
+        // matrix-vector product of the band part
+        let mut y = vec![0.0; n];
+        a.band.mul_add(1.0, &x.as_slice()[..n], &mut y);
+        for i in 0..n {
+            let e: f64 = (0..n).map(|j| d[(i, j)] * x[j]).sum();
+            assert!((y[i] - e).abs() < 1e-12);
+        }
+        assert!(a.factor());
+        let mut s = b.as_slice().to_vec();
+        a.solve(&mut s);
+        for i in 0..n + m {
+            assert!((s[i] - x[i]).abs() < 1e-12, "{} {} {}", i, s[i], x[i]);
+        }
+    }
+}
