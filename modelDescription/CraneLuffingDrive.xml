@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingDrive" guid="{bea54fd0-eb6f-d471-ef55-f7c2e325204c}" description="Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with port relief valves; inputs piston motion and boom angles, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingDrive" guid="{fe780303-101a-218a-22fb-22013b4c647f}" description="Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with cross-port relief valves and internal leakage; inputs piston motion and boom angles, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="crane_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="J">
@@ -34,6 +34,10 @@
     <Unit name="m3">
       <BaseUnit m="3"/>
       <DisplayUnit name="L" factor="1000.0"/>
+    </Unit>
+    <Unit name="m3/(s.Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+      <DisplayUnit name="cm3/(s.bar)" factor="100000000000.0"/>
     </Unit>
     <Unit name="m3/s">
       <BaseUnit m="3" s="-1"/>
@@ -105,11 +109,11 @@
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="relief_valve_1.flow" valueReference="11" description="Flow Qr1 of relief valve s1 from line a to tank" causality="output" variability="continuous">
+    <ScalarVariable name="relief_valve_1.flow" valueReference="11" description="Flow Qr1 of cross-port relief valve s1 from line a into line b (opens when pa - pb exceeds its setting)" causality="output" variability="continuous">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="relief_valve_2.flow" valueReference="12" description="Flow Qr2 of relief valve s2 from line b to tank" causality="output" variability="continuous">
+    <ScalarVariable name="relief_valve_2.flow" valueReference="12" description="Flow Qr2 of cross-port relief valve s2 from line b into line a (opens when pb - pa exceeds its setting)" causality="output" variability="continuous">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
     <!-- index 14 -->
@@ -173,19 +177,19 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="controller.gain" valueReference="28" description="Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21; assumption: crossover 0.85 rad/s)" causality="parameter" variability="tunable">
-      <Real unit="m/rad" min="0.0" max="100.0" start="0.25"/>
+    <ScalarVariable name="controller.gain" valueReference="28" description="Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.15 m/rad: gain margin about 2 (6 dB) on the lightly damped 1.06 Hz hydraulic-boom mode at 55-60 deg with the default leakage and boom damping (docs/seed000.md)" causality="parameter" variability="tunable">
+      <Real unit="m/rad" min="0.0" max="100.0" start="0.15"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="controller.reset_time" valueReference="29" description="Integral time constant Tp (seed 000, eq. 21)" causality="parameter" variability="tunable">
       <Real unit="s" min="0.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="relief_valve_1.set_pressure" valueReference="30" description="Setting of relief valve s1 on line a (assumption: above the supply pressure)" causality="parameter" variability="fixed">
+    <ScalarVariable name="relief_valve_1.set_pressure" valueReference="30" description="Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="MPa" min="0.0" start="28000000.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="relief_valve_2.set_pressure" valueReference="31" description="Setting of relief valve s2 on line b" causality="parameter" variability="fixed">
+    <ScalarVariable name="relief_valve_2.set_pressure" valueReference="31" description="Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="MPa" min="0.0" start="28000000.0"/>
     </ScalarVariable>
     <!-- index 33 -->
@@ -221,11 +225,11 @@
       <Real unit="N.s/m" min="0.0" start="50000.0"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="cylinder.initial_force" valueReference="40" description="Cylinder force at the start (static holding force; take the mechanics FMU&apos;s calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.initial_force" valueReference="40" description="Cylinder force at the start (static holding force; take the mechanics FMU&apos;s calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa, or with leakage and the PI on, the valve bridge&apos;s rest state pa0 + pb0 = ps + pT" causality="parameter" variability="fixed">
       <Real unit="N" displayUnit="kN" start="1116000.0"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="cylinder.initial_pressure_b" valueReference="41" description="Pressure in chamber b at the start (assumption: 1 MPa preload)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.initial_pressure_b" valueReference="41" description="Pressure in chamber b at the start when the circuit is leak-free or the controller is off (assumption: 1 MPa preload); otherwise the rest state follows from the valve bridge" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="MPa" min="0.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 43 -->
@@ -235,6 +239,14 @@
     <!-- index 44 -->
     <ScalarVariable name="valve.flow_coefficient" valueReference="43" description="Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="cylinder.leakage_coefficient" valueReference="44" description="Laminar internal leakage between the chambers (piston seal, valve null leakage and cross-port bleed lumped), a to b: Q_L = C_L*(pa - pb). Assumption: 1e-11 = 6 L/min at 10 MPa; the only hydraulic damping of a zero-lapped valve at null, needed for a stable angle loop (docs/seed000.md); 0 = leak-free (seed assumption (3))" causality="parameter" variability="fixed">
+      <Real unit="m3/(s.Pa)" displayUnit="cm3/(s.bar)" min="0.0" max="1e-8" start="1e-11"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="cylinder.leakage_flow" valueReference="45" description="Internal leakage flow across the piston from chamber a to chamber b" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -252,6 +264,7 @@
       <Unknown index="17" dependencies="4 5 6"/>
       <Unknown index="18" dependencies=""/>
       <Unknown index="19" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="7"/>
@@ -268,6 +281,7 @@
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="44"/>
+      <Unknown index="46"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingMechanics" guid="{1cdfa06c-520a-4f4b-8925-c95b5323d9fe}" description="Seed 000 crane luffing: flexible boom (floating frame, Euler-Bernoulli elements) luffed by a cylinder, point-mass payload on an elastic rope; input cylinder force, outputs piston motion, boom angle, tip deflection, rope force, swing angle, foot reaction" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingMechanics" guid="{5aa445f2-a43c-ad7b-27d6-ec51c25b0a1d}" description="Seed 000 crane luffing: flexible boom (floating frame, Euler-Bernoulli elements) luffed by a cylinder, point-mass payload on an elastic rope; input cylinder force, outputs piston motion, boom angle, tip deflection, rope force, swing angle, foot reaction" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="crane_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -179,7 +179,7 @@
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="boom.elements" valueReference="27" description="Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %" causality="parameter" variability="fixed">
-      <Integer min="1" max="40" start="6"/>
+      <Integer min="1" max="128" start="6"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="boom.initial_angle" valueReference="28" description="Boom angle at the start; boom, rope and payload start in static equilibrium there" causality="parameter" variability="fixed">
@@ -252,6 +252,10 @@
     <!-- index 46 -->
     <ScalarVariable name="payload.pendulum_length" valueReference="45" description="Statically stretched rope length l0 + m*g/k (pendulum length)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="boom.damping_ratio" valueReference="46" description="Structural damping of the boom: ratio of critical damping of its first clamped bending mode, stiffness-proportional (Rayleigh, C = beta*K with beta = 2*zeta/omega_1; higher modes more). Assumption: 1.5 %, typical of welded steel booms; 0 = undamped (seed assumption (2), energy checks)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="0.5" start="0.015"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -179,7 +179,7 @@ fn drive_starts_in_equilibrium_with_the_initial_force() {
     // With leakage (default) the rest state is the valve bridge's: pa + pb = ps, the spool open
     // just enough that P->a and b->T both pass the leakage flow CL (pa - pb), held by the PI
     // integrator; nothing drifts.
-    let cl = 2e-12;
+    let cl = 1e-11;
     let mut d = drive(&[("cylinder.initial_force", 1.0e6)], &[]);
     set(&mut d, "cylinder.position", 0.5);
     let mut t = 0.0;
@@ -292,7 +292,7 @@ fn pi_controller_integrates_the_angle_error() {
     set(&mut d, "boom.desired_angle", 0.174_532_925_199_432_95 + e);
     let mut t = 0.0;
     steps(&mut d, &mut t, 2000, 1e-3);
-    let vy = 0.08 * (e + e * t / 5.0);
+    let vy = 0.15 * (e + e * t / 5.0);
     assert!((get(&mut d, "controller.command") - vy).abs() < 1e-9 * vy.max(1.0), "{} vs {}", get(&mut d, "controller.command"), vy);
     assert!((get(&mut d, "valve.spool_position") - vy).abs() < 0.01 * vy, "spool {} vs {}", get(&mut d, "valve.spool_position"), vy);
     // Kp is tunable between steps.

@@ -104,7 +104,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::W_V, "valve.natural_frequency", 125.7, "rad/s", "Natural frequency of the spool dynamics sqrt(cv/mv) (assumption: mv = 0.1 kg, cv = 1.58 kN/m)").positive(),
     Var::param(vr::Z_V, "valve.damping_ratio", 0.7, "", "Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)").positive(),
     Var::bool_param(vr::ENABLED, "controller.enabled", true, "true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)"),
-    Var::tunable(vr::KP, "controller.gain", 0.08, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.08 m/rad: about 6 dB gain margin on the lightly damped 1.06 Hz hydraulic-boom mode at 60 deg (docs/seed000.md)").min(0.0).max(100.0),
+    Var::tunable(vr::KP, "controller.gain", 0.15, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.15 m/rad: gain margin about 2 (6 dB) on the lightly damped 1.06 Hz hydraulic-boom mode at 55-60 deg with the default leakage and boom damping (docs/seed000.md)").min(0.0).max(100.0),
     Var::tunable(vr::TP, "controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive(),
     Var::param(vr::PR1, "relief_valve_1.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)").display("MPa").positive(),
     Var::param(vr::PR2, "relief_valve_2.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa").display("MPa").positive(),
@@ -120,7 +120,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::PB0, "cylinder.initial_pressure_b", 1e6, "Pa", "Pressure in chamber b at the start when the circuit is leak-free or the controller is off (assumption: 1 MPa preload); otherwise the rest state follows from the valve bridge").display("MPa").min(0.0),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
     Var::calculated(vr::BV, "valve.flow_coefficient", "", "Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)"),
-    Var::param(vr::LEAK, "cylinder.leakage_coefficient", 2e-12, "m3/(s.Pa)", "Laminar internal leakage between the chambers (piston seal and valve null leakage lumped), a to b: Q_L = C_L*(pa - pb). Assumption: 2e-12 = 1.2 L/min at 10 MPa; it is the only hydraulic damping of the zero-lapped valve at null; 0 = leak-free (seed assumption (3))").display("cm3/(s.bar)").min(0.0).max(1e-8),
+    Var::param(vr::LEAK, "cylinder.leakage_coefficient", 1e-11, "m3/(s.Pa)", "Laminar internal leakage between the chambers (piston seal, valve null leakage and cross-port bleed lumped), a to b: Q_L = C_L*(pa - pb). Assumption: 1e-11 = 6 L/min at 10 MPa; the only hydraulic damping of a zero-lapped valve at null, needed for a stable angle loop (docs/seed000.md); 0 = leak-free (seed assumption (3))").display("cm3/(s.bar)").min(0.0).max(1e-8),
     Var::output(vr::Q_LEAK, "cylinder.leakage_flow", "m3/s", "Internal leakage flow across the piston from chamber a to chamber b").display("L/min"),
 ];
 

@@ -89,7 +89,9 @@ def test_first_bending_frequency_vs_analytic_cantilever_and_convergence():
 def test_pi_control_settles_at_the_desired_angle():
     th1 = math.radians(14.0)
     w = trapezoid(TH0, th1, math.radians(0.8), 2.0, 1.0)
-    r = run(w.end_time + 15.0, desired=w, record_every=0.05)
+    # Kp = 0.15 m/rad (limited by the gain margin at high angles) gives a slow loop here
+    # (slowest closed-loop pole about -0.15 1/s at 14 deg, 16 % overshoot of the ramp): 25 s.
+    r = run(w.end_time + 25.0, desired=w, record_every=0.05)
     e = r["boom.angle"] - th1
     assert abs(e[-1]) < math.radians(0.05), math.degrees(e[-1])
     # the error decays after the ramp (PI: type-2 loop, no steady-state error)
@@ -100,21 +102,60 @@ def test_pi_control_settles_at_the_desired_angle():
     assert np.max(np.abs(r["payload.swing_angle"])) > math.radians(0.1)
 
 
-def test_relief_valve_caps_the_chamber_pressure():
+def test_cross_port_relief_valve_caps_the_chamber_pressure():
+    # Raising 10 -> 12 deg: pa - pb peaks during the start-up; s1 (a -> b) set below that peak.
     w = trapezoid(TH0, math.radians(12.0), math.radians(0.8), 1.0, 0.5)
     free = run(6.0, desired=w, record_every=0.01)
-    pr, res = 14.8e6, 5.4e8
+    dp_free = free["cylinder.pressure_a"] - free["cylinder.pressure_b"]
+    pr, res = np.max(dp_free) - 1.5e6, 5.4e8
     capped = run(6.0, desired=w, drive_params={"relief_valve_1.set_pressure": pr}, record_every=0.01)
-    assert np.max(free["cylinder.pressure_a"]) > pr + 3e5  # without the cap it goes higher
+    dp = capped["cylinder.pressure_a"] - capped["cylinder.pressure_b"]
     q = capped["relief_valve_1.flow"]
+    assert np.max(free["relief_valve_1.flow"]) == 0.0
     assert np.max(q) > 1e-5  # s1 opened
-    assert np.max(capped["cylinder.pressure_a"]) < pr + res * np.max(q) + 1e4
-    assert np.max(capped["cylinder.pressure_a"]) < np.max(free["cylinder.pressure_a"]) - 2e5
+    assert np.max(dp) < pr + res * np.max(q) + 1e4  # caps the pressure difference it sees
+    assert np.max(dp) < np.max(dp_free) - 5e5
+    # its flow goes into chamber b: while s1 passes flow, pb is above the free run's pb
+    k = int(np.argmax(q))
+    assert capped["cylinder.pressure_b"][k] > free["cylinder.pressure_b"][k] + 1e4
+    assert np.max(capped["relief_valve_2.flow"]) == 0.0
+
+
+def _rope_oscillation_envelope(r, windows):
+    """Peak of the ~1 Hz rope-force oscillation in each time window: the rope force minus its
+    centred one-second moving average (removes the static load and the slow pendulum part)."""
+    t, f = r.time, r["rope.force"]
+    dt = t[1] - t[0]
+    k = int(round(1.0 / dt))
+    smooth = np.convolve(f, np.ones(k) / k, mode="same")  # (edges: keep windows 0.5 s inside)
+    osc = f - smooth
+    return [np.max(np.abs(osc[(t >= a) & (t < b)])) for a, b in windows]
+
+
+def test_hold_at_60_deg_oscillation_decays():
+    # Start at 60 deg in static equilibrium, a brisk 1 deg step of the desired angle excites the
+    # coupled hydraulic-boom mode (1.06 Hz); then the PI holds. With the defaults (boom damping
+    # 1.5 %, cross-piston leakage 1e-11 m3/(s Pa), Kp = 0.15 m/rad) the oscillation envelope
+    # must decay; the old set (undamped, leak-free, Kp = 0.25) grows: the test can fail.
+    th = math.radians(60.0)
+    w = trapezoid(th, th + math.radians(1.0), math.radians(0.8), 0.5, 1.0)
+    windows = [(4.0, 8.0), (8.0, 12.0), (14.0, 18.0)]
+    new = run(19.0, desired=w, mech_params={"boom.initial_angle": th}, record_every=0.01)
+    old = run(19.0, desired=w, mech_params={"boom.initial_angle": th, "boom.damping_ratio": 0.0},
+              drive_params={"controller.gain": 0.25, "cylinder.leakage_coefficient": 0.0}, record_every=0.01)
+    env_new = _rope_oscillation_envelope(new, windows)
+    env_old = _rope_oscillation_envelope(old, windows)
+    print("rope-force oscillation envelope [N]: defaults", env_new, "old", env_old)
+    assert env_new[2] < 0.6 * env_new[0], env_new
+    assert env_new[1] < env_new[0] and env_new[2] < env_new[1], env_new
+    assert env_old[2] > 1.3 * env_old[0], env_old  # the old defect, reproduced
+    # and the PI still holds the new angle
+    assert abs(new["boom.angle"][-1] - (th + math.radians(1.0))) < math.radians(0.05)
 
 
 def test_energy_is_conserved_with_the_valve_closed_and_damping_off():
-    mech = {"rope.damping": 0.0, "payload.initial_swing_angle": math.radians(5.0)}
-    drive = {"cylinder.damping": 0.0, "controller.enabled": False}
+    mech = {"rope.damping": 0.0, "boom.damping_ratio": 0.0, "payload.initial_swing_angle": math.radians(5.0)}
+    drive = {"cylinder.damping": 0.0, "cylinder.leakage_coefficient": 0.0, "controller.enabled": False}
     drifts = []
     for h in (1e-3, 5e-4):
         r = run(20.0, step=h, mech_params=mech, drive_params=drive, drive_inputs={"valve.command": 0.0}, record_every=0.01)
