@@ -25,6 +25,11 @@ from cranemaster import Slave, fmu_path  # noqa: E402
 from seed000 import G, run, trapezoid  # noqa: E402
 
 DEG = math.pi / 180
+# The 10 -> 30 deg study runs with Kp = 0.25 m/rad: stable with margin below 30 deg (closed-loop
+# damping >= 0.9 %, docs/seed000.md), and fast enough that the boom realises the reference ramps;
+# the default 0.15 (sized for the gain margin at 55-60 deg) lags them, and the lag, not the ramp,
+# then sets the acceleration.
+STUDY_DRIVE = {"controller.gain": 0.25}
 ML = 5300.0
 
 
@@ -49,8 +54,13 @@ def quasi_static_tip(angles_deg):
 def metrics(r, qs_angles, qs_tip):
     w_qs = np.interp(np.degrees(r["boom.angle"]), qs_angles, qs_tip)
     dyn_tip = r["boom.tip_deflection"] - w_qs
+    om = r["boom.angular_velocity"]
+    k = max(1, int(round(0.5 / (r.time[1] - r.time[0]))))
+    om_s = np.convolve(om, np.ones(k) / k, mode="same")
+    acc = np.gradient(om_s, r.time)[k:-k]  # boom acceleration with the bending vibration filtered out
     return {
         "top_speed_deg_s": np.max(r["boom.angular_velocity"]) / DEG,
+        "peak_acc_deg_s2": np.max(np.abs(acc)) / DEG,
         "peak_rope_dyn_kN": np.max(np.abs(r["rope.force"] - ML * G)) / 1e3,
         "rope_factor": np.max(r["rope.force"]) / (ML * G),
         "peak_tip_dyn_mm": np.max(np.abs(dyn_tip)) * 1e3,
@@ -105,6 +115,27 @@ def main():
     fig.savefig(os.path.join(ROOT, "docs", "seed000_luffing.png"), dpi=110)
     plt.close(fig)
 
+    # ---- hold at 60 deg after a 1 deg step: envelope of the ~1 Hz rope-force oscillation
+    th = 60 * DEG
+    wh = trapezoid(th, th + DEG, 0.8 * DEG, 0.5, 1.0)
+    windows = [(4.0, 8.0), (8.0, 12.0), (14.0, 18.0)]
+    sets = [("defaults (boom 1.5 %, leakage 1e-11 m3/(s Pa), Kp 0.15)", {}, {}),
+            ("old set (undamped, leak-free, Kp 0.25)", {"boom.damping_ratio": 0.0}, {"controller.gain": 0.25, "cylinder.leakage_coefficient": 0.0}),
+            ("defaults with Kp 0.25", {}, {"controller.gain": 0.25}),
+            ("undamped, leak-free, Kp 0.15", {"boom.damping_ratio": 0.0}, {"cylinder.leakage_coefficient": 0.0})]
+    md += ["## Hold at 60 deg (1 deg step at 1 s, ta = 0.5 s): ~1 Hz rope-force oscillation envelope", "",
+           "Peak of rope force minus its 1 s moving average in each window [kN].", "",
+           "| set | 4-8 s | 8-12 s | 14-18 s | ratio last/first |", "|---|---|---|---|---|"]
+    for label, mp, dp in sets:
+        mp = dict(mp, **{"boom.initial_angle": th})
+        r = run(19.0, desired=wh, mech_params=mp, drive_params=dp, record_every=0.01)
+        f = r["rope.force"]
+        k = int(round(1.0 / (r.time[1] - r.time[0])))
+        osc = f - np.convolve(f, np.ones(k) / k, mode="same")
+        env = [np.max(np.abs(osc[(r.time >= a) & (r.time < b)])) / 1e3 for a, b in windows]
+        md.append(f"| {label} | {env[0]:.3f} | {env[1]:.3f} | {env[2]:.3f} | {env[2] / env[0]:.2f} |")
+    md.append("")
+
     # ---- acceleration vs velocity: 10 -> 30 deg
     qs_angles = np.arange(8.0, 33.0, 2.5)
     qs_tip = quasi_static_tip(qs_angles)
@@ -114,17 +145,17 @@ def main():
         key = (rate, ta)
         if key not in curves:
             wc = trapezoid(10 * DEG, 30 * DEG, rate * DEG, ta, 1.0)
-            r = run(wc.end_time + 8.0, desired=wc, record_every=0.02)
+            r = run(wc.end_time + 8.0, desired=wc, drive_params=STUDY_DRIVE, record_every=0.02)
             curves[key] = (r, metrics(r, qs_angles, qs_tip))
         rows.append((kind, rate, ta, rate / ta, curves[key][1]))
     md += ["## Acceleration versus velocity (10 -> 30 deg)", "",
-           "Desired angle with trapezoidal rate profile; the PI loop follows it. Dynamic rope force = max |T - m g|;",
+           "Desired angle with trapezoidal rate profile; the PI loop (Kp = 0.25 m/rad for this study, see the script) follows it. Dynamic rope force = max |T - m g|;",
            "dynamic tip deflection = max |w(L) - w_static(theta)|, with w_static from the static solution at each angle.", "",
-           "| series | peak rate [deg/s] | ramp ta [s] | acceleration [deg/s2] | measured top speed [deg/s] | peak dyn. rope force [kN] | max T/(m g) | peak dyn. tip deflection [mm] | peak swing [deg] | peak pa [MPa] |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "| series | peak rate [deg/s] | ramp ta [s] | acceleration [deg/s2] | measured top speed [deg/s] | measured peak acc. [deg/s2] | peak dyn. rope force [kN] | max T/(m g) | peak dyn. tip deflection [mm] | peak swing [deg] | peak pa [MPa] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for kind, rate, ta, acc, m in rows:
         label = "(i) equal speed" if kind == "acc" else "(ii) equal acceleration"
-        md.append(f"| {label} | {rate:.1f} | {ta:.1f} | {acc:.2f} | {m['top_speed_deg_s']:.3f} | {m['peak_rope_dyn_kN']:.2f} | {m['rope_factor']:.4f} | "
+        md.append(f"| {label} | {rate:.1f} | {ta:.1f} | {acc:.2f} | {m['top_speed_deg_s']:.3f} | {m['peak_acc_deg_s2']:.2f} | {m['peak_rope_dyn_kN']:.2f} | {m['rope_factor']:.4f} | "
                   f"{m['peak_tip_dyn_mm']:.1f} | {m['peak_swing_deg']:.3f} | {m['peak_pa_MPa']:.2f} |")
     acc_rows = [r for r in rows if r[0] == "acc"]
     vel_rows = [r for r in rows if r[0] == "vel"]
@@ -163,7 +194,7 @@ def main():
     conv = [calculated({"boom.elements": n}) for n in ns]
     wdyn = {}
     wc = trapezoid(10 * DEG, 14 * DEG, 0.8 * DEG, 1.0, 1.0)
-    for n in (2, 4, 6, 8):
+    for n in (2, 4, 6, 8, 16):
         qs = np.array([calculated({"boom.elements": n, "boom.initial_angle": a * DEG})["boom.tip_deflection"] for a in (8, 10, 12, 14, 16)])
         r = run(wc.end_time + 4.0, mech_params={"boom.elements": n}, desired=wc, record_every=0.01)
         wdyn[n] = np.max(np.abs(r["boom.tip_deflection"] - np.interp(np.degrees(r["boom.angle"]), [8, 10, 12, 14, 16], qs))) * 1e3

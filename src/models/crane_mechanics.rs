@@ -10,7 +10,12 @@
 //!   length, P = R(θ)·(s_P − d_P·w'(s_P), d_P + w(s_P)) on the deformed boom;
 //! * rope: tip T = R(θ)·(L, w(L)), tension `T = max(0, k(l_r − l_0) + d·l_r')` along the rope,
 //!   acting on the tip (through ∂T/∂θ, ∂T/∂w(L)) and on the payload;
-//! * gravity on boom and payload; elastic forces −K q; end stops of the cylinder stroke.
+//! * gravity on boom and payload; elastic forces −K q; structural (Rayleigh, stiffness-
+//!   proportional) damping −βK q̇ with β = 2ζ₁/ω₁; end stops of the cylinder stroke.
+//!
+//! Integration: Rosenbrock23Dyn's structured path with [`MechJacobian`] (constant band blocks,
+//! analytic gravity border, local differences of the cylinder and rope forces, bordered-band
+//! solve): O(n) per step in the element count, no allocation in doStep.
 //!
 //! At initialisation the static equilibrium at `boom.initial_angle` is solved (elastic
 //! deflection, rope stretch, payload hanging straight below the tip) together with the
