@@ -901,7 +901,7 @@ impl Model for SlewingMechanics {
         };
         let r = if self.structured {
             let mut lin = Structured { sys, ws: &mut self.jac };
-            self.solver.integrate_structured(&mut f, &mut lin, time, time + step, &mut self.y)
+            self.solver.integrate_second_order(&mut f, &mut lin, time, time + step, &mut self.y)
         } else {
             self.solver.integrate(&mut f, time, time + step, &mut self.y)
         };

@@ -8,7 +8,7 @@
 //! into a caller-provided vector: `f(t, y, out)`.
 //!
 //! Structure: [`Rosenbrock23Dyn::integrate`] differences a dense Jacobian column by column.
-//! [`Rosenbrock23Dyn::integrate_structured`] (same method and step control) lets the model supply
+//! [`Rosenbrock23Dyn::integrate_second_order`] (same method and step control) lets the model supply
 //! the linear algebra of `W = I − hd·J` through [`SecondOrderLinear`] instead, e.g. an analytic
 //! Jacobian with a bordered-banded solve (the seed-002 slewing mechanics: superstructure and load
 //! coupled to every boom node), so a step costs O(n) instead of O(n²) right-hand-side work and an
@@ -16,6 +16,9 @@
 
 use super::SolveError;
 use nalgebra::{DMatrix, DVector};
+
+mod structured;
+pub use structured::StructuredJacobian;
 
 #[derive(Clone, Debug)]
 struct Workspace {
@@ -283,7 +286,7 @@ impl Rosenbrock23Dyn {
 /// Model-supplied linear algebra for a second-order system `y = [p, v]`, `ṗ = v`: the model
 /// knows its Jacobian `J = [[0, I], [A_p, A_v]]` (analytically, or in structured form) and solves
 /// `W·k = b` with `W = I − hd·J` itself, e.g. through a banded or bordered factorisation.
-/// Used by [`Rosenbrock23Dyn::integrate_structured`].
+/// Used by [`Rosenbrock23Dyn::integrate_second_order`].
 pub trait SecondOrderLinear {
     /// Build and factorise the iteration matrix for `hd = h·d` at `(t, y)`, `f0 = f(t, y)`.
     /// Return false when it is singular (the step is then rejected and retried smaller).
@@ -297,14 +300,14 @@ impl Rosenbrock23Dyn {
     /// Jacobian is not differenced: `lin` prepares and solves `W = I − hd·J` (only `∂f/∂t` is
     /// differenced, one right-hand side per step). Needs the second-order structure
     /// ([`Rosenbrock23Dyn::with_second_order`]); the dense workspace is not used.
-    pub fn integrate_structured<F, L>(&mut self, f: &mut F, lin: &mut L, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
+    pub fn integrate_second_order<F, L>(&mut self, f: &mut F, lin: &mut L, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
     where
         F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
         L: SecondOrderLinear,
     {
         let n = self.dim();
         assert_eq!(y.len(), n, "state dimension does not match the integrator");
-        assert!(self.second_order.is_some(), "integrate_structured needs the second-order structure");
+        assert!(self.second_order.is_some(), "integrate_second_order needs the second-order structure");
         let mut t = t0;
         let span = t1 - t0;
         if span <= 0.0 {
