@@ -58,6 +58,32 @@ impl Unit {
         let vrs: Vec<u32> = names.iter().map(|n| self.vr[n]).collect();
         self.inst.set_real(&vrs, v).expect("fmi2SetReal");
     }
+
+    /// Value references of `names` (resolve once, outside a stepping loop).
+    pub fn vrs(&self, names: &[String]) -> Vec<u32> {
+        names.iter().map(|n| self.vr[n]).collect()
+    }
+}
+
+/// One connection direction of a [`Pair`]: value references on both sides and the buffer
+/// that carries the values (resolved and allocated once, so a communication step does no
+/// name lookup and no heap allocation in the master).
+pub struct Link {
+    pub from: Vec<u32>,
+    pub to: Vec<u32>,
+    pub buf: Vec<f64>,
+}
+
+impl Link {
+    fn new(from: &Unit, to: &Unit, names: &[String]) -> Link {
+        Link { from: from.vrs(names), to: to.vrs(names), buf: vec![0.0; names.len()] }
+    }
+    fn get(&mut self, u: &mut Unit) {
+        u.inst.get_real(&self.from, &mut self.buf).expect("fmi2GetReal");
+    }
+    fn set(&self, u: &mut Unit) {
+        u.inst.set_real(&self.to, &self.buf).expect("fmi2SetReal");
+    }
 }
 
 /// A mechanics/drive pair wired by port name (output of one = input of the other).
@@ -66,15 +92,19 @@ pub struct Pair {
     pub drive: Unit,
     pub m2d: Vec<String>,
     pub d2m: Vec<String>,
+    m2d_link: Link,
+    d2m_link: Link,
 }
 
 impl Pair {
     pub fn load(mech: &str, drive: &str) -> Result<Pair, String> {
         let mech = Unit::load(mech, "mechanics")?;
         let drive = Unit::load(drive, "drive")?;
-        let m2d = mech.outputs.iter().filter(|n| drive.inputs.contains(n)).cloned().collect();
-        let d2m = drive.outputs.iter().filter(|n| mech.inputs.contains(n)).cloned().collect();
-        Ok(Pair { mech, drive, m2d, d2m })
+        let m2d: Vec<String> = mech.outputs.iter().filter(|n| drive.inputs.contains(n)).cloned().collect();
+        let d2m: Vec<String> = drive.outputs.iter().filter(|n| mech.inputs.contains(n)).cloned().collect();
+        let m2d_link = Link::new(&mech, &drive, &m2d);
+        let d2m_link = Link::new(&drive, &mech, &d2m);
+        Ok(Pair { mech, drive, m2d, d2m, m2d_link, d2m_link })
     }
 
     /// setupExperiment, initialisation with exchange (and calculated parameters of one FMU
@@ -102,18 +132,18 @@ impl Pair {
     /// One communication step, Gauss-Seidel (mechanics first) or Jacobi.
     pub fn step(&mut self, t: f64, h: f64, jacobi: bool) -> Result<(), String> {
         if jacobi {
-            let f = self.drive.get(&self.d2m);
-            let x = self.mech.get(&self.m2d);
-            self.mech.set(&self.d2m, &f);
-            self.drive.set(&self.m2d, &x);
+            self.d2m_link.get(&mut self.drive);
+            self.m2d_link.get(&mut self.mech);
+            self.d2m_link.set(&mut self.mech);
+            self.m2d_link.set(&mut self.drive);
             self.mech.inst.do_step(t, h, true).map_err(|e| format!("mechanics: {:?}", e))?;
             self.drive.inst.do_step(t, h, true).map_err(|e| format!("drive: {:?}", e))?;
         } else {
-            let f = self.drive.get(&self.d2m);
-            self.mech.set(&self.d2m, &f);
+            self.d2m_link.get(&mut self.drive);
+            self.d2m_link.set(&mut self.mech);
             self.mech.inst.do_step(t, h, true).map_err(|e| format!("mechanics: {:?}", e))?;
-            let x = self.mech.get(&self.m2d);
-            self.drive.set(&self.m2d, &x);
+            self.m2d_link.get(&mut self.mech);
+            self.m2d_link.set(&mut self.drive);
             self.drive.inst.do_step(t, h, true).map_err(|e| format!("drive: {:?}", e))?;
         }
         Ok(())

@@ -426,7 +426,9 @@ impl Instance {
         if let Err(s) = self.check(function, mask::SET) {
             return s;
         }
-        let mut checked = Vec::with_capacity(vrs.len());
+        // Validate everything first (nothing is applied when one value is rejected), then
+        // apply; `check` is pure, so the second pass repeats it instead of collecting the
+        // checked values in a heap-allocated list (fmi2SetReal is on every master's hot path).
         let mut warnings = Vec::new();
         for (&vr, &x) in vrs.iter().zip(vals) {
             let var = match self.lookup(vr, kind) {
@@ -437,17 +439,21 @@ impl Instance {
                 return self.fail(function, &e);
             }
             match check(var, x) {
-                Ok((y, saturated)) => {
+                Ok((_, saturated)) => {
                     if saturated {
                         warnings.push(format!("{} outside its range [{}, {}]: saturated", var.name, var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY)));
                     }
-                    checked.push((vr, y, var));
                 }
                 Err(e) => return self.fail(function, &e),
             }
         }
         let mut tunable_changed = false;
-        for (vr, y, var) in checked {
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let var = &self.info.variables[vr as usize];
+            let y = match check(var, x) {
+                Ok((y, _)) => y,
+                Err(_) => unreachable!("checked in the first pass"),
+            };
             apply(&mut self.values, vr, y);
             if var.causality == Causality::Parameter {
                 tunable_changed = true;
@@ -497,6 +503,11 @@ impl Instance {
     }
 
     fn first_nonfinite_output(&self) -> Option<&'static Var> {
+        // Fast path (every doStep): all reals finite means no output is non-finite (a fold
+        // without early exit, so it vectorises).
+        if self.values.reals.iter().fold(true, |ok, x| ok & x.is_finite()) {
+            return None;
+        }
         self.info
             .variables
             .iter()

@@ -1,0 +1,46 @@
+//! Small fixed workloads for `valgrind --tool=callgrind` (deterministic instruction counts of
+//! the hot path; see docs/benchmarks.md, "Profile"):
+//!
+//! * `profile pair MECH.fmu DRIVE.fmu STOP STEP`: native-master co-simulation (Gauss-Seidel),
+//!   exactly the loop of the benchmark's part 2;
+//! * `profile reference STOP RTOL`: the monolithic seed-003 reference, no CSV;
+//! * `profile single FMU.fmu N`: N doSteps of 1 ms of one FMU (the loop of part 1).
+
+use crane_fmu::master::{Pair, Unit};
+use fmi::fmi2::instance::{CoSimulation, Common};
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let num = |i: usize| -> f64 { a[i].parse().expect("number") };
+    match a.get(1).map(|s| s.as_str()) {
+        Some("pair") => {
+            let mut p = Pair::load(&a[2], &a[3]).unwrap();
+            p.initialize();
+            let (stop, h) = (num(4), num(5));
+            let n = (stop / h).round() as usize;
+            for k in 0..n {
+                p.step(k as f64 * h, h, false).unwrap();
+            }
+            println!("{} communication steps", n);
+        }
+        Some("reference") => {
+            let r = crane_fmu::reference::seed003_reference_default(num(2), num(3), 0.01);
+            println!("{} steps, {} rejected, latch {:?}", r.n_steps, r.n_rejected, r.latch_time);
+        }
+        Some("single") => {
+            let mut u = Unit::load(&a[2], "profile").unwrap();
+            u.inst.setup_experiment(None, 0.0, None).unwrap();
+            u.inst.enter_initialization_mode().unwrap();
+            u.inst.exit_initialization_mode().unwrap();
+            let n = num(3) as usize;
+            for k in 0..n {
+                u.inst.do_step(k as f64 * 1e-3, 1e-3, true).unwrap();
+            }
+            println!("{} doSteps", n);
+        }
+        _ => {
+            eprintln!("usage: profile pair MECH.fmu DRIVE.fmu STOP STEP | reference STOP RTOL | single FMU.fmu N");
+            std::process::exit(2);
+        }
+    }
+}
