@@ -22,7 +22,7 @@ use crate::fmi::model::{Model, Values};
 use crate::models::auger_drive::{self, AugerDrive, DriveInputs};
 use crate::models::auger_mechanics::{self, AugerMechanics};
 use crate::solver::{Rosenbrock23, SolveError, Tolerances};
-use nalgebra::{SVector, Vector2};
+use nalgebra::{SMatrix, SVector, Vector2};
 use std::io::Write;
 
 /// State vector of the monolithic system: θ, ω, p1..p6.
@@ -173,17 +173,52 @@ impl Seed003System {
         out
     }
 
-    /// Integrate from `t0` to `t1`, stopping exactly at every breakpoint inside the interval.
+    /// Analytic ∂f/∂y of [`rhs`](Self::rhs) at `(t, y)`, assembled from the two models'
+    /// Jacobians and the coupling (force F(p3, p4, v), piston velocity v = h(θ)·ω, position
+    /// x = l(θ) − l_min).
+    pub fn jacobian(&self, t: f64, y: &State) -> SMatrix<f64, 8, 8> {
+        let (theta, omega) = (y[0], y[1]);
+        let geo = self.mech.geometry();
+        let k = geo.cylinder(theta);
+        let h = k.lever_arm;
+        let dh = geo.lever_arm_slope(theta, &k);
+        let c = self.coupled(y);
+        let cyl = self.drive.cylinder();
+        // mechanics at fixed force; ∂α/∂F from the force-rate column (dF/dt = 1)
+        let (jm, d_alpha_df) = self.mech.jacobian(&Vector2::new(theta, omega), c.force, 1.0);
+        let a_f = d_alpha_df[1];
+        let (f_th, f_om) = (-cyl.friction * dh * omega, -cyl.friction * h);
+        let inp = DriveInputs { velocity: c.velocity, position: c.position, command: self.command };
+        let jd = self.drive.jacobian(t, &Self::pressures(y), &inp, c.position);
+        let mut j = SMatrix::<f64, 8, 8>::zeros();
+        j[(0, 1)] = 1.0;
+        j[(1, 0)] = jm[(1, 0)] + a_f * f_th;
+        j[(1, 1)] = jm[(1, 1)] + a_f * f_om;
+        j[(1, 4)] = a_f * cyl.cap_area();
+        j[(1, 5)] = -a_f * cyl.annulus_area();
+        for i in 0..6 {
+            j[(2 + i, 0)] = jd.dv[i] * dh * omega + jd.dx[i] * h;
+            j[(2 + i, 1)] = jd.dv[i] * h;
+            for m in 0..6 {
+                j[(2 + i, 2 + m)] = jd.dp[(i, m)];
+            }
+        }
+        j
+    }
+
+    /// Integrate from `t0` to `t1`, stopping exactly at every breakpoint inside the interval
+    /// (analytic Jacobian; ∂f/∂t of the valve ramps by a forward difference).
     fn integrate(&self, solver: &mut Rosenbrock23<8>, t0: f64, t1: f64, y: &mut State, breakpoints: &[f64]) -> Result<(), (SolveError, f64)> {
         let mut f = |t: f64, y: &State| self.rhs(t, y);
+        let mut jac = |f: &mut _, t: f64, y: &State, f0: &State, h: f64| (self.jacobian(t, y), Rosenbrock23::<8>::time_derivative_fd(f, t, y, f0, h));
         let mut t = t0;
         for &b in breakpoints {
             if b > t && b < t1 {
-                solver.integrate(&mut f, t, b, y)?;
+                solver.integrate_with_jacobian(&mut f, &mut jac, t, b, y)?;
                 t = b;
             }
         }
-        solver.integrate(&mut f, t, t1, y)
+        solver.integrate_with_jacobian(&mut f, &mut jac, t, t1, y)
     }
 }
 

@@ -19,4 +19,14 @@ impl EndStop {
             (self.stiffness * depth + self.damping * rate).max(0.0)
         }
     }
+    /// Partial derivatives `(∂force/∂depth, ∂force/∂rate)` of [`force`](Self::force)
+    /// (zero while not in contact or while the contact force is clipped at zero).
+    #[inline]
+    pub fn force_slopes(&self, depth: f64, rate: f64) -> (f64, f64) {
+        if depth > 0.0 && self.stiffness * depth + self.damping * rate > 0.0 {
+            (self.stiffness, self.damping)
+        } else {
+            (0.0, 0.0)
+        }
+    }
 }

@@ -45,6 +45,14 @@ impl LuffingGeometry {
         let lever_arm = p.x * axis.y - p.y * axis.x;
         CylinderKinematics { length, axis, lever_arm }
     }
+    /// dh/dθ = d²l/dθ² at `theta`, with `k = self.cylinder(theta)`: for d = P − C,
+    /// l·h = d·P′ and P″ = −P give h′ = (r3² − d·P − h²)/l.
+    #[inline]
+    pub fn lever_arm_slope(&self, theta: f64, k: &CylinderKinematics) -> f64 {
+        let p = self.eye_p(theta);
+        let d_dot_p = k.axis.dot(&p) * k.length;
+        (self.r3 * self.r3 - d_dot_p - k.lever_arm * k.lever_arm) / k.length
+    }
     /// Boom angle at which the cylinder has length `l` (inverse kinematics, law of cosines).
     pub fn angle_for_length(&self, l: f64) -> f64 {
         let ac2 = self.r1 * self.r1 + self.r4 * self.r4;

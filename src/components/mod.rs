@@ -42,6 +42,24 @@ pub fn smooth_ramp(x: f64, w: f64) -> f64 {
 }
 
 /// Smooth clamp of `x` to `[0, 1]` with rounding width `w`.
+/// d/dx of [`smooth_ramp`].
+#[inline]
+pub fn smooth_ramp_slope(x: f64, w: f64) -> f64 {
+    if x <= -w {
+        0.0
+    } else if x >= w {
+        1.0
+    } else {
+        (x + w) / (2.0 * w)
+    }
+}
+
+/// d/dx of [`smooth_unit`].
+#[inline]
+pub fn smooth_unit_slope(x: f64, w: f64) -> f64 {
+    smooth_ramp_slope(x, w) - smooth_ramp_slope(x - 1.0, w)
+}
+
 #[inline]
 pub fn smooth_unit(x: f64, w: f64) -> f64 {
     smooth_ramp(x, w) - smooth_ramp(x - 1.0, w)

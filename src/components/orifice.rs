@@ -20,4 +20,13 @@ impl Orifice {
         let k = self.discharge_coefficient * area * (2.0 / self.density).sqrt();
         k * dp / (dp * dp + self.laminar_pressure * self.laminar_pressure).sqrt().sqrt()
     }
+    /// ∂flow/∂dp of [`flow`](Self::flow): with s = dp² + p_lam², q = k·dp·s^(−1/4) gives
+    /// q′ = k·s^(−1/4)·(dp²/2 + p_lam²)/s.
+    #[inline]
+    pub fn flow_slope(&self, area: f64, dp: f64) -> f64 {
+        let k = self.discharge_coefficient * area * (2.0 / self.density).sqrt();
+        let pl2 = self.laminar_pressure * self.laminar_pressure;
+        let s = dp * dp + pl2;
+        k / s.sqrt().sqrt() * (0.5 * dp * dp + pl2) / s
+    }
 }

@@ -23,6 +23,29 @@ impl Volume {
     }
     /// Pressure rate [Pa/s] of a volume `v` [m³] with net inflow `q_net` [m³/s] and
     /// volume rate `dv_dt` [m³/s].
+    /// d/dp of [`effective_bulk_modulus`](Self::effective_bulk_modulus).
+    #[inline]
+    pub fn effective_bulk_modulus_slope(&self, p: f64) -> f64 {
+        let band = 1e5;
+        let s = (p - self.cavitation_pressure) / band;
+        if s <= 0.0 || s >= 1.0 {
+            0.0
+        } else {
+            self.bulk_modulus * 6.0 * s * (1.0 - s) / band
+        }
+    }
+    /// Partial derivatives of [`pressure_rate`](Self::pressure_rate):
+    /// `(∂/∂q_net, ∂/∂p)` (the bulk modulus switches with the sign of the net flow; its
+    /// jump at zero flow is not differentiated).
+    #[inline]
+    pub fn pressure_rate_slopes(&self, p: f64, v: f64, q_net: f64, dv_dt: f64) -> (f64, f64) {
+        let q = q_net - dv_dt;
+        if q >= 0.0 {
+            (self.bulk_modulus / v, 0.0)
+        } else {
+            (self.effective_bulk_modulus(p) / v, self.effective_bulk_modulus_slope(p) / v * q)
+        }
+    }
     #[inline]
     pub fn pressure_rate(&self, p: f64, v: f64, q_net: f64, dv_dt: f64) -> f64 {
         let q = q_net - dv_dt;

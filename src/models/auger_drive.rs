@@ -18,7 +18,8 @@ use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
-use nalgebra::SVector;
+use crate::components::{smooth_ramp_slope, smooth_unit_slope};
+use nalgebra::{SMatrix, SVector};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -184,6 +185,17 @@ pub struct DriveFlows {
     pub opening: f64,
 }
 
+/// Partial derivatives of the pressure rates ([`AugerDrive::jacobian`]).
+#[derive(Clone, Copy, Debug)]
+pub struct DriveJacobian {
+    /// ∂ṗ/∂p
+    pub dp: SMatrix<f64, 6, 6>,
+    /// ∂ṗ/∂(piston velocity)
+    pub dv: SVector<f64, 6>,
+    /// ∂ṗ/∂(piston position)
+    pub dx: SVector<f64, 6>,
+}
+
 #[derive(Clone, Debug)]
 pub struct AugerDrive {
     pump: FixedPump,
@@ -320,6 +332,92 @@ impl AugerDrive {
         ])
     }
 
+    /// Analytic partial derivatives of [`rhs`](Self::rhs) at time `t` (eq. 16–22
+    /// differentiated flow by flow; no finite differences).
+    pub fn jacobian(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
+        let q = self.flows(t, p, inp);
+        let o = q.opening;
+        let (up, un) = (o.max(0.0), (-o).max(0.0));
+        let orf = &self.valve.orifice;
+        let g_in = orf.flow_slope(self.valve.inlet_area * up, p[0] - p[1]);
+        let g_out = orf.flow_slope(self.valve.outlet_area * up, p[4] - p[5]);
+        let g_pb = orf.flow_slope(self.valve.inlet_area * un, p[0] - p[4]);
+        let g_at = orf.flow_slope(self.valve.outlet_area * un, p[1] - p[5]);
+        let g_leak = 1.0 / self.pump.leakage_resistance;
+        let g_rel = smooth_ramp_slope(p[0] - self.unloading.set_pressure, 1e3) / self.unloading.resistance;
+        let g_cv = smooth_ramp_slope(p[1] - p[2] - self.check.cracking_pressure, 1e3) / self.check.resistance;
+        // counterbalance valve: x(p4 + a·p2)·(p4 − p5)/R − check(p5 → p4)
+        let cbv = &self.cbv;
+        let z = (p[3] + cbv.pilot_ratio * p[1] - cbv.crack_pressure) / cbv.opening_band;
+        let xo = cbv.opening(p[3], p[1]);
+        let dxo = smooth_unit_slope(z, 0.02) / cbv.opening_band;
+        let g_cbck = smooth_ramp_slope(p[4] - p[3] - cbv.check.cracking_pressure, 1e3) / cbv.check.resistance;
+        let d_cbv_p4 = dxo * (p[3] - p[4]) / cbv.resistance + xo / cbv.resistance + g_cbck;
+        let d_cbv_p5 = -xo / cbv.resistance - g_cbck;
+        let d_cbv_p2 = cbv.pilot_ratio * dxo * (p[3] - p[4]) / cbv.resistance;
+        let g_fil = 1.0 / self.filter_resistance;
+        // ∂(net flow into volume i)/∂p_j
+        let mut gq = SMatrix::<f64, 6, 6>::zeros();
+        gq[(0, 0)] = -g_leak - g_rel - g_in - g_pb;
+        gq[(0, 1)] = g_in;
+        gq[(0, 4)] = g_pb;
+        gq[(1, 0)] = g_in;
+        gq[(1, 1)] = -g_in - g_cv - g_at;
+        gq[(1, 2)] = g_cv;
+        gq[(1, 5)] = g_at;
+        gq[(2, 1)] = g_cv;
+        gq[(2, 2)] = -g_cv;
+        gq[(3, 1)] = -d_cbv_p2;
+        gq[(3, 3)] = -d_cbv_p4;
+        gq[(3, 4)] = -d_cbv_p5;
+        gq[(4, 0)] = g_pb;
+        gq[(4, 1)] = d_cbv_p2;
+        gq[(4, 3)] = d_cbv_p4;
+        gq[(4, 4)] = d_cbv_p5 - g_out - g_pb;
+        gq[(4, 5)] = g_out;
+        gq[(5, 1)] = g_at;
+        gq[(5, 4)] = g_out;
+        gq[(5, 5)] = -g_out - g_at - g_fil;
+        let v = inp.velocity;
+        let [v1, v2, v5, v6] = self.pipe_volumes;
+        let a_cap = self.cyl.cap_area();
+        let a_ann = self.cyl.annulus_area();
+        let (vcap, vrod) = (self.cyl.cap_volume(x), self.cyl.rod_volume(x));
+        let vols = [v1, v2, vcap, vrod, v5, v6];
+        let net = [
+            q.pump - q.leakage - q.relief - q.inlet - q.p_to_b,
+            q.inlet - q.check - q.a_to_t,
+            q.check,
+            -q.counterbalance,
+            q.counterbalance - q.outlet + q.p_to_b,
+            q.outlet + q.a_to_t - q.filter,
+        ];
+        let dvdt = [0.0, 0.0, a_cap * v, -a_ann * v, 0.0, 0.0];
+        let mut dp = SMatrix::<f64, 6, 6>::zeros();
+        let mut dv = SVector::<f64, 6>::zeros();
+        let mut dx = SVector::<f64, 6>::zeros();
+        let inside = x > 0.0 && x < self.cyl.stroke;
+        for i in 0..6 {
+            let (a, b) = self.oil.pressure_rate_slopes(p[i], vols[i], net[i], dvdt[i]);
+            for j in 0..6 {
+                dp[(i, j)] = a * gq[(i, j)];
+            }
+            dp[(i, i)] += b;
+            if i == 2 {
+                dv[i] = -a * a_cap;
+                if inside {
+                    dx[i] = -self.oil.pressure_rate(p[i], vols[i], net[i], dvdt[i]) / vcap * a_cap;
+                }
+            } else if i == 3 {
+                dv[i] = a * a_ann;
+                if inside {
+                    dx[i] = self.oil.pressure_rate(p[i], vols[i], net[i], dvdt[i]) / vrod * a_ann;
+                }
+            }
+        }
+        DriveJacobian { dp, dv, dx }
+    }
+
     pub fn force(&self, p: &SVector<f64, 6>, velocity: f64) -> f64 {
         self.cyl.force(p[2], p[3], velocity) // eq. 19
     }
@@ -374,7 +472,14 @@ impl Model for AugerDrive {
             let inp_t = DriveInputs { velocity: inp.velocity + dv * tau, ..inp };
             this.rhs(t, p, &inp_t, inp.position + inp.velocity * tau + 0.5 * dv * tau * tau)
         };
-        let r = solver.integrate(&mut f, time, time + step, &mut p);
+        // Analytic ∂ṗ/∂p; ∂ṗ/∂t (valve ramps, piston motion) by one forward difference.
+        let mut jac = |f: &mut _, t: f64, p: &SVector<f64, 6>, f0: &SVector<f64, 6>, h: f64| {
+            let tau = t - time;
+            let inp_t = DriveInputs { velocity: inp.velocity + dv * tau, ..inp };
+            let j = this.jacobian(t, p, &inp_t, inp.position + inp.velocity * tau + 0.5 * dv * tau * tau);
+            (j.dp, Rosenbrock23::<6>::time_derivative_fd(f, t, p, f0, h))
+        };
+        let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut p);
         self.solver = solver;
         self.p = p;
         let t_end = match &r {

@@ -11,7 +11,7 @@ use crate::components::luffing_boom::{LuffingGeometry, RigidBoom};
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
-use nalgebra::{SVector, Vector2};
+use nalgebra::{SMatrix, SVector, Vector2};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -184,6 +184,30 @@ impl AugerMechanics {
         SVector::<f64, 2>::new(y[1], self.evaluate(y[0], y[1], force).alpha)
     }
 
+    /// Analytic Jacobian of [`rhs`](Self::rhs): `(∂f/∂y, ∂f/∂t)` at `y` under the force
+    /// `force` changing at the rate `dforce` (eq. 6 differentiated: end stops, lever arm
+    /// h(θ), gravity moment; no finite differences).
+    pub fn jacobian(&self, y: &SVector<f64, 2>, force: f64, dforce: f64) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        let (theta, omega) = (y[0], y[1]);
+        let k = self.geo.cylinder(theta);
+        let h = k.lever_arm;
+        let dh = self.geo.lever_arm_slope(theta, &k);
+        let velocity = h * omega;
+        let depth = k.length - self.l_max;
+        let stop_force = -self.stop.force(depth, velocity);
+        let (sk, sc) = self.stop.force_slopes(depth, velocity);
+        let (rk, rc) = self.rest.force_slopes(-theta, -omega);
+        // ∂(stop force)/∂θ, /∂ω (depth' = h, velocity' = h'ω resp. h)
+        let stop_th = -(sk * h + sc * dh * omega);
+        let stop_om = -sc * h;
+        // dM_g/dθ = m g y_G(θ) (M_g = −m g x_G(θ))
+        let dgrav = self.boom.mass * self.boom.gravity * self.boom.cg_world(theta).y;
+        let cyl = force + stop_force;
+        let a_th = (stop_th * h + cyl * dh + dgrav - rk) / self.inertia_a;
+        let a_om = (stop_om * h - rc) / self.inertia_a;
+        (SMatrix::<f64, 2, 2>::new(0.0, 1.0, a_th, a_om), SVector::<f64, 2>::new(0.0, dforce * h / self.inertia_a))
+    }
+
     pub fn state(&self) -> SVector<f64, 2> {
         self.y
     }
@@ -258,8 +282,9 @@ impl Model for AugerMechanics {
         let this = &*self;
         // Force held (zero-order hold) or extrapolated with its derivative from the master.
         let mut f = |t: f64, y: &SVector<f64, 2>| this.rhs(y, force + dforce * (t - time));
+        let mut jac = |_: &mut _, t: f64, y: &SVector<f64, 2>, _: &SVector<f64, 2>, _: f64| this.jacobian(y, force + dforce * (t - time), dforce);
         let mut solver = self.solver.clone();
-        let r = solver.integrate(&mut f, time, time + step, &mut y);
+        let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut y);
         self.solver = solver;
         self.y = y;
         let t_end = match &r {

@@ -48,6 +48,8 @@ pub struct Rosenbrock23<const N: usize> {
     pub n_steps: u64,
     pub n_rejected: u64,
     pub n_rhs: u64,
+    /// Steps with a caller-supplied Jacobian (statistics).
+    pub n_jac_analytic: u64,
 }
 
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
@@ -55,7 +57,7 @@ const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
 impl<const N: usize> Rosenbrock23<N> {
     pub fn new(tol: Tolerances<N>, h_max: f64) -> Self {
-        Rosenbrock23 { tol, h_next: 0.0, h_min: 1e-12, h_max, max_steps: 200_000, n_steps: 0, n_rejected: 0, n_rhs: 0 }
+        Rosenbrock23 { tol, h_next: 0.0, h_min: 1e-12, h_max, max_steps: 200_000, n_steps: 0, n_rejected: 0, n_rhs: 0, n_jac_analytic: 0 }
     }
 
     fn err_norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
@@ -69,10 +71,67 @@ impl<const N: usize> Rosenbrock23<N> {
     }
 
     /// Integrate `y' = f(t, y)` from `t0` to `t1`. On error, `y` holds the state at the
-    /// returned last successful time.
+    /// returned last successful time. The Jacobian is formed by forward differences
+    /// (N + 1 extra evaluations of `f` per step, one of them for ∂f/∂t).
     pub fn integrate<F>(&mut self, f: &mut F, t0: f64, t1: f64, y: &mut SVector<f64, N>) -> Result<(), (SolveError, f64)>
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        let tol = self.tol;
+        let mut jac = |f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64| {
+            let mut j = SMatrix::<f64, N, N>::zeros();
+            for c in 0..N {
+                let dy = 1e-7 * y[c].abs().max(tol.abs[c] / tol.rel.max(1e-14) * 1e-2).max(1e-10);
+                let mut yp = *y;
+                yp[c] += dy;
+                let fp = f(t, &yp);
+                let col = (fp - f0) / dy;
+                j.set_column(c, &col);
+            }
+            (j, Self::time_derivative_fd(f, t, y, f0, h), N as u64 + 1)
+        };
+        self.integrate_core(f, &mut jac, t0, t1, y)
+    }
+
+    /// [`integrate`](Self::integrate) with the Jacobian from the caller:
+    /// `jac(t, y, f(t, y), h)` returns `(∂f/∂y, ∂f/∂t)` at `(t, y)` (`h` is the step about to
+    /// be taken; [`time_derivative_fd`](Self::time_derivative_fd) gives ∂f/∂t by the same
+    /// forward difference as `integrate`). A Jacobian is evaluated once per step, like the
+    /// finite-difference one: the solver keeps no Jacobian between steps, so its state
+    /// remains the state vector and `h_next`.
+    pub fn integrate_with_jacobian<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
+    {
+        let mut j = |f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64| {
+            let (a, b) = jac(f, t, y, f0, h);
+            (a, b, 0)
+        };
+        self.integrate_core_counted(f, &mut j, t0, t1, y, true)
+    }
+
+    /// ∂f/∂t at `(t, y)` by a forward difference (one evaluation of `f`), `f0 = f(t, y)`.
+    pub fn time_derivative_fd<F>(f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64) -> SVector<f64, N>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        let dt = 1e-7 * t.abs().max(h).max(1e-9);
+        (f(t + dt, y) - f0) / dt
+    }
+
+    fn integrate_core<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>, u64),
+    {
+        self.integrate_core_counted(f, jac, t0, t1, y, false)
+    }
+
+    fn integrate_core_counted<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, analytic: bool) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>, u64),
     {
         let mut t = t0;
         let span = t1 - t0;
@@ -101,19 +160,12 @@ impl<const N: usize> Rosenbrock23<N> {
             if steps > self.max_steps {
                 return Err((SolveError::TooManySteps { time: t, steps: self.max_steps }, t));
             }
-            // Jacobian by forward differences, and df/dt.
-            let mut jac = SMatrix::<f64, N, N>::zeros();
-            for j in 0..N {
-                let dy = 1e-7 * y[j].abs().max(self.tol.abs[j] / self.tol.rel.max(1e-14) * 1e-2).max(1e-10);
-                let mut yp = *y;
-                yp[j] += dy;
-                let fp = f(t, &yp);
-                let col = (fp - f0) / dy;
-                jac.set_column(j, &col);
+            // Jacobian and df/dt (forward differences, or the caller's).
+            let (jac, ft, n_f) = jac(f, t, y, &f0, h_try);
+            self.n_rhs += n_f;
+            if analytic {
+                self.n_jac_analytic += 1;
             }
-            let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
-            let ft = (f(t + dt, y) - f0) / dt;
-            self.n_rhs += N as u64 + 1;
 
             let w = SMatrix::<f64, N, N>::identity() - jac * (h_try * D);
             let lu = Lu::new(w);

@@ -1,0 +1,131 @@
+//! The analytic Jacobians of the seed-003 FMUs (used by their Rosenbrock integrators instead
+//! of finite differences) agree with central differences of the right-hand sides, over
+//! states that exercise every branch: transport rest and cylinder end stop in contact,
+//! relief / check / counterbalance valves inside their smoothing bands, orifices in their
+//! laminar region, a chamber near cavitation with outflow, valve reversed (negative command).
+
+use crane_fmu::fmi::model::Values;
+use crane_fmu::models::auger_drive::{self, AugerDrive, DriveInputs};
+use crane_fmu::models::auger_mechanics::{self, AugerMechanics};
+use nalgebra::SVector;
+
+/// Entrywise |a − fd| ≤ rel·(|fd| + scale_i), `scale_i` = largest |entry| of row i.
+fn assert_close(name: &str, a: &[f64], fd: &[f64], n_cols: usize, rel: f64) {
+    for (i, (ra, rf)) in a.chunks(n_cols).zip(fd.chunks(n_cols)).enumerate() {
+        let scale = rf.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for j in 0..n_cols {
+            assert!((ra[j] - rf[j]).abs() <= rel * (rf[j].abs() + scale) + 1e-300, "{}: entry ({}, {}) analytic {:e} vs finite difference {:e} (row scale {:e})", name, i, j, ra[j], rf[j], scale);
+        }
+    }
+}
+
+#[test]
+fn mechanics_jacobian_matches_central_differences() {
+    let m = AugerMechanics::new(&Values::from_table(auger_mechanics::VARIABLES)).unwrap();
+    let l_max = m.retracted_length() + 2.25;
+    let theta_stop = m.geometry().angle_for_length(l_max + 2e-4); // 0.2 mm into the end stop
+    let cases = [
+        (-1e-5, -0.002, 1.0e5),   // on the transport rest, moving down
+        (0.3, 0.02, 2.9e5),       // lifting
+        (1.2, -0.01, 2.0e5),      // high, lowering
+        (theta_stop, 0.001, 3.0e5), // in the cylinder end stop
+    ];
+    let mut seen_rest = false;
+    let mut seen_stop = false;
+    for (th, om, force) in cases {
+        let y = SVector::<f64, 2>::new(th, om);
+        let (ja, ft) = m.jacobian(&y, force, 1e4);
+        let mut fd = [0.0; 4];
+        for j in 0..2 {
+            let d = if j == 0 { 1e-7 * th.abs().max(1e-4) } else { 1e-6 * om.abs().max(1e-3) };
+            let (mut yp, mut ym) = (y, y);
+            yp[j] += d;
+            ym[j] -= d;
+            let c = (m.rhs(&yp, force) - m.rhs(&ym, force)) / (2.0 * d);
+            fd[j] = c[0];
+            fd[2 + j] = c[1];
+        }
+        let a = [ja[(0, 0)], ja[(0, 1)], ja[(1, 0)], ja[(1, 1)]];
+        assert_close(&format!("mechanics at theta = {}", th), &a, &fd, 2, 1e-5);
+        // ∂f/∂t from the force ramp: dα/dF · dF/dt
+        let df = (m.rhs(&y, force + 1.0)[1] - m.rhs(&y, force - 1.0)[1]) / 2.0;
+        assert!((ft[1] - df * 1e4).abs() <= 1e-6 * (df * 1e4).abs(), "{} vs {}", ft[1], df * 1e4);
+        seen_rest |= ja[(1, 1)] < -100.0; // rest damping: −c_rest/J_A ≈ −170 1/s
+        seen_stop |= th == theta_stop && ja[(1, 0)] < -1e3; // end-stop stiffness k·h²/J_A
+    }
+    assert!(seen_rest && seen_stop, "the cases must reach the rest and the end stop contacts");
+}
+
+#[test]
+fn drive_jacobian_matches_central_differences() {
+    let dvals = Values::from_table(auger_drive::VARIABLES);
+    let d = AugerDrive::new(&dvals).unwrap();
+    let bar = 1e5;
+    // (t, pressures [Pa], velocity, position, command)
+    let cases: [(f64, [f64; 6], f64, f64, f64); 6] = [
+        (5.0, [120.0 * bar, 119.0 * bar, 118.0 * bar, 20.0 * bar, 3.0 * bar, 2.0 * bar], 0.008, 0.5, 1.0),     // lifting, CBV open by pilot
+        (1.0, [250.0 * bar + 300.0, 100.0 * bar, 99.0 * bar + 500.0, 30.0 * bar, 1.0 * bar, 0.5 * bar], 0.001, 0.2, 1.0), // relief band, check band, opening ramp
+        (5.0, [10.0 * bar, 10.0 * bar + 3e3, 5.0 * bar, 34.0 * bar, 0.5 * bar, 0.5 * bar - 2e3], 0.0, 1.0, 1.0), // laminar orifices, CBV band
+        (5.0, [50.0 * bar, 40.0 * bar, -0.6 * bar, 10.0 * bar, 2.0 * bar, 1.0 * bar], 0.02, 1.5, 1.0),     // cap chamber near cavitation, outflow
+        (5.0, [80.0 * bar, 5.0 * bar, 6.0 * bar, 40.0 * bar, 60.0 * bar, 1.0 * bar], -0.01, 1.0, -0.7),  // reversed valve
+        (5.0, [80.0 * bar, 79.0 * bar, 78.0 * bar, 3.0 * bar, 2.0 * bar, 1.0 * bar], 0.004, 2.0, 0.4),   // part opening
+    ];
+    for (k, (t, pa, v, x, u)) in cases.iter().enumerate() {
+        let p = SVector::<f64, 6>::from(*pa);
+        let inp = DriveInputs { velocity: *v, position: *x, command: *u };
+        let j = d.jacobian(*t, &p, &inp, *x);
+        let mut fd = [0.0; 36];
+        let mut an = [0.0; 36];
+        for c in 0..6 {
+            let h = 1e-6 * p[c].abs().max(1e3);
+            let (mut pp, mut pm) = (p, p);
+            pp[c] += h;
+            pm[c] -= h;
+            let col = (d.rhs(*t, &pp, &inp, *x) - d.rhs(*t, &pm, &inp, *x)) / (2.0 * h);
+            for r in 0..6 {
+                fd[r * 6 + c] = col[r];
+                an[r * 6 + c] = j.dp[(r, c)];
+            }
+        }
+        assert_close(&format!("drive case {} dp", k), &an, &fd, 6, 1e-5);
+        // velocity and position columns
+        let hv = 1e-7;
+        let iv = |dv: f64| DriveInputs { velocity: v + dv, ..inp };
+        let cv = (d.rhs(*t, &p, &iv(hv), *x) - d.rhs(*t, &p, &iv(-hv), *x)) / (2.0 * hv);
+        let hx = 1e-7;
+        let cx = (d.rhs(*t, &p, &inp, x + hx) - d.rhs(*t, &p, &inp, x - hx)) / (2.0 * hx);
+        assert_close(&format!("drive case {} dv", k), j.dv.as_slice(), cv.as_slice(), 1, 1e-5);
+        assert_close(&format!("drive case {} dx", k), j.dx.as_slice(), cx.as_slice(), 1, 1e-5);
+    }
+}
+
+#[test]
+fn monolithic_reference_jacobian_matches_central_differences() {
+    use crane_fmu::reference::{Seed003System, State};
+    let mech = AugerMechanics::new(&Values::from_table(auger_mechanics::VARIABLES)).unwrap();
+    let drive = AugerDrive::new(&Values::from_table(auger_drive::VARIABLES)).unwrap();
+    let l_min = mech.retracted_length();
+    let sys = Seed003System { mech, drive, l_min, command: 1.0 };
+    let bar = 1e5;
+    for (t, y) in [
+        (5.0, [0.4, 0.012, 120.0 * bar, 119.0 * bar, 118.0 * bar, 20.0 * bar, 3.0 * bar, 2.0 * bar]),
+        (1.0, [-1e-5, -0.001, 90.0 * bar, 80.0 * bar, 70.0 * bar, 34.0 * bar, 1.0 * bar, 0.5 * bar]),
+    ] {
+        let y = State::from(y);
+        let j = sys.jacobian(t, &y);
+        let mut an = [0.0; 64];
+        let mut fd = [0.0; 64];
+        for c in 0..8 {
+            let h = if c < 2 { 1e-7 * y[c].abs().max(1e-3) } else { 1e-6 * y[c].abs().max(1e3) };
+            let (mut yp, mut ym) = (y, y);
+            yp[c] += h;
+            ym[c] -= h;
+            let col = (sys.rhs(t, &yp) - sys.rhs(t, &ym)) / (2.0 * h);
+            for r in 0..8 {
+                fd[r * 8 + c] = col[r];
+                an[r * 8 + c] = j[(r, c)];
+            }
+        }
+        assert_close(&format!("reference at t = {}", t), &an, &fd, 8, 1e-5);
+    }
+}
