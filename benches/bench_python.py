@@ -199,23 +199,55 @@ def part_b(quick):
 # ---------------------------------------------------------------------------------------------
 # (c) co-simulation real-time factor
 # ---------------------------------------------------------------------------------------------
+# every seed system: (mechanics, drive, simulated span [s]); spans shorter than the native
+# benchmark's where fmpy is slow, the real-time factor is per simulated second anyway
+PAIRS = [("AugerLuffingMechanics", "AugerLuffingDrive", 30.0),
+         ("CraneLuffingMechanics", "CraneLuffingDrive", 2.0),
+         ("SlewingCraneMechanics", "SlewingCraneDrive", 2.0),
+         ("PileLuffingMechanics", "PileLuffingDrive", 10.0)]
+
+
 def part_c(quick):
-    stop = 30.0
     out = []
-    for step in (1e-3, 1e-2):
-        mech = cm.Slave(cm.fmu_path("AugerLuffingMechanics"), "mechanics")
-        drive = cm.Slave(cm.fmu_path("AugerLuffingDrive"), "drive")
-        try:
-            t0 = time.perf_counter()
-            res = cm.cosimulate(mech, drive, stop, step, scheme="gauss-seidel", record_every=0.1)
-            wall = time.perf_counter() - t0
-        finally:
-            mech.free()
-            drive.free()
-        n = int(round(stop / step))
-        out.append(dict(step=step, wall=wall, rtf=stop / wall, us_per_step=wall / n * 1e6, n=n,
-                        angle_end=float(res["boom.angle"][-1])))
+    for mname, dname, stop in PAIRS:
+        if not (os.path.exists(cm.fmu_path(mname)) and os.path.exists(cm.fmu_path(dname))):
+            continue
+        stop = stop * (0.2 if quick else 1.0)
+        for step in (1e-3, 1e-2):
+            mech = cm.Slave(cm.fmu_path(mname), "mechanics")
+            drive = cm.Slave(cm.fmu_path(dname), "drive")
+            try:
+                t0 = time.perf_counter()
+                try:
+                    cm.cosimulate(mech, drive, stop, step, scheme="gauss-seidel", record_every=0.1)
+                    ok = True
+                except Exception as e:  # noqa: BLE001
+                    print(f"  {mname} + {dname} at {step:g} s failed: {e}")
+                    ok = False
+                wall = time.perf_counter() - t0
+            finally:
+                mech.free()
+                drive.free()
+            n = int(round(stop / step))
+            out.append(dict(pair=f"{mname} + {dname}", stop=stop, step=step, wall=wall, ok=ok,
+                            rtf=stop / wall if ok else math.nan, us_per_step=wall / n * 1e6, n=n))
     return out
+
+
+def write_summary(path, a, b, c):
+    """Key/value lines read by `cargo run --release --bin bench` (merged into docs/benchmarks.md)."""
+    L = [f"pass_us {b['pass_us']:.6g}"]
+    for r in b["rows"]:
+        L.append(f"fmpy_step {r['name']} {r['us']:.6g}")
+    for r in c:
+        L.append(f"fmpy_rtf {r['pair'].replace(' + ', '+')} {r['step']:g} {r['rtf']:.6g} {r['stop']:g}")
+    rust = a["rust"]
+    L.append(f"rust_ref {rust['wall_printed']:.6g} {rust['rtol']:g} {rust['err']['angle']:.3g} {rust['err']['p3']:.3g}")
+    for m, r in a["chosen"].items():
+        e = r["err"]
+        L.append(f"scipy {m} {r['rtol']:g} {r['wall_best']:.6g} {e['angle']:.3g} {e['p3']:.3g}")
+    with open(path, "w") as f:
+        f.write("\n".join(L) + "\n")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -279,13 +311,14 @@ def fmt_tables(a, b, c):
     L.append(f"| PassThrough | {b['pass_n']} | {b['pass_us']:.2f} | 1.0 | 0 |")
     for r in b["rows"]:
         L.append(f"| {r['name']} | {r['n']} | {r['us']:.2f} | {r['us'] / b['pass_us']:.1f} | {r['us'] - b['pass_us']:.2f} |")
-    L.append("\n### (c) Seed-003 co-simulation through `python/cranemaster.py cosimulate` (Gauss-Seidel), 0-30 s\n")
-    L.append("AugerLuffingMechanics + AugerLuffingDrive, all outputs recorded every 0.1 s; real-time factor "
+    L.append("\n### (c) Two-FMU co-simulations through `python/cranemaster.py cosimulate` (Gauss-Seidel)\n")
+    L.append("Every seed system from t = 0, all outputs recorded every 0.1 s; real-time factor "
              "= simulated time / wall time (> 1: faster than real time).\n")
-    L.append("| communication step | steps | wall [s] | real-time factor | µs per communication step |")
-    L.append("|---|---|---|---|---|")
+    L.append("| system | communication step | simulated [s] | steps | wall [s] | real-time factor | µs per communication step |")
+    L.append("|---|---|---|---|---|---|---|")
     for r in c:
-        L.append(f"| {r['step'] * 1e3:g} ms | {r['n']} | {r['wall']:.2f} | {r['rtf']:.1f} | {r['us_per_step']:.1f} |")
+        rtf = f"{r['rtf']:.1f}" if r["ok"] else "failed"
+        L.append(f"| {r['pair']} | {r['step'] * 1e3:g} ms | {r['stop']:g} | {r['n']} | {r['wall']:.2f} | {rtf} | {r['us_per_step']:.1f} |")
     return "\n".join(L) + "\n"
 
 
@@ -293,6 +326,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="fewer repeats and steps")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "benchmarks_python.md"))
+    ap.add_argument("--summary", help="also write key/value lines for the Rust bench (bin bench)")
     args = ap.parse_args()
     t_start = time.perf_counter()
     print("(a) SciPy vs reference ...", flush=True)
@@ -302,6 +336,8 @@ def main():
     print("(c) co-simulation ...", flush=True)
     c = part_c(args.quick)
     tables = fmt_tables(a, b, c)
+    if args.summary:
+        write_summary(args.summary, a, b, c)
     import fmpy
     import scipy
     head = [

@@ -159,14 +159,19 @@ impl Seed003System {
 
     /// Right-hand side of the monolithic ODE at time `t`.
     pub fn rhs(&self, t: f64, y: &State) -> State {
-        let c = self.coupled(y);
+        // The quantities of `coupled`, with the cylinder kinematics evaluated once.
+        let (theta, omega) = (y[0], y[1]);
+        let k = self.mech.geometry().cylinder(theta);
+        let velocity = k.lever_arm * omega;
+        let position = k.length - self.l_min;
         let p = Self::pressures(y);
-        let mech = self.mech.rhs(&Vector2::new(y[0], y[1]), c.force);
-        let inp = DriveInputs { velocity: c.velocity, position: c.position, command: self.command };
-        let dp = self.drive.rhs(t, &p, &inp, c.position);
+        let force = self.drive.force(&p, velocity);
+        let alpha = self.mech.alpha_with(theta, omega, force, &k);
+        let inp = DriveInputs { velocity, position, command: self.command };
+        let dp = self.drive.rhs(t, &p, &inp, position);
         let mut out = State::zeros();
-        out[0] = mech[0];
-        out[1] = mech[1];
+        out[0] = omega;
+        out[1] = alpha;
         for i in 0..6 {
             out[2 + i] = dp[i];
         }
@@ -182,14 +187,16 @@ impl Seed003System {
         let k = geo.cylinder(theta);
         let h = k.lever_arm;
         let dh = geo.lever_arm_slope(theta, &k);
-        let c = self.coupled(y);
+        let velocity = h * omega;
+        let position = k.length - self.l_min;
+        let force = self.drive.force(&Self::pressures(y), velocity);
         let cyl = self.drive.cylinder();
         // mechanics at fixed force; ∂α/∂F from the force-rate column (dF/dt = 1)
-        let (jm, d_alpha_df) = self.mech.jacobian(&Vector2::new(theta, omega), c.force, 1.0);
+        let (jm, d_alpha_df) = self.mech.jacobian(&Vector2::new(theta, omega), force, 1.0);
         let a_f = d_alpha_df[1];
         let (f_th, f_om) = (-cyl.friction * dh * omega, -cyl.friction * h);
-        let inp = DriveInputs { velocity: c.velocity, position: c.position, command: self.command };
-        let jd = self.drive.jacobian(t, &Self::pressures(y), &inp, c.position);
+        let inp = DriveInputs { velocity, position, command: self.command };
+        let jd = self.drive.jacobian(t, &Self::pressures(y), &inp, position);
         let mut j = SMatrix::<f64, 8, 8>::zeros();
         j[(0, 1)] = 1.0;
         j[(1, 0)] = jm[(1, 0)] + a_f * f_th;

@@ -1,18 +1,145 @@
-//! `cargo run --release --bin bench [-- --quick]`: the benchmark table (docs/benchmarks.md).
+//! `cargo run --release --bin bench [-- --quick] [--no-python]`: the benchmark table
+//! (docs/benchmarks.md).
 //!
 //! Every figure is a ratio or a cost measured in this one run on the same machine:
 //! 1. µs per fmi2DoStep at 1 ms of every FMU in dist/ against the pass-through FMU, through the
-//!    native master (`fmi` import API);
-//! 2. real-time factor of each two-FMU co-simulation at 1 ms and 10 ms (Gauss-Seidel, native);
+//!    native master (`fmi` import API) and through fmpy;
+//! 2. real-time factor of each two-FMU co-simulation at 1 ms and 10 ms (Gauss-Seidel), native
+//!    and fmpy master (plus the seed-003 pair at 20 ms, the largest step of the coupling
+//!    study's 1 % accuracy);
+//! 3. the monolithic SciPy script (benches/seed003_scipy.py) against the crate's monolithic
+//!    reference at equal accuracy;
 //! 4. cost per simulated second of the flexible-boom mechanics against the element count;
-//! 5. resident memory per instance.
-//! (Part 3, the SciPy comparison, and the fmpy column are `python3 benches/bench_python.py`.)
+//! 5. heap allocations per fmi2DoStep (counting global allocator of this binary, FMUs run
+//!    in-process through the crate's FMI layer) and resident memory per instance;
+//! and the issue's targets, met or not, from these figures.
+//! The fmpy and SciPy figures come from `python3 benches/bench_python.py --summary FILE`, run
+//! by this binary in the same run (skip with `--no-python`); it also writes
+//! docs/benchmarks_python.md with the details.
 
+use crane_fmu::fmi::instance::{Instance, Logger, Status};
+use crane_fmu::fmi::vars::Causality;
 use crane_fmu::master::{Pair, Unit};
-use fmi::fmi2::instance::{CoSimulation, Common};
 use crane_fmu::models::ALL;
+use fmi::fmi2::instance::{CoSimulation, Common};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::collections::HashMap;
 use std::fmt::Write as _;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
+
+/// Counting allocator (part 5): sees the allocations of the FMUs run in-process.
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+static BYTES: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(l.size(), Ordering::Relaxed);
+        System.alloc(l)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(n, Ordering::Relaxed);
+        System.realloc(p, l, n)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations and bytes per fmi2DoStep of one FMU in steady operation (in-process instance,
+/// same inputs as tests/alloc.rs: 200 steps to settle, then 1000 counted).
+fn allocations_per_step(info: &'static crane_fmu::fmi::model::ModelInfo) -> (f64, f64) {
+    let mut i = Instance::new(info, "alloc", Logger::Rust(Box::new(|_, _, _| {})), false).unwrap();
+    i.setup_experiment(None, 0.0, None);
+    i.enter_initialization_mode();
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    for (n, x) in [("cylinder.force", 3.0e5), ("cylinder.velocity", 0.005), ("motor.speed", 10.0), ("motor.torque", 50.0)] {
+        if let Some(v) = info.var_by_name(n).filter(|v| v.causality == Causality::Input) {
+            i.set_real(&[v.vr], &[x]);
+        }
+    }
+    let mut t = 0.0;
+    for _ in 0..200 {
+        if i.do_step(t, 1e-3) != Status::Ok {
+            return (f64::NAN, f64::NAN);
+        }
+        t += 1e-3;
+    }
+    let (a0, b0) = (ALLOCS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+    let n = 1000;
+    for _ in 0..n {
+        if i.do_step(t, 1e-3) != Status::Ok {
+            return (f64::NAN, f64::NAN);
+        }
+        t += 1e-3;
+    }
+    let (a1, b1) = (ALLOCS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+    ((a1 - a0) as f64 / n as f64, (b1 - b0) as f64 / n as f64)
+}
+
+/// Key/value lines of `benches/bench_python.py --summary`.
+#[derive(Default)]
+struct PySummary {
+    pass_us: Option<f64>,
+    step_us: HashMap<String, f64>,
+    /// (pair "M+D", step) → (real-time factor, simulated span)
+    rtf: HashMap<(String, String), (f64, f64)>,
+    /// Rust reference: wall, rtol, max angle error, max cap-pressure error
+    rust_ref: Option<[f64; 4]>,
+    /// SciPy method → rtol, wall, max angle error, max cap-pressure error
+    scipy: Vec<(String, [f64; 4])>,
+}
+
+fn run_python(quick: bool) -> Option<PySummary> {
+    let path = std::env::temp_dir().join(format!("bench_python_summary_{}.txt", std::process::id()));
+    let mut cmd = std::process::Command::new("python3");
+    cmd.arg("benches/bench_python.py").arg("--summary").arg(&path);
+    if quick {
+        cmd.arg("--quick").arg("--out").arg(std::env::temp_dir().join("benchmarks_python_quick.md"));
+    }
+    eprintln!("running python3 benches/bench_python.py (fmpy and SciPy figures) ...");
+    match cmd.status() {
+        Ok(s) if s.success() => {}
+        other => {
+            eprintln!("bench_python.py failed ({:?}): fmpy and SciPy columns left empty", other);
+            return None;
+        }
+    }
+    let text = std::fs::read_to_string(&path).ok()?;
+    let _ = std::fs::remove_file(&path);
+    let mut s = PySummary::default();
+    for line in text.lines() {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        let num = |i: usize| w.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        match w.first().copied() {
+            Some("pass_us") => s.pass_us = Some(num(1)),
+            Some("fmpy_step") => {
+                s.step_us.insert(w[1].to_string(), num(2));
+            }
+            Some("fmpy_rtf") => {
+                s.rtf.insert((w[1].to_string(), w[2].to_string()), (num(3), num(4)));
+            }
+            Some("rust_ref") => s.rust_ref = Some([num(1), num(2), num(3), num(4)]),
+            Some("scipy") => s.scipy.push((w[1].to_string(), [num(2), num(3), num(4), num(5)])),
+            _ => {}
+        }
+    }
+    Some(s)
+}
+
+fn fmt_opt(x: Option<f64>, digits: usize) -> String {
+    match x {
+        Some(v) if v.is_finite() => format!("{:.*}", digits, v),
+        Some(_) => "failed".into(),
+        None => "–".into(),
+    }
+}
 
 fn dist(name: &str) -> String {
     format!("dist/{}.fmu", name)
@@ -54,31 +181,42 @@ fn rss_kb() -> f64 {
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    let no_python = std::env::args().any(|a| a == "--no-python");
     let scale = if quick { 0.1 } else { 1.0 };
+    let wall_total = Instant::now();
     let mut md = String::new();
-    writeln!(md, "# Benchmarks\n\n`cargo run --release --bin bench` (native master on the `fmi` crate's import API), one run on this machine (2 cores, shared: figures are ratios within the run). Python columns: `python3 benches/bench_python.py`.\n").unwrap();
+    writeln!(md, "# Benchmarks\n\n`cargo run --release --bin bench` (release build; native master on the `fmi` crate's import API, and `python3 benches/bench_python.py` for the fmpy and SciPy columns, run by the same command). **One run on a shared 2-core machine loaded by other jobs: absolute times move from run to run; the figures that carry over are the ratios within this run.** Details of the Python side: [benchmarks_python.md](benchmarks_python.md).\n").unwrap();
 
-    // 1. per-step cost against the floor
+    // 1. per-step cost against the floor (native)
     let n_for = |name: &str| -> usize {
         let heavy = name.contains("Mechanics") && !name.starts_with("Auger");
         ((if heavy { 2_000.0 } else { 20_000.0 }) * scale) as usize
     };
     let floor = per_step("PassThrough", (200_000.0 * scale) as usize, &[]);
-    writeln!(md, "## 1. Cost per fmi2DoStep at 1 ms (native master)\n\n| FMU | µs per doStep | ratio to pass-through |\n|---|---:|---:|").unwrap();
-    writeln!(md, "| PassThrough | {:.3} | 1.0 |", floor).unwrap();
     let mut costs = Vec::new();
     for m in ALL.iter().filter(|m| m.model_name != "PassThrough") {
         let c = per_step(m.model_name, n_for(m.model_name), &[]);
         costs.push((m.model_name, c));
-        writeln!(md, "| {} | {:.2} | {:.0} |", m.model_name, c, c / floor).unwrap();
     }
 
-    // 2. real-time factors of the two-FMU co-simulations
-    writeln!(md, "\n## 2. Real-time factor of the two-FMU co-simulations (native master, Gauss-Seidel)\n\n| system | step | simulated | wall [s] | real-time factor |\n|---|---:|---:|---:|---:|").unwrap();
-    for (m, d, span) in [("AugerLuffingMechanics", "AugerLuffingDrive", 300.0), ("CraneLuffingMechanics", "CraneLuffingDrive", 10.0), ("SlewingCraneMechanics", "SlewingCraneDrive", 10.0)] {
-        for h in [1e-3f64, 1e-2] {
+    // 2. real-time factors (native)
+    let pairs = [
+        ("AugerLuffingMechanics", "AugerLuffingDrive", 300.0, &[1e-3, 1e-2, 2e-2][..]),
+        ("CraneLuffingMechanics", "CraneLuffingDrive", 10.0, &[1e-3, 1e-2][..]),
+        ("SlewingCraneMechanics", "SlewingCraneDrive", 10.0, &[1e-3, 1e-2][..]),
+        ("PileLuffingMechanics", "PileLuffingDrive", 30.0, &[1e-3, 1e-2][..]),
+    ];
+    let mut rtfs = Vec::new();
+    for (m, d, span, steps) in pairs {
+        for &h in steps {
             let span: f64 = span * scale;
-            let mut p = Pair::load(&dist(m), &dist(d)).unwrap();
+            let mut p = match Pair::load(&dist(m), &dist(d)) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("{} + {}: {}", m, d, e);
+                    continue;
+                }
+            };
             p.initialize();
             let n = (span / h).round() as usize;
             let w = Instant::now();
@@ -90,26 +228,24 @@ fn main() {
                 }
             }
             let el = w.elapsed().as_secs_f64();
-            writeln!(md, "| {} + {} | {} ms | {} s | {:.3} | {} |", m, d, h * 1e3, span, el, if ok { format!("{:.0}", span / el) } else { "failed".into() }).unwrap();
+            rtfs.push((m, d, h, span, el, if ok { Some(span / el) } else { None }));
         }
     }
 
     // 4. scaling with the element count
-    writeln!(md, "\n## 4. Flexible-boom mechanics: cost per simulated second against the element count\n\n| FMU | elements | µs per doStep (1 ms) | s per simulated s |\n|---|---:|---:|---:|").unwrap();
+    let mut scaling = Vec::new();
     for name in ["CraneLuffingMechanics", "SlewingCraneMechanics"] {
         let mut pts = Vec::new();
         for ne in [4usize, 8, 16, 32] {
             let c = per_step_with_elements(name, ne, ((if ne >= 32 { 300.0 } else { 1000.0 }) * scale) as usize);
             pts.push((ne as f64, c));
-            writeln!(md, "| {} | {} | {:.1} | {:.3} |", name, ne, c, c * 1e-6 * 1000.0).unwrap();
         }
-        let (n0, c0) = pts[0];
-        let (n1, c1) = pts[pts.len() - 1];
-        writeln!(md, "| {} | fitted exponent (4 → {}) | {:.2} | |", name, n1, (c1 / c0).ln() / (n1 / n0).ln()).unwrap();
+        scaling.push((name, pts));
     }
 
-    // 5. memory per instance
-    writeln!(md, "\n## 5. Memory\n\nAllocations inside fmi2DoStep: `cargo test --release --test alloc -- --nocapture` (0 for the seed-003 and drive FMUs).\n\n| FMU | resident memory per instance [kB] |\n|---|---:|").unwrap();
+    // 5. allocations (in-process) and memory per instance
+    let allocs: Vec<(&str, (f64, f64))> = ALL.iter().map(|m| (m.model_name, allocations_per_step(m))).collect();
+    let mut rss = Vec::new();
     for m in ALL.iter() {
         let r0 = rss_kb();
         let mut keep = Vec::new();
@@ -120,16 +256,94 @@ fn main() {
             u.inst.exit_initialization_mode().unwrap();
             keep.push(u);
         }
-        let r1 = rss_kb();
-        writeln!(md, "| {} | {:.0} (incl. the importer's unzip and library) |", m.model_name, (r1 - r0) / 20.0).unwrap();
+        rss.push((m.model_name, (rss_kb() - r0) / 20.0));
     }
+
+    // fmpy and SciPy (same run)
+    let py = if no_python { None } else { run_python(quick) };
+    let py_ref = py.as_ref();
+
+    writeln!(md, "## 1. Cost per fmi2DoStep at 1 ms\n\nEach FMU alone, stepped at 1 ms with plausible constant inputs (native: after {} warm-up steps; fmpy: `FMU2Slave.doStep` with the inputs at their start values, PassThrough measured interleaved, median). Ratio = cost / PassThrough's in the same master.\n\n| FMU | native µs per doStep | native ratio | fmpy µs per doStep | fmpy ratio |\n|---|---:|---:|---:|---:|", 1000.0 * scale).unwrap();
+    let pass_py = py_ref.and_then(|p| p.pass_us);
+    writeln!(md, "| PassThrough | {:.3} | 1.0 | {} | 1.0 |", floor, fmt_opt(pass_py, 2)).unwrap();
+    for (name, c) in &costs {
+        let f = py_ref.and_then(|p| p.step_us.get(*name).copied());
+        let fr = match (f, pass_py) {
+            (Some(a), Some(b)) => Some(a / b),
+            _ => None,
+        };
+        writeln!(md, "| {} | {:.3} | {:.1} | {} | {} |", name, c, c / floor, fmt_opt(f, 2), fmt_opt(fr, 1)).unwrap();
+    }
+
+    writeln!(md, "\n## 2. Real-time factor of the two-FMU co-simulations (Gauss-Seidel, mechanics first)\n\nFrom t = 0 of each seed scenario (FMU start values). Native: this binary's master (`crane_fmu::master::Pair`, value references resolved once); fmpy: `python/cranemaster.py cosimulate` recording every 0.1 s (shorter spans, see benchmarks_python.md). 20 ms is the largest step at which the coupling study (docs/coupling_study.md) keeps the seed-003 metrics within 1 %.\n\n| system | step | native: simulated [s] | native wall [s] | native real-time factor | fmpy: simulated [s] | fmpy real-time factor |\n|---|---:|---:|---:|---:|---:|---:|").unwrap();
+    for (m, d, h, span, el, rtf) in &rtfs {
+        let key = (format!("{}+{}", m, d), format!("{}", h));
+        let f = py_ref.and_then(|p| p.rtf.get(&key).copied());
+        writeln!(md, "| {} + {} | {} ms | {} | {:.3} | {} | {} | {} |", m, d, h * 1e3, span, el, rtf.map(|r| format!("{:.0}", r)).unwrap_or("failed".into()), f.map(|x| format!("{}", x.1)).unwrap_or("–".into()), f.map(|x| fmt_opt(Some(x.0), 0)).unwrap_or("–".into())).unwrap();
+    }
+
+    writeln!(md, "\n## 3. Against what a user would write instead: SciPy vs the crate's monolithic reference (seed 003, 0–300 s)\n\nBoth are compared with the crate's tight reference (rtol 1e-9) on the 0.01 s output grid. The Rust reference (`reference` binary, Rosenbrock23 with the analytic Jacobian) runs at rtol 1e-6; the SciPy script's rtol is the loosest of a scan whose max |Δθ| and max |Δp_cap| are both no larger than the Rust reference's (equal accuracy). Wall times: Rust as printed by the binary (integration, best of 5), SciPy best of 3 including the dense-output fill of the grid.\n\n| program | rtol | wall [s] | max \\|Δθ\\| [rad] | max \\|Δp_cap\\| [MPa] | wall / Rust |\n|---|---:|---:|---:|---:|---:|").unwrap();
+    let mut scipy_best: Option<f64> = None;
+    let mut ref_wall: Option<f64> = None;
+    if let Some(p) = py_ref {
+        if let Some(r) = p.rust_ref {
+            ref_wall = Some(r[0]);
+            writeln!(md, "| Rust `reference` | {:e} | {:.3} | {:.2e} | {:.2e} | 1 |", r[1], r[0], r[2], r[3] / 1e6).unwrap();
+            for (m, x) in &p.scipy {
+                scipy_best = Some(scipy_best.map_or(x[1], |b: f64| b.min(x[1])));
+                writeln!(md, "| SciPy solve_ivp {} | {:e} | {:.3} | {:.2e} | {:.2e} | {:.1}× |", m, x[0], x[1], x[2], x[3] / 1e6, x[1] / r[0]).unwrap();
+            }
+        }
+    } else {
+        writeln!(md, "| (not run: --no-python) | | | | | |").unwrap();
+    }
+
+    writeln!(md, "\n## 4. Flexible-boom mechanics: cost per simulated second against the element count\n\n| FMU | elements | µs per doStep (1 ms) | s per simulated s |\n|---|---:|---:|---:|").unwrap();
+    for (name, pts) in &scaling {
+        for (ne, c) in pts {
+            writeln!(md, "| {} | {} | {:.1} | {:.3} |", name, ne, c, c * 1e-6 * 1000.0).unwrap();
+        }
+        let (n0, c0) = pts[0];
+        let (n1, c1) = pts[pts.len() - 1];
+        writeln!(md, "| {} | fitted exponent (4 → {}) | {:.2} | |", name, n1, (c1 / c0).ln() / (n1 / n0).ln()).unwrap();
+    }
+
+    writeln!(md, "\n## 5. Memory and allocation\n\nHeap allocations inside fmi2DoStep in steady operation: this binary's counting global allocator around 1000 doSteps of 1 ms of each FMU run in-process through the crate's FMI layer (the same code as the .so; inputs as in tests/alloc.rs, which asserts the zeros). Resident memory: growth of VmRSS per instance over 20 instances loaded through the `fmi` importer (includes its unzip directory and the loaded library).\n\n| FMU | allocations per doStep | bytes per doStep | resident memory per instance [kB] |\n|---|---:|---:|---:|").unwrap();
+    for ((name, (a, b)), (_, r)) in allocs.iter().zip(&rss) {
+        writeln!(md, "| {} | {:.2} | {:.0} | {:.0} |", name, a, b, r).unwrap();
+    }
+
+    // Targets
+    writeln!(md, "\n## Targets (issue 8)\n").unwrap();
+    let verdict = |ok: bool| if ok { "**met**" } else { "**not met**" };
+    if let (Some(s), Some(r)) = (scipy_best, ref_wall) {
+        let x = s / r;
+        writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script at equal accuracy: {} — {:.1}× (fastest SciPy method {:.3} s vs {:.3} s).", verdict(x >= 20.0), x, s, r).unwrap();
+    } else {
+        writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script: not measured in this run (--no-python).").unwrap();
+    }
+    let find = |m: &str, h: f64| rtfs.iter().find(|r| r.0 == m && (r.2 - h).abs() < 1e-12).and_then(|r| r.5);
+    if let Some(r20) = find("AugerLuffingMechanics", 2e-2) {
+        let vs = scipy_best.map(|s| s / (300.0 * scale / r20));
+        writeln!(md, "* Two-FMU co-simulation, best scheme (Gauss-Seidel) at the largest step within 1 % (20 ms), native: ≥ 2000× real time and ≥ 4× faster than the SciPy script: {} — {:.0}× real time{}.", verdict(r20 >= 2000.0 && vs.map_or(true, |v| v >= 4.0)), r20, vs.map(|v| format!(", {:.1}× faster than SciPy (300 s in {:.3} s)", v, 300.0 / r20)).unwrap_or_default()).unwrap();
+    }
+    if let Some(r1) = find("AugerLuffingMechanics", 1e-3) {
+        writeln!(md, "* Seed-003 pair at 1 ms, native: ≥ 500× real time: {} — {:.0}×.", verdict(r1 >= 500.0), r1).unwrap();
+    }
+    let worst = costs.iter().map(|(n, c)| (*n, c / floor)).fold(("", 0.0f64), |a, b| if b.1 > a.1 { b } else { a });
+    let within: Vec<String> = costs.iter().filter(|(_, c)| c / floor <= 10.0).map(|(n, c)| format!("{} {:.1}×", n, c / floor)).collect();
+    let over: Vec<String> = costs.iter().filter(|(_, c)| c / floor > 10.0).map(|(n, c)| format!("{} {:.0}×", n, c / floor)).collect();
+    writeln!(md, "* Each FMU's doStep at 1 ms within 10× the pass-through (native): {} — within: {}; over: {} (worst {}). The pass-through floor is {:.3} µs, i.e. the bare FMI call; a stiff implicit step (LU of the Rosenbrock matrix, three right-hand sides) costs more than ten empty calls.", verdict(over.is_empty()), if within.is_empty() { "none".into() } else { within.join(", ") }, if over.is_empty() { "none".into() } else { over.join(", ") }, worst.0, floor).unwrap();
+    let nonzero: Vec<String> = allocs.iter().filter(|(_, (a, _))| !(*a == 0.0)).map(|(n, (a, _))| format!("{} {:.2}", n, a)).collect();
+    writeln!(md, "* Zero heap allocations inside doStep in steady operation: {} — {}.", verdict(nonzero.is_empty()), if nonzero.is_empty() { "0 for every FMU".to_string() } else { format!("allocating per doStep: {}", nonzero.join(", ")) }).unwrap();
+    writeln!(md, "\nWhole benchmark run: {:.0} s.", wall_total.elapsed().as_secs_f64()).unwrap();
+
     print!("{}", md);
     if !quick {
         std::fs::create_dir_all("docs").unwrap();
         std::fs::write("docs/benchmarks.md", &md).unwrap();
         eprintln!("wrote docs/benchmarks.md");
     }
-    let _ = costs;
 }
 
 fn per_step_with_elements(name: &str, elements: usize, n: usize) -> f64 {

@@ -7,7 +7,7 @@
 //! θ = 0 (an angular end stop) and the cylinder has a hard end stop at full stroke.
 
 use crate::components::end_stop::EndStop;
-use crate::components::luffing_boom::{LuffingGeometry, RigidBoom};
+use crate::components::luffing_boom::{CylinderKinematics, LuffingGeometry, RigidBoom};
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
@@ -181,7 +181,21 @@ impl AugerMechanics {
     }
 
     pub fn rhs(&self, y: &SVector<f64, 2>, force: f64) -> SVector<f64, 2> {
-        SVector::<f64, 2>::new(y[1], self.evaluate(y[0], y[1], force).alpha)
+        let k = self.geo.cylinder(y[0]);
+        SVector::<f64, 2>::new(y[1], self.alpha_with(y[0], y[1], force, &k))
+    }
+
+    /// The angular acceleration of [`evaluate`](Self::evaluate) alone, with the cylinder
+    /// kinematics `k = geometry().cylinder(theta)` given (the integrator's hot path: no joint
+    /// forces, one evaluation of the geometry).
+    #[inline]
+    pub fn alpha_with(&self, theta: f64, omega: f64, force: f64, k: &CylinderKinematics) -> f64 {
+        let velocity = k.lever_arm * omega;
+        let gravity_moment = self.boom.gravity_moment(theta);
+        let rest_moment = self.rest.force(-theta, -omega);
+        let stop_force = -self.stop.force(k.length - self.l_max, velocity);
+        let cyl = force + stop_force;
+        (cyl * k.lever_arm + gravity_moment + rest_moment) / self.inertia_a
     }
 
     /// Analytic Jacobian of [`rhs`](Self::rhs): `(∂f/∂y, ∂f/∂t)` at `y` under the force
