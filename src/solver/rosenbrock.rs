@@ -213,31 +213,23 @@ impl<const N: usize> Rosenbrock23<N> {
 
 /// Dense LU with partial pivoting on a fixed-size matrix (stack only, no allocation).
 /// nalgebra's own `lu()` needs type-level dimension bounds that a `const N` generic cannot
-/// name, so the few lines are written here, on plain row arrays (the loops carry no index
-/// checks; the arithmetic and its order are those of the textbook elimination).
+/// name, so the few lines are written here.
 struct Lu<const N: usize> {
-    /// Row-major factors: L below the diagonal (unit diagonal implied), U on and above.
-    a: [[f64; N]; N],
+    a: SMatrix<f64, N, N>,
     piv: [usize; N],
     singular: bool,
 }
 
 impl<const N: usize> Lu<N> {
-    fn new(m: SMatrix<f64, N, N>) -> Self {
-        let mut a = [[0.0; N]; N];
-        for (i, row) in a.iter_mut().enumerate() {
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = m[(i, j)];
-            }
-        }
+    fn new(mut a: SMatrix<f64, N, N>) -> Self {
         let mut piv = [0usize; N];
         let mut singular = false;
         for k in 0..N {
             let mut p = k;
-            let mut best = a[k][k].abs();
-            for (i, row) in a.iter().enumerate().skip(k + 1) {
-                if row[k].abs() > best {
-                    best = row[k].abs();
+            let mut best = a[(k, k)].abs();
+            for i in k + 1..N {
+                if a[(i, k)].abs() > best {
+                    best = a[(i, k)].abs();
                     p = i;
                 }
             }
@@ -247,16 +239,14 @@ impl<const N: usize> Lu<N> {
                 break;
             }
             if p != k {
-                a.swap(k, p);
+                a.swap_rows(k, p);
             }
-            let (upper, lower) = a.split_at_mut(k + 1);
-            let pivot_row = &upper[k];
-            let d = pivot_row[k];
-            for row in lower.iter_mut() {
-                let l = row[k] / d;
-                row[k] = l;
-                for (x, &u) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
-                    *x -= l * u;
+            let d = a[(k, k)];
+            for i in k + 1..N {
+                let l = a[(i, k)] / d;
+                a[(i, k)] = l;
+                for j in k + 1..N {
+                    a[(i, j)] -= l * a[(k, j)];
                 }
             }
         }
@@ -267,26 +257,25 @@ impl<const N: usize> Lu<N> {
         if self.singular {
             return None;
         }
-        let mut x = [0.0; N];
-        x.copy_from_slice(b.as_slice());
+        let mut x = *b;
         for k in 0..N {
-            x.swap(k, self.piv[k]);
+            x.swap_rows(k, self.piv[k]);
         }
         for i in 0..N {
             let mut s = x[i];
-            for (&l, &xj) in self.a[i][..i].iter().zip(&x[..i]) {
-                s -= l * xj;
+            for j in 0..i {
+                s -= self.a[(i, j)] * x[j];
             }
             x[i] = s;
         }
         for i in (0..N).rev() {
             let mut s = x[i];
-            for (&u, &xj) in self.a[i][i + 1..].iter().zip(&x[i + 1..]) {
-                s -= u * xj;
+            for j in i + 1..N {
+                s -= self.a[(i, j)] * x[j];
             }
-            x[i] = s / self.a[i][i];
+            x[i] = s / self.a[(i, i)];
         }
-        Some(SVector::<f64, N>::from(x))
+        Some(x)
     }
 }
 
