@@ -185,7 +185,7 @@ fn main() {
     let scale = if quick { 0.1 } else { 1.0 };
     let wall_total = Instant::now();
     let mut md = String::new();
-    writeln!(md, "# Benchmarks\n\n`cargo run --release --bin bench` (release build; native master on the `fmi` crate's import API, and `python3 benches/bench_python.py` for the fmpy and SciPy columns, run by the same command). **One run on a shared 2-core machine loaded by other jobs: absolute times move from run to run; the figures that carry over are the ratios within this run.** Details of the Python side: [benchmarks_python.md](benchmarks_python.md).\n").unwrap();
+    writeln!(md, "# Benchmarks\n\n`cargo run --release --bin bench` (release build; native master on the `fmi` crate's import API, and `python3 benches/bench_python.py` for the fmpy and SciPy columns, run by the same command). **One run on a shared 2-core machine loaded by other jobs: absolute times move from run to run; the figures that carry over are the ratios within this run.** Details of the Python side: [benchmarks_python.md](benchmarks_python.md); callgrind profile of the hot path, before and after: [benchmarks_profile.md](benchmarks_profile.md).\n").unwrap();
 
     // 1. per-step cost against the floor (native)
     let n_for = |name: &str| -> usize {
