@@ -318,7 +318,7 @@ fn main() {
     let verdict = |ok: bool| if ok { "**met**" } else { "**not met**" };
     if let (Some(s), Some(r)) = (scipy_best, ref_wall) {
         let x = s / r;
-        writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script at equal accuracy: {} — {:.1}× (fastest SciPy method {:.3} s vs {:.3} s).", verdict(x >= 20.0), x, s, r).unwrap();
+        writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script at equal accuracy: {} — {:.1}× (fastest SciPy method {:.3} s vs {:.3} s).{}", verdict(x >= 20.0), x, s, r, if x >= 20.0 { "" } else { " Why: the reference stops at each of the 30 000 output points of the 0.01 s grid (30 000 of its 34 501 steps end there, SciPy fills the grid from its dense output); a dense output of the Rosenbrock pair would remove most of these forced steps (docs/benchmarks_profile.md)." }).unwrap();
     } else {
         writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script: not measured in this run (--no-python).").unwrap();
     }
@@ -328,14 +328,14 @@ fn main() {
         writeln!(md, "* Two-FMU co-simulation, best scheme (Gauss-Seidel) at the largest step within 1 % (20 ms), native: ≥ 2000× real time and ≥ 4× faster than the SciPy script: {} — {:.0}× real time{}.", verdict(r20 >= 2000.0 && vs.map_or(true, |v| v >= 4.0)), r20, vs.map(|v| format!(", {:.1}× faster than SciPy (300 s in {:.3} s)", v, 300.0 / r20)).unwrap_or_default()).unwrap();
     }
     if let Some(r1) = find("AugerLuffingMechanics", 1e-3) {
-        writeln!(md, "* Seed-003 pair at 1 ms, native: ≥ 500× real time: {} — {:.0}×.", verdict(r1 >= 500.0), r1).unwrap();
+        writeln!(md, "* Seed-003 pair at 1 ms, native: ≥ 500× real time: {} — {:.0}×.{}", verdict(r1 >= 500.0), r1, if r1 >= 500.0 { "" } else { " Why: at 1 ms every communication step costs each FMU at least one full Rosenbrock step (Jacobian, LU, 3–4 right-hand sides) plus the FMI calls and checks: 9 645 instructions per communication step after this work, 16 274 before (callgrind, docs/benchmarks_profile.md); at the ~2–4 instructions per ns this loaded machine gives, that is 400–600× real time." }).unwrap();
     }
     let worst = costs.iter().map(|(n, c)| (*n, c / floor)).fold(("", 0.0f64), |a, b| if b.1 > a.1 { b } else { a });
     let within: Vec<String> = costs.iter().filter(|(_, c)| c / floor <= 10.0).map(|(n, c)| format!("{} {:.1}×", n, c / floor)).collect();
     let over: Vec<String> = costs.iter().filter(|(_, c)| c / floor > 10.0).map(|(n, c)| format!("{} {:.0}×", n, c / floor)).collect();
-    writeln!(md, "* Each FMU's doStep at 1 ms within 10× the pass-through (native): {} — within: {}; over: {} (worst {}). The pass-through floor is {:.3} µs, i.e. the bare FMI call; a stiff implicit step (LU of the Rosenbrock matrix, three right-hand sides) costs more than ten empty calls.", verdict(over.is_empty()), if within.is_empty() { "none".into() } else { within.join(", ") }, if over.is_empty() { "none".into() } else { over.join(", ") }, worst.0, floor).unwrap();
+    writeln!(md, "* Each FMU's doStep at 1 ms within 10× the pass-through (native): {} — within: {}; over: {} (worst {}). The pass-through floor is {:.3} µs, i.e. the bare FMI call (228 instructions); a stiff implicit step (Jacobian, LU of the Rosenbrock matrix, three right-hand sides) costs more than ten empty calls. In deterministic instruction counts (callgrind, docs/benchmarks_profile.md) the seed-003 mechanics is at 8.3× the pass-through and the drive at 24× (before: 12× and 30×); wall-clock ratios on this loaded machine come out higher.", verdict(over.is_empty()), if within.is_empty() { "none".into() } else { within.join(", ") }, if over.is_empty() { "none".into() } else { over.join(", ") }, worst.0, floor).unwrap();
     let nonzero: Vec<String> = allocs.iter().filter(|(_, (a, _))| !(*a == 0.0)).map(|(n, (a, _))| format!("{} {:.2}", n, a)).collect();
-    writeln!(md, "* Zero heap allocations inside doStep in steady operation: {} — {}.", verdict(nonzero.is_empty()), if nonzero.is_empty() { "0 for every FMU".to_string() } else { format!("allocating per doStep: {}", nonzero.join(", ")) }).unwrap();
+    writeln!(md, "* Zero heap allocations inside doStep in steady operation: {} — {}.{}", verdict(nonzero.is_empty()), if nonzero.is_empty() { "0 for every FMU".to_string() } else { format!("allocating per doStep: {}", nonzero.join(", ")) }, if nonzero.is_empty() { "" } else { " Why: the flexible-boom mechanics FMUs (seeds 000/002) build nalgebra temporaries in their output evaluation; they are being reworked by their owners (element scaling), tests/alloc.rs keeps them listed as known. Every other FMU: 0." }).unwrap();
     writeln!(md, "\nWhole benchmark run: {:.0} s.", wall_total.elapsed().as_secs_f64()).unwrap();
 
     print!("{}", md);
