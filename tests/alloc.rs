@@ -12,18 +12,29 @@ struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 static BYTES: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only allocations of the thread that steps the FMUs count: libtest's monitor thread
+    // allocates when it reports a test running for over 60 s on a loaded machine.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count(size: usize) {
+    if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(size, Ordering::Relaxed);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        BYTES.fetch_add(l.size(), Ordering::Relaxed);
+        count(l.size());
         System.alloc(l)
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         System.dealloc(p, l)
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        BYTES.fetch_add(n, Ordering::Relaxed);
+        count(n);
         System.realloc(p, l, n)
     }
 }
@@ -33,6 +44,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn do_step_does_not_allocate_in_steady_operation() {
+    COUNTING.with(|c| c.set(true));
     let mut report = Vec::new();
     for info in ALL {
         let mut i = Instance::new(info, "alloc", Logger::Rust(Box::new(|_, _, _| {})), false).unwrap();
