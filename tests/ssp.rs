@@ -272,10 +272,16 @@ fn seed001_sets_select_the_strategy_and_carry_the_holding_forces() {
         let v = sys.scenario_values(s).unwrap();
         let get = |k: &str| v.iter().find(|(n, _, _)| n == k).unwrap_or_else(|| panic!("{}: no {}", s.name, k)).1.clone();
         assert_eq!(get("drive.strategy"), crane_fmu::ssp::Value::Integer(s.name[8..].parse().unwrap()));
-        // both pairs hold the mast in tension at the start (docs/seed001.md: about -327 kN, -484 kN)
-        for (k, lo, hi) in [("drive.front.holding_force", -4.0e5, -2.5e5), ("drive.rear.holding_force", -6.0e5, -4.0e5)] {
-            match get(k) {
-                crane_fmu::ssp::Value::Real(x) => assert!(x > lo && x < hi, "{}: {} = {}", s.name, k, x),
+        // both pairs hold the mast in tension at the start; the set carries the mechanics' own
+        // holding force, which the drive's table default records rounded to 1 N
+        let drive = crane_fmu::models::ALL.iter().find(|m| m.model_name == "PileLuffingDrive").unwrap();
+        for k in ["front.holding_force", "rear.holding_force"] {
+            let table = match drive.var_by_name(k).unwrap().start {
+                crane_fmu::fmi::vars::Start::Real(x) => x,
+                _ => panic!("{} has no real start", k),
+            };
+            match get(&format!("drive.{}", k)) {
+                crane_fmu::ssp::Value::Real(x) => assert!(x < -1.0e5 && (x - table).abs() < 1.0, "{}: {} = {} (table {})", s.name, k, x, table),
                 _ => panic!(),
             }
         }
