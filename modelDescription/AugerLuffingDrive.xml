@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{e12839cb-b027-3d69-4739-63fc7769d9af}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingDrive" guid="{21c0e377-aaad-8c3c-c8d6-d6a020dbe5e4}" description="Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -8,6 +8,9 @@
     </Unit>
     <Unit name="N.s/m">
       <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
     </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
@@ -289,10 +292,34 @@
     <ScalarVariable name="valve.open_time" valueReference="55" description="Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="2.0"/>
     </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="cylinder.force_rate" valueReference="56" description="dF/dt with the inputs held: A_cap*p3&apos; - A_ann*p4&apos; (mode 0), Zc/(Zc + r_f) times that (mode 1); its directional derivative by cylinder.velocity is minus the hydraulic stiffness" causality="output" variability="continuous">
+      <Real unit="N/s"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="interface.mode" valueReference="57" description="Coupling ports: 0 = force/velocity (input cylinder.velocity; tlm.wave_to_drive is ignored), 1 = TLM delay line (input tlm.wave_to_drive, piston velocity from the line; cylinder.velocity is ignored)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="tlm.impedance" valueReference="58" description="Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the mechanics&apos;" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="3000000.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="tlm.wave_to_drive" valueReference="59" description="TLM wave c_d = F_m - Zc*v_m sent by the mechanics, delayed by the master (used in interface.mode = 1)" causality="input" variability="continuous">
+      <Real unit="N" displayUnit="kN" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="tlm.wave_to_mechanics" valueReference="60" description="TLM wave a = F_d + Zc*v_d sent towards the mechanics (v_d: interface.velocity)" causality="output" variability="continuous">
+      <Real unit="N" displayUnit="kN"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="interface.velocity" valueReference="61" description="Piston velocity the drive actually uses: cylinder.velocity (mode 0) or (A_cap*p3 - A_ann*p4 - tlm.wave_to_drive)/(Zc + r_f) (mode 1)" causality="output" variability="continuous">
+      <Real unit="m/s" displayUnit="mm/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="6" dependencies="2"/>
+      <Unknown index="6" dependencies="2 60"/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
@@ -310,6 +337,9 @@
       <Unknown index="21" dependencies="5"/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="55" dependencies=""/>
+      <Unknown index="57" dependencies="2 3 5 60"/>
+      <Unknown index="61" dependencies="2 60"/>
+      <Unknown index="62" dependencies="2 60"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -330,6 +360,9 @@
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="55"/>
+      <Unknown index="57"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

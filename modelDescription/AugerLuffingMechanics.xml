@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{7ea93040-6371-13ab-1d55-57f34672c691}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{f37b459d-652f-4056-bdf9-0738509a8c48}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -196,6 +196,26 @@
     <ScalarVariable name="boom.angular_acceleration" valueReference="32" description="Boom angular acceleration" causality="output" variability="continuous">
       <Real unit="rad/s2"/>
     </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="interface.mode" valueReference="33" description="Coupling ports: 0 = force/velocity (input cylinder.force; tlm.wave_to_mechanics is ignored), 1 = TLM delay line (input tlm.wave_to_mechanics, force = wave - Zc*velocity; cylinder.force is ignored)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="tlm.impedance" valueReference="34" description="Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the drive&apos;s" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="3000000.0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="tlm.wave_to_mechanics" valueReference="35" description="TLM wave c_m = F_d + Zc*v_d sent by the drive, delayed by the master (used in interface.mode = 1)" causality="input" variability="continuous">
+      <Real unit="N" displayUnit="kN" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="tlm.wave_to_drive" valueReference="36" description="TLM wave b = F_m - Zc*v_m sent towards the drive (F_m: interface.force)" causality="output" variability="continuous">
+      <Real unit="N" displayUnit="kN"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="interface.force" valueReference="37" description="Cylinder force the boom is actually driven with: cylinder.force (mode 0) or tlm.wave_to_mechanics - Zc*cylinder.velocity (mode 1)" causality="output" variability="continuous">
+      <Real unit="N" displayUnit="kN"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -205,15 +225,17 @@
       <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies="2"/>
-      <Unknown index="10" dependencies="2"/>
-      <Unknown index="11" dependencies="2"/>
-      <Unknown index="12" dependencies="2"/>
-      <Unknown index="13" dependencies="2"/>
-      <Unknown index="14" dependencies="2"/>
+      <Unknown index="9" dependencies="2 36"/>
+      <Unknown index="10" dependencies="2 36"/>
+      <Unknown index="11" dependencies="2 36"/>
+      <Unknown index="12" dependencies="2 36"/>
+      <Unknown index="13" dependencies="2 36"/>
+      <Unknown index="14" dependencies="2 36"/>
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies=""/>
-      <Unknown index="33" dependencies="2"/>
+      <Unknown index="33" dependencies="2 36"/>
+      <Unknown index="37" dependencies="2 36"/>
+      <Unknown index="38" dependencies="2 36"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -232,6 +254,8 @@
       <Unknown index="16"/>
       <Unknown index="20"/>
       <Unknown index="33"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

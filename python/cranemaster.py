@@ -172,6 +172,10 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
       "gauss-seidel-interpolated"  the mechanics extrapolates the force with its derivative, then
                       the drive gets v(t) with dv/dt = (v(t+h) - v(t))/h: exact linear
                       interpolation of the piston motion over the step.
+      "iterative" / "iterative-implicit"  repeat the step with rollback until the interface
+                      force converges (fixed point / linearly implicit correction with
+                      directional derivatives): cosimulate_iterative (seed-003 pair);
+      "tlm"           bilateral delay line (interface.mode = 1): cosimulate_tlm (seed-003 pair).
     drive_input_fn: optional t -> dict of drive inputs (e.g. a desired-angle profile), applied at
     t = 0 and before every drive step with the values at the start of the step
     (`inputs_at` is the same, e.g. the seed-002 speed command that drops to 0 at t = 10 s).
@@ -180,6 +184,12 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     """
     if drive_input_fn is None:
         drive_input_fn = inputs_at
+    if scheme in ITERATIVE_SCHEMES or scheme == "tlm":
+        kw = dict(mech_params=mech_params, drive_params=drive_params, drive_inputs=drive_inputs,
+                  record_every=record_every, stop_when=stop_when, drive_input_fn=drive_input_fn)
+        if scheme == "tlm":
+            return cosimulate_tlm(mech, drive, stop_time, step, **kw)
+        return cosimulate_iterative(mech, drive, stop_time, step, implicit=(scheme == "iterative-implicit"), **kw)
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech]
     d2m = [n for (s, d, n) in con if s is drive]
@@ -446,3 +456,232 @@ def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str =
     res = Result(np.array(times), data)
     res.connections = con
     return res
+
+
+# --------------------------------------------------------------------------------------------
+# Iterative master step with rollback, and the TLM (bilateral delay line) master (seed-003 pair)
+# --------------------------------------------------------------------------------------------
+
+ITERATIVE_SCHEMES = ("iterative", "iterative-implicit")
+
+
+class _Rollback:
+    """One reusable FMU state per slave: fmi2GetFMUstate into the same state (the FMU updates
+    it in place), fmi2SetFMUstate to roll back, fmi2FreeFMUstate at the end."""
+
+    def __init__(self, slave: Slave):
+        from fmpy.fmi2 import fmi2FMUstate
+        self.slave = slave
+        self.state = fmi2FMUstate()
+
+    def save(self):
+        from ctypes import byref
+        f = self.slave.fmu
+        f.fmi2GetFMUstate(f.component, byref(self.state))
+
+    def restore(self):
+        self.slave.fmu.setFMUstate(self.state)
+
+    def free(self):
+        if self.state:
+            self.slave.fmu.freeFMUstate(self.state)
+
+
+def _start_pair(mech: Slave, drive: Slave, stop_time, step, mech_params, drive_params, drive_inputs,
+                drive_input_fn, exchange):
+    """setupExperiment, parameters, initialisation with a few sweeps of `exchange` (a function
+    that passes the coupled values both ways), exit initialisation, one more exchange."""
+    for s, params in ((mech, mech_params), (drive, drive_params)):
+        s.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
+        if params:
+            s.set_by_name(params)
+    if drive_inputs:
+        drive.set_by_name(drive_inputs)
+    if drive_input_fn is not None:
+        drive.set_by_name(drive_input_fn(0.0))
+    mech.fmu.enterInitializationMode()
+    drive.fmu.enterInitializationMode()
+    for src, dst, n in initial_value_connections(mech, drive):
+        dst.set_by_name(src.get([n]))
+    for _ in range(3):
+        exchange()
+    mech.fmu.exitInitializationMode()
+    drive.fmu.exitInitializationMode()
+    exchange()
+
+
+def _recorder(mech: Slave, drive: Slave):
+    rec_names_m = mech.outputs
+    rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real"]
+    times, rows = [], []
+
+    def record(t):
+        row = mech.get(rec_names_m)
+        row.update({("drive." + n if n in row else n): x for n, x in drive.get(rec_names_d).items()})
+        times.append(t)
+        rows.append(row)
+
+    return times, rows, record
+
+
+def _result(times, rows, **extra):
+    data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
+    res = Result(np.array(times), data)
+    for k, v in extra.items():
+        setattr(res, k, v)
+    return res
+
+
+def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: float, implicit: bool = False,
+                         tol: float = 1e-6, max_iter: int = 8, mech_params: dict | None = None,
+                         drive_params: dict | None = None, drive_inputs: dict | None = None,
+                         record_every: float | None = None, stop_when=None, drive_input_fn=None):
+    """Iterative (repeat-until-converged) master step with rollback (fmi2GetFMUstate /
+    fmi2SetFMUstate) for the seed-003 pair.
+
+    Over each step both exchanged signals are linear in time: the mechanics gets the force ramp
+    F_k -> F_k+1 (fmi2SetRealInputDerivatives), the drive the velocity ramp v_k -> v_k+1 (the
+    piston position follows it exactly). The unknown is the force at the end of the step:
+      guess F^0 = F_k + h*dF/dt (fmi2GetRealOutputDerivatives of the drive);
+      sweep i: mechanics on the ramp to F^i -> v_k+1(F^i); drive on the ramp to that velocity
+               -> F^(i+1) = Phi(F^i); residual r = F^(i+1) - F^i;
+      |r| <= tol * max(|F|, 1 kN) -> accept; else roll both FMUs back to t_k and repeat with
+               F^(i+1) (fixed point, `implicit=False`), or with the linearly implicit (Newton)
+               correction F^i + r / (1 - dPhi/dF) (`implicit=True`).
+    dPhi/dF = S_d * S_m from fmi2GetDirectionalDerivative at t_k:
+      S_m = dv_k+1/dF_k+1 = h/2 * h_arm * d(boom.angular_acceleration)/d(cylinder.force)
+            (the end value of a ramp moves its integral by h/2);
+      S_d = dF_k+1/dv_k+1 = d(cylinder.force)/d(cylinder.velocity)  (direct friction term -r_f)
+            + h/2 * d(cylinder.force_rate)/d(cylinder.velocity)     (minus the hydraulic stiffness).
+    A step that is not converged after `max_iter` sweeps is accepted as it is (counted).
+    The result has .iterations (sweeps per step) and .unconverged (steps).
+    """
+    con = connections(mech, drive)
+    m2d = [n for (s, d, n) in con if s is mech and n not in ("tlm.wave_to_drive",)]
+    d2m = [n for (s, d, n) in con if s is drive and n not in ("cylinder.force", "tlm.wave_to_mechanics")]
+    f_m, f_d = mech.vr["cylinder.force"], drive.vr["cylinder.force"]
+    v_m, v_d = mech.vr["cylinder.velocity"], drive.vr["cylinder.velocity"]
+    acc_m, arm_m = mech.vr["boom.angular_acceleration"], mech.vr["cylinder.lever_arm"]
+    rate_d = drive.vr["cylinder.force_rate"]
+
+    def exchange():
+        mech.set_by_name(drive.get(["cylinder.force"] + d2m))
+        drive.set_by_name(mech.get(m2d))
+
+    _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
+    times, rows, record = _recorder(mech, drive)
+    record(0.0)
+    rb_m, rb_d = _Rollback(mech), _Rollback(drive)
+    n_steps = int(round(stop_time / step))
+    every = max(1, int(round((record_every or step) / step)))
+    iterations, unconverged = [], 0
+    t = 0.0
+    h = step
+    try:
+        for k in range(n_steps):
+            if drive_input_fn is not None:
+                drive.set_by_name(drive_input_fn(t))
+            u0 = mech.get(m2d)            # piston motion and angle at t_k
+            fk = drive.fmu.getReal([f_d])[0]
+            vk = u0["cylinder.velocity"]
+            dfdt = drive.fmu.getRealOutputDerivatives([f_d], [1])[0]
+            guess = fk + h * dfdt
+            if implicit:
+                s_m = 0.5 * h * mech.fmu.getReal([arm_m])[0] * mech.fmu.getDirectionalDerivative([acc_m], [f_m], [1.0])[0]
+                dfv, drv = drive.fmu.getDirectionalDerivative([f_d, rate_d], [v_d], [1.0])
+                s_d = dfv + 0.5 * h * drv
+                gain = 1.0 / (1.0 - s_d * s_m)
+            rb_m.save()
+            rb_d.save()
+            scale = max(abs(fk), 1e3)
+            for it in range(1, max_iter + 1):
+                if it > 1:
+                    rb_m.restore()
+                    rb_d.restore()
+                mech.fmu.setReal([f_m], [fk])
+                mech.fmu.setRealInputDerivatives([f_m], [1], [(guess - fk) / h])
+                mech.fmu.doStep(t, h)
+                v1 = mech.fmu.getReal([v_m])[0]
+                drive.set_by_name(u0)
+                drive.fmu.setRealInputDerivatives([v_d], [1], [(v1 - vk) / h])
+                drive.fmu.doStep(t, h)
+                f1 = drive.fmu.getReal([f_d])[0]
+                r = f1 - guess
+                if abs(r) <= tol * scale:
+                    break
+                guess = guess + gain * r if implicit else f1
+            else:
+                unconverged += 1
+            iterations.append(it)
+            # state at t_k+1: the drive's inputs at the end of the ramp (its force output used v_k+1)
+            drive.set_by_name(mech.get(m2d))
+            t = (k + 1) * h
+            if (k + 1) % every == 0 or k == n_steps - 1:
+                record(t)
+            if stop_when is not None and stop_when(rows[-1]):
+                break
+    finally:
+        rb_m.free()
+        rb_d.free()
+    return _result(times, rows, iterations=np.array(iterations), unconverged=unconverged)
+
+
+def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, impedance: float = 3e6,
+                   mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
+                   record_every: float | None = None, stop_when=None, drive_input_fn=None):
+    """TLM (bilateral delay line) coupling of the seed-003 pair, Hopsan MechanicInterfaceTLM style
+    (equations and signs: src/components/tlm_interface.rs).
+
+    Both FMUs run with interface.mode = 1 and tlm.impedance = Zc; force and velocity are not
+    exchanged (and ignored by the FMUs), only the waves a = F_d + Zc*v_d (drive -> mechanics)
+    and b = F_m - Zc*v_m (mechanics -> drive), plus the piston position and boom angle (held).
+    The line delay is one communication step, T = h: over [t_k, t_k+1] each FMU receives the
+    partner's wave at t - h, i.e. the linear interpolation from its value at t_k-1 to t_k
+    (input value + fmi2SetRealInputDerivatives). Both FMUs step in parallel (Jacobi), no
+    iteration, no rollback: each one solves its side of the line (F = c + Zc*v) implicitly
+    inside its own step.
+    """
+    mode = {"interface.mode": 1, "tlm.impedance": impedance}
+    mech_params = {**(mech_params or {}), **mode}
+    drive_params = {**(drive_params or {}), **mode}
+    a_out, a_in = drive.vr["tlm.wave_to_mechanics"], mech.vr["tlm.wave_to_mechanics"]
+    b_out, b_in = mech.vr["tlm.wave_to_drive"], drive.vr["tlm.wave_to_drive"]
+    motion = [n for n in ("cylinder.position", "boom.angle") if n in mech.outputs and n in drive.inputs]
+
+    def exchange():
+        mech.fmu.setReal([a_in], drive.fmu.getReal([a_out]))
+        drive.fmu.setReal([b_in], mech.fmu.getReal([b_out]))
+        drive.set_by_name(mech.get(motion))
+
+    _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
+    times, rows, record = _recorder(mech, drive)
+    record(0.0)
+    n_steps = int(round(stop_time / step))
+    every = max(1, int(round((record_every or step) / step)))
+    h = step
+    a_prev = drive.fmu.getReal([a_out])[0]
+    b_prev = mech.fmu.getReal([b_out])[0]
+    t = 0.0
+    for k in range(n_steps):
+        if drive_input_fn is not None:
+            drive.set_by_name(drive_input_fn(t))
+        a_k = drive.fmu.getReal([a_out])[0]
+        b_k = mech.fmu.getReal([b_out])[0]
+        drive.set_by_name(mech.get(motion))
+        # delayed by T = h: value at t_k is the wave sent at t_k-1, ramping to the one of t_k
+        mech.fmu.setReal([a_in], [a_prev])
+        mech.fmu.setRealInputDerivatives([a_in], [1], [(a_k - a_prev) / h])
+        drive.fmu.setReal([b_in], [b_prev])
+        drive.fmu.setRealInputDerivatives([b_in], [1], [(b_k - b_prev) / h])
+        mech.fmu.doStep(t, h)
+        drive.fmu.doStep(t, h)
+        # continue the inputs at their end values (the FMUs' outputs at t_k+1 used them)
+        mech.fmu.setReal([a_in], [a_k])
+        drive.fmu.setReal([b_in], [b_k])
+        a_prev, b_prev = a_k, b_k
+        t = (k + 1) * h
+        if (k + 1) % every == 0 or k == n_steps - 1:
+            record(t)
+        if stop_when is not None and stop_when(rows[-1]):
+            break
+    return _result(times, rows, impedance=impedance)

@@ -49,7 +49,11 @@ import cranemaster  # noqa: E402
 
 MECH = "AugerLuffingMechanics"
 DRIVE = "AugerLuffingDrive"
-SCHEMES = ("jacobi", "gauss-seidel")
+SCHEMES = ("jacobi", "gauss-seidel", "jacobi-extrapolated", "gauss-seidel-interpolated", "iterative",
+           "iterative-implicit", "tlm")
+# Input ramps over a step: start value of the velocity the drive gets (Gauss-Seidel holds the
+# new velocity v_k+1; every other force/velocity scheme starts its ramp at v_k).
+VELOCITY_HELD_NEW = ("gauss-seidel",)
 STEPS = (1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2)
 # Beyond the study's range: only to locate the Gauss-Seidel stability limit (cheap).
 PROBE_STEPS = (4e-2,)
@@ -185,19 +189,7 @@ def metrics(res: cranemaster.Result, params: dict, ref: Reference, scheme: str, 
     close = params["valve.close_angle"]
     m["t90"] = crossing_time(t, ang, close)
     m["t90_err"] = m["t90"] - ref.latch_time if (ref.latch_time is not None and math.isfinite(m["t90"])) else float("nan")
-    # Interface energy. Per step k (t_k -> t_k+1) the mechanics holds the drive force read at
-    # t_k; the drive holds the piston velocity v(t_k) (Jacobi) or v(t_k+1) (Gauss-Seidel).
-    f = res["cylinder.force"]
-    x = res["cylinder.position"]
-    v = res["cylinder.velocity"]
-    a_cap = math.pi / 4 * params["cylinder.piston_diameter"] ** 2
-    a_ann = a_cap - math.pi / 4 * params["cylinder.rod_diameter"] ** 2
-    rf = params["cylinder.friction"]
-    w_mech = float(np.sum(f[:-1] * np.diff(x)))
-    v_held = v[:-1] if scheme == "jacobi" else v[1:]
-    chamber = a_cap * p3 - a_ann * res["cylinder.rod_pressure"]
-    h = np.diff(t)
-    w_drive = float(np.sum(v_held * h * (0.5 * (chamber[1:] + chamber[:-1]) - rf * v_held)))
+    w_mech, w_drive = interface_work(res, params, scheme)
     n_ref = int(round(t[-1] / ref.dt))
     pr = ref.cols["cylinder.force"][: n_ref + 1] * ref.cols["cylinder.velocity"][: n_ref + 1]
     w_ref = float(np.sum(0.5 * (pr[1:] + pr[:-1]) * np.diff(ref.t[: n_ref + 1])))
@@ -206,39 +198,122 @@ def metrics(res: cranemaster.Result, params: dict, ref: Reference, scheme: str, 
     return m
 
 
-def study(fmu_dir: Path, refs: dict, windows: dict, log=print) -> list[Run]:
+def _lin_product(a0, a1, b0, b1, h):
+    """Integral over a step of h of the product of two linear signals a0->a1, b0->b1."""
+    da, db = a1 - a0, b1 - b0
+    return h * (a0 * b0 + 0.5 * (a0 * db + da * b0) + da * db / 3.0)
+
+
+def interface_work(res, params: dict, scheme: str):
+    """(W_mech, W_drive) [J]: the work the mechanics receives and the drive delivers through the
+    interface, each from what that FMU actually used over every step (t_k -> t_k+1).
+
+    Force/velocity schemes: the mechanics is driven with a force that is linear over the step,
+    from the drive force read at t_k (cylinder.force[k]) to its own interface.force at t_k+1 (equal
+    for zero-order hold, the extrapolated/iterated end value otherwise): W_mech = F_s*dx +
+    dF/h * integral(tau*v) (v linear between communication points; exact dx for zero-order hold).
+    The drive gets a velocity ramp from v_s (v_k, or v_k+1 for Gauss-Seidel) to its own
+    interface.velocity at t_k+1: W_drive = integral((F_chamber - r_f*v_in)*v_in), the chamber force
+    linear between communication points.
+    TLM: each side from its own force and velocity (interface.force * cylinder.velocity of the
+    mechanics, cylinder.force * interface.velocity of the drive), linear over the step; their
+    difference contains the energy in flight in the line (bounded, T*(a^2 + b^2)/(4 Zc)).
+    """
+    t = res.time
+    h = np.diff(t)
+    v = res["cylinder.velocity"]
+    x = res["cylinder.position"]
+    f_mech = res["interface.force"]
+    v_drive = res["interface.velocity"]
+    f_drive = res["cylinder.force"]
+    if scheme == "tlm":
+        w_mech = float(np.sum(_lin_product(f_mech[:-1], f_mech[1:], v[:-1], v[1:], h)))
+        w_drive = float(np.sum(_lin_product(f_drive[:-1], f_drive[1:], v_drive[:-1], v_drive[1:], h)))
+        return w_mech, w_drive
+    a_cap = math.pi / 4 * params["cylinder.piston_diameter"] ** 2
+    a_ann = a_cap - math.pi / 4 * params["cylinder.rod_diameter"] ** 2
+    rf = params["cylinder.friction"]
+    f_s, f_e = f_drive[:-1], f_mech[1:]
+    tau_v = h * h * (v[:-1] / 6.0 + v[1:] / 3.0)
+    w_mech = float(np.sum(f_s * np.diff(x) + (f_e - f_s) / h * tau_v))
+    v_s = v[1:] if scheme in VELOCITY_HELD_NEW else v[:-1]
+    v_e = v_drive[1:]
+    chamber = a_cap * res["cylinder.cap_pressure"] - a_ann * res["cylinder.rod_pressure"]
+    w_drive = float(np.sum(_lin_product(chamber[:-1], chamber[1:], v_s, v_e, h) - rf * _lin_product(v_s, v_e, v_s, v_e, h)))
+    return w_mech, w_drive
+
+
+def one_run(fmu_dir: Path, ref: Reference, wname: str, stop: float, step: float, scheme: str) -> Run:
+    """One co-simulation of the study against the reference of its window."""
+    res, params, diverged, message, wall = cosim(fmu_dir, stop, step, scheme)
+    run = Run(step, scheme, stop, diverged, message, wall)
+    run.metrics["window"] = wname
+    if res is not None and hasattr(res, "iterations") and len(res.iterations):
+        run.metrics["sweeps"] = float(np.mean(res.iterations))
+        run.metrics["unconverged"] = int(res.unconverged)
+    if not diverged:
+        run.metrics.update(metrics(res, params, ref, scheme, step))
+        mm = run.metrics
+        if not (mm["angle_err_deg"] < DIVERGED_ERROR and abs(mm["p3_peak_rel"]) < DIVERGED_PEAK):
+            run.diverged = True
+            run.message = (f"unstable: boom angle off by up to {mm['angle_err_deg']:.3g} deg, "
+                           f"peak cap pressure off by {100 * mm['p3_peak_rel']:+.0f} % within 0-{stop:g} s")
+    return run
+
+
+_WORKER_REFS: dict = {}
+
+
+def _worker_init(ref_paths: dict):
+    os.nice(10)
+    for k, (path, latch, dt) in ref_paths.items():
+        _WORKER_REFS[k] = load_reference(Path(path), latch, dt)
+
+
+def _worker(args):
+    fmu_dir, wname, stop, step, scheme = args
+    return one_run(Path(fmu_dir), _WORKER_REFS[wname], wname, stop, step, scheme)
+
+
+def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, ref_paths: dict | None = None) -> list[Run]:
+    tasks = [(str(fmu_dir), wname, stop, step, scheme)
+             for wname, (stop, steps) in windows.items() for step in steps for scheme in SCHEMES]
+    # longest first (small steps, full window), so the parallel workers finish together
+    tasks.sort(key=lambda a: -a[2] / a[3] * (2.5 if a[4] in cranemaster.ITERATIVE_SCHEMES else 1.0))
+
+    def show(run):
+        if run.diverged:
+            log(f"  {run.metrics['window']:6s} {run.step * 1e3:5.1f} ms {run.scheme:26s} DIVERGED ({run.message})  [{run.wall:.1f} s]")
+        else:
+            mm = run.metrics
+            log(f"  {mm['window']:6s} {run.step * 1e3:5.1f} ms {run.scheme:26s} dtheta {mm['angle_err_deg']:.2e} deg  p3 {mm['p3_peak_rel']:+.2e}  "
+                f"FA {mm['ja_peak_rel']:+.2e}  t90 {mm['t90']:.3f}  E {mm['energy_rel']:.2e}  [{run.wall:.1f} s]")
+
     runs = []
-    for wname, (stop, steps) in windows.items():
-        ref = refs[wname]
-        for step in steps:
-            for scheme in SCHEMES:
-                res, params, diverged, message, wall = cosim(fmu_dir, stop, step, scheme)
-                run = Run(step, scheme, stop, diverged, message, wall)
-                run.metrics["window"] = wname
-                if not diverged:
-                    run.metrics.update(metrics(res, params, ref, scheme, step))
-                    mm = run.metrics
-                    if not (mm["angle_err_deg"] < DIVERGED_ERROR and abs(mm["p3_peak_rel"]) < DIVERGED_PEAK):
-                        run.diverged = diverged = True
-                        run.message = message = (f"unstable: boom angle off by up to {mm['angle_err_deg']:.3g} deg, "
-                                                 f"peak cap pressure off by {100 * mm['p3_peak_rel']:+.0f} % within 0-{stop:g} s")
+    if jobs > 1 and ref_paths:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init, initargs=(ref_paths,)) as ex:
+            for run in ex.map(_worker, tasks):
+                show(run)
                 runs.append(run)
-                if diverged:
-                    log(f"  {wname:6s} {step * 1e3:5.1f} ms {scheme:12s} DIVERGED ({message})  [{wall:.1f} s]")
-                else:
-                    mm = run.metrics
-                    log(f"  {wname:6s} {step * 1e3:5.1f} ms {scheme:12s} dtheta {mm['angle_err_deg']:.2e} deg  p3 {mm['p3_peak_rel']:+.2e}  "
-                        f"FA {mm['ja_peak_rel']:+.2e}  t90 {mm['t90']:.3f}  E {mm['energy_rel']:.2e}  [{wall:.1f} s]")
-                del res
+    else:
+        for (_d, wname, stop, step, scheme) in tasks:
+            run = one_run(fmu_dir, refs[wname], wname, stop, step, scheme)
+            show(run)
+            runs.append(run)
     return runs
 
 
 def wall_times(fmu_dir: Path, steps, stop: float = 5.0) -> dict:
+    """Wall time per simulated second and FMU steps per simulated second (serial runs without
+    per-step recording, 0-stop s; 0.1 ms steps over 0-1 s only)."""
     out = {}
     for step in steps:
         for scheme in SCHEMES:
-            _res, _p, diverged, _m, wall = cosim(fmu_dir, stop, step, scheme, record_every_step=False)
-            out[(step, scheme)] = (wall / stop, diverged)
+            st = min(stop, 1.0) if step < 2e-4 else stop
+            res, _p, diverged, _m, wall = cosim(fmu_dir, st, step, scheme, record_every_step=False)
+            sweeps = float(np.mean(res.iterations)) if (res is not None and hasattr(res, "iterations") and len(res.iterations)) else 1.0
+            out[(step, scheme)] = (wall / st, diverged, 2 * sweeps / step)
     return out
 
 
@@ -539,6 +614,7 @@ def main(argv=None):
     ap.add_argument("--out-md", default=str(ROOT / "docs" / "coupling_study.md"))
     ap.add_argument("--out-png", default=str(ROOT / "docs" / "coupling_study.png"))
     ap.add_argument("--results", default=str(ROOT / "results" / "coupling"), help="directory for the reference CSVs")
+    ap.add_argument("--jobs", type=int, default=2, help="parallel worker processes (niced) for the co-simulations")
     ap.add_argument("--quick", action="store_true", help="smoke run: 0-2 s window, 0-30 s 'full', few steps")
     ap.add_argument("--report-only", action="store_true",
                     help="rewrite the report from the saved results (results/coupling/study.json and the reference CSVs)")
@@ -551,7 +627,7 @@ def main(argv=None):
         windows = {k: (v[0], tuple(v[1])) for k, v in d["windows"].items()}
         refs = {k: load_reference(res_dir / f"reference_{k}.csv", **d["refs"][k]) for k in ("window", "full")}
         runs = [Run(**r) for r in d["runs"]]
-        walls = {(w[0], w[1]): (w[2], w[3]) for w in d["walls"]}
+        walls = {(w[0], w[1]): tuple(w[2:]) for w in d["walls"]}
         tol_check, total, revision = d["tol_check"], d["total_wall"], d["revision"]
     else:
         revision = source_revision()
@@ -579,7 +655,8 @@ def main(argv=None):
             "latch_s": (abs(r7.latch_time - rf.latch_time) if (r7.latch_time is not None and rf.latch_time is not None) else None),
         }
         print("== co-simulations", flush=True)
-        runs = study(fmu_dir, refs, windows, log=lambda s: print(s, flush=True))
+        ref_paths = {k: (str(res_dir / f"reference_{k}.csv"), r.latch_time, r.dt) for k, r in refs.items()}
+        runs = study(fmu_dir, refs, windows, log=lambda s: print(s, flush=True), jobs=a.jobs, ref_paths=ref_paths)
         print("== wall time per simulated second (0-5 s, no per-step recording)", flush=True)
         walls = wall_times(fmu_dir, windows["window"][1], stop=min(5.0, window_stop))
         total = time.perf_counter() - t_start
@@ -589,7 +666,7 @@ def main(argv=None):
             "windows": {k: [v[0], list(v[1])] for k, v in windows.items()},
             "refs": {k: {"latch_time": r.latch_time, "dt": r.dt, "wall": r.wall} for k, r in refs.items()},
             "runs": [dataclasses.asdict(r) for r in runs],
-            "walls": [[k[0], k[1], v[0], v[1]] for k, v in walls.items()],
+            "walls": [[k[0], k[1], *v] for k, v in walls.items()],
         }, indent=1))
     lines = write_markdown(Path(a.out_md), runs, refs, walls, windows, total, tol_check, revision)
     plot(Path(a.out_png), runs)

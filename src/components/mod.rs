@@ -26,6 +26,7 @@ pub mod servo_valve;
 pub mod spool_actuator;
 pub mod slew_profile;
 pub mod timoshenko_beam;
+pub mod tlm_interface;
 pub mod volume;
 
 /// Ramp `max(0, x)` rounded by a parabola within `|x| < w` (same units as `x`): continuously

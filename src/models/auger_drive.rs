@@ -14,6 +14,7 @@ use crate::components::directional_valve::DirectionalValve43;
 use crate::components::orifice::Orifice;
 use crate::components::pump::FixedPump;
 use crate::components::relief_valve::ReliefValve;
+use crate::components::tlm_interface::TlmLine;
 use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
@@ -77,10 +78,19 @@ pub mod vr {
     pub const RTOL: u32 = 53;
     pub const Q_CAP: u32 = 54;
     pub const OPEN_TIME: u32 = 55;
+    pub const FORCE_RATE: u32 = 56;
+    // TLM interface (src/components/tlm_interface.rs)
+    pub const MODE: u32 = 57;
+    pub const TLM_ZC: u32 = 58;
+    pub const WAVE_IN: u32 = 59;
+    pub const WAVE_OUT: u32 = 60;
+    pub const INTERFACE_VELOCITY: u32 = 61;
 }
 
-const P: &[u32] = &[vr::VELOCITY];
+const P: &[u32] = &[vr::VELOCITY, vr::WAVE_IN];
 const U: &[u32] = &[vr::COMMAND];
+/// dF/dt follows the chamber flows: piston motion (velocity, volumes) and valve opening.
+const RATE: &[u32] = &[vr::VELOCITY, vr::POSITION, vr::COMMAND, vr::WAVE_IN];
 
 pub static VARIABLES: &[Var] = &[
     Var::time(vr::TIME),
@@ -139,6 +149,12 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
     Var::output(vr::Q_CAP, "cylinder.cap_flow", "m3/s", "Flow into the cap chamber (= check valve flow)").display("L/min"),
     Var::param(vr::OPEN_TIME, "valve.open_time", 2.0, "s", "Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)").min(0.0),
+    Var::output(vr::FORCE_RATE, "cylinder.force_rate", "N/s", "dF/dt with the inputs held: A_cap*p3' - A_ann*p4' (mode 0), Zc/(Zc + r_f) times that (mode 1); its directional derivative by cylinder.velocity is minus the hydraulic stiffness").depends(RATE),
+    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.velocity; tlm.wave_to_drive is ignored), 1 = TLM delay line (input tlm.wave_to_drive, piston velocity from the line; cylinder.velocity is ignored)"),
+    Var::param(vr::TLM_ZC, "tlm.impedance", 3e6, "N.s/m", "Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the mechanics'").positive(),
+    Var::input(vr::WAVE_IN, "tlm.wave_to_drive", 0.0, "N", "TLM wave c_d = F_m - Zc*v_m sent by the mechanics, delayed by the master (used in interface.mode = 1)").display("kN"),
+    Var::output(vr::WAVE_OUT, "tlm.wave_to_mechanics", "N", "TLM wave a = F_d + Zc*v_d sent towards the mechanics (v_d: interface.velocity)").display("kN").depends(P),
+    Var::output(vr::INTERFACE_VELOCITY, "interface.velocity", "m/s", "Piston velocity the drive actually uses: cylinder.velocity (mode 0) or (A_cap*p3 - A_ann*p4 - tlm.wave_to_drive)/(Zc + r_f) (mode 1)").display("mm/s").depends(P),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -155,7 +171,8 @@ pub static INFO: ModelInfo = ModelInfo {
 <li>F = p3 A<sub>pis</sub> &minus; p4 A<sub>ann</sub> &minus; r<sub>f</sub> v (eq. 19)</li>\
 <li>pipe 4 + rod chamber: A<sub>ann</sub>v &minus; Q<sub>bv</sub> (eq. 20); pipe 5: Q<sub>bv</sub> &minus; Q<sub>vo</sub> (eq. 21); pipe 6: Q<sub>vo</sub> &minus; p6/R<sub>fi</sub> (eq. 22)</li>\
 <li>Q<sub>vi</sub>, Q<sub>vo</sub>: turbulent orifices C<sub>d</sub>A&radic;(2&Delta;p/&rho;) of the directional valve; Q<sub>cv</sub> = max(0, &Delta;p &minus; p<sub>crack</sub>)/R<sub>cv</sub>; Q<sub>bv</sub> = x(p4 + a&middot;p2)&middot;(p4 &minus; p5)/R<sub>bv</sub></li></ul>\
-<p>Inside a step the piston position follows the velocity, x(t) = x0 + v0&tau; + dv&tau;&sup2;/2 (dv from fmi2SetRealInputDerivatives, else 0). fmi2GetRealOutputDerivatives gives dF/dt; fmi2GetDirectionalDerivative gives &part;F/&part;v = &minus;r<sub>f</sub>.</p>",
+<p>Inside a step the piston position follows the velocity, x(t) = x0 + v0&tau; + dv&tau;&sup2;/2 (dv from fmi2SetRealInputDerivatives, else 0). fmi2GetRealOutputDerivatives gives dF/dt; fmi2GetDirectionalDerivative gives &part;F/&part;v = &minus;r<sub>f</sub>.</p>\
+<p>interface.mode = 1 (TLM delay line, src/components/tlm_interface.rs): massless piston against the line, v = (A<sub>pis</sub>p3 &minus; A<sub>ann</sub>p4 &minus; c<sub>d</sub>)/(Z<sub>c</sub> + r<sub>f</sub>) with the wave c<sub>d</sub> = tlm.wave_to_drive, F = c<sub>d</sub> + Z<sub>c</sub>v, output wave a = F + Z<sub>c</sub>v. cylinder.velocity is then ignored (and tlm.wave_to_drive in mode 0).</p>",
     capabilities: Capabilities::COUPLING,
 };
 
@@ -205,6 +222,8 @@ pub struct AugerDrive {
     close_start: f64,
     p: SVector<f64, 6>,
     solver: Rosenbrock23<6>,
+    /// `Some` in interface.mode 1 (TLM ports), `None` with force/velocity ports.
+    tlm: Option<TlmLine>,
 }
 
 impl AugerDrive {
@@ -223,6 +242,11 @@ impl AugerDrive {
         let orifice = Orifice { discharge_coefficient: v.real(vr::CD), density: v.real(vr::RHO), laminar_pressure: 1e4 };
         let rtol = v.real(vr::RTOL);
         let p0 = v.real(vr::P_INIT);
+        let tlm = match v.integer(vr::MODE) {
+            0 => None,
+            1 => Some(TlmLine { impedance: v.real(vr::TLM_ZC) }),
+            m => return Err(format!("interface.mode = {} is not 0 (force/velocity) or 1 (TLM)", m)),
+        };
         Ok(AugerDrive {
             pump: FixedPump { displacement: v.real(vr::PUMP_DISP), speed: v.real(vr::PUMP_SPEED), leakage_resistance: v.real(vr::PUMP_RLK) },
             unloading: ReliefValve { set_pressure: v.real(vr::PSET), resistance: v.real(vr::RRL) },
@@ -247,6 +271,7 @@ impl AugerDrive {
             close_start: f64::NAN,
             p: SVector::<f64, 6>::repeat(p0),
             solver: Rosenbrock23::new(Tolerances::from_nominal(rtol, [1e6; 6]), 0.05),
+            tlm,
         })
     }
 
@@ -324,13 +349,38 @@ impl AugerDrive {
         self.cyl.force(p[2], p[3], velocity) // eq. 19
     }
 
+    /// Piston velocity at pressures `p`: the velocity input (mode 0), or the TLM line's
+    /// massless-piston balance `(A_cap·p3 − A_ann·p4 − c_d)/(Zc + r_f)` (mode 1).
+    #[inline]
+    fn piston_velocity(&self, p: &SVector<f64, 6>, velocity_in: f64, wave: f64) -> f64 {
+        match &self.tlm {
+            None => velocity_in,
+            Some(l) => l.drive_velocity(self.cyl.force(p[2], p[3], 0.0), self.cyl.friction, wave),
+        }
+    }
+
+    /// dF/dt with the inputs held (cylinder.force_rate).
+    fn force_rate(&self, t: f64, inp: &DriveInputs) -> f64 {
+        let dp = self.rhs(t, &self.p, inp, inp.position);
+        let rate = self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3];
+        match &self.tlm {
+            None => rate,
+            Some(l) => l.impedance / (l.impedance + self.cyl.friction) * rate,
+        }
+    }
+
     fn inputs(v: &Values) -> DriveInputs {
         DriveInputs { velocity: v.real(vr::VELOCITY), position: v.real(vr::POSITION), command: v.real(vr::COMMAND) }
     }
 
-    fn write_outputs(&self, t: f64, v: &mut Values, inp: &DriveInputs) {
+    fn write_outputs(&self, t: f64, v: &mut Values, inp: &DriveInputs, wave: f64) {
+        let inp = &DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, wave), ..*inp };
         let q = self.flows(t, &self.p, inp);
-        v.set_real(vr::FORCE, self.force(&self.p, inp.velocity));
+        let force = self.force(&self.p, inp.velocity);
+        v.set_real(vr::FORCE, force);
+        v.set_real(vr::FORCE_RATE, self.force_rate(t, inp));
+        v.set_real(vr::INTERFACE_VELOCITY, inp.velocity);
+        v.set_real(vr::WAVE_OUT, TlmLine { impedance: v.real(vr::TLM_ZC) }.wave_from_drive(force, inp.velocity));
         for (k, id) in [vr::P1, vr::P2, vr::P3, vr::P4, vr::P5, vr::P6].iter().enumerate() {
             v.set_real(*id, self.p[k]);
         }
@@ -355,13 +405,16 @@ impl Model for AugerDrive {
         self.start_time = time;
         self.update_latch(time, v.real(vr::ANGLE));
         let inp = Self::inputs(v);
-        self.write_outputs(time, v, &inp);
+        self.write_outputs(time, v, &inp, v.real(vr::WAVE_IN));
         Ok(())
     }
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let inp = Self::inputs(v);
         let dv = v.real_derivative(vr::VELOCITY);
+        let (wave, dwave) = (v.real(vr::WAVE_IN), v.real_derivative(vr::WAVE_IN));
+        // TLM mode: the chamber volumes follow the piston velocity of the step start.
+        let v_start = self.piston_velocity(&self.p, inp.velocity, wave);
         self.update_latch(time, v.real(vr::ANGLE));
         let mut p = self.p;
         let mut solver = self.solver.clone();
@@ -371,6 +424,11 @@ impl Model for AugerDrive {
         // or extrapolated with its derivative from the master.
         let mut f = |t: f64, p: &SVector<f64, 6>| {
             let tau = t - time;
+            if this.tlm.is_some() {
+                // velocity from the line at these pressures (the line's damper acts implicitly)
+                let inp_t = DriveInputs { velocity: this.piston_velocity(p, 0.0, wave + dwave * tau), ..inp };
+                return this.rhs(t, p, &inp_t, inp.position + v_start * tau);
+            }
             let inp_t = DriveInputs { velocity: inp.velocity + dv * tau, ..inp };
             this.rhs(t, p, &inp_t, inp.position + inp.velocity * tau + 0.5 * dv * tau * tau)
         };
@@ -382,7 +440,7 @@ impl Model for AugerDrive {
             Err((_, t)) => *t,
         };
         let inp_end = DriveInputs { velocity: inp.velocity + dv * (t_end - time), ..inp };
-        self.write_outputs(t_end, v, &inp_end);
+        self.write_outputs(t_end, v, &inp_end, wave + dwave * (t_end - time));
         match r {
             Ok(()) => StepOutcome::Ok,
             Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
@@ -391,7 +449,7 @@ impl Model for AugerDrive {
 
     fn evaluate_outputs(&self, time: f64, v: &mut Values) -> Result<(), String> {
         let inp = Self::inputs(v);
-        self.write_outputs(time, v, &inp);
+        self.write_outputs(time, v, &inp, v.real(vr::WAVE_IN));
         Ok(())
     }
 
@@ -400,6 +458,7 @@ impl Model for AugerDrive {
             return Err(format!("derivative order {} not available", order));
         }
         let inp = Self::inputs(v);
+        let inp = DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, v.real(vr::WAVE_IN)), ..inp };
         let dp = self.rhs(time, &self.p, &inp, inp.position);
         let k = match id {
             vr::P1 => 0,
@@ -410,7 +469,12 @@ impl Model for AugerDrive {
             vr::P6 => 5,
             // dF/dt = A_cap·p3' − A_ann·p4' − r_f·v' (eq. 19; v' from the input derivative)
             vr::FORCE => {
-                return Ok(self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3] - self.cyl.friction * v.real_derivative(vr::VELOCITY));
+                let chamber_rate = self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3];
+                return Ok(match &self.tlm {
+                    None => chamber_rate - self.cyl.friction * v.real_derivative(vr::VELOCITY),
+                    // F_d = c + Zc·v_d, v_d = (F_ch − c)/(Zc + r_f): F_d = (r_f·c + Zc·F_ch)/(Zc + r_f)
+                    Some(l) => (self.cyl.friction * v.real_derivative(vr::WAVE_IN) + l.impedance * chamber_rate) / (l.impedance + self.cyl.friction),
+                });
             }
             _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
         };

@@ -8,6 +8,7 @@
 
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_boom::{LuffingGeometry, RigidBoom};
+use crate::components::tlm_interface::TlmLine;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
@@ -47,9 +48,15 @@ pub mod vr {
     pub const ANGLE0: u32 = 30;
     pub const RTOL: u32 = 31;
     pub const ANGULAR_ACCELERATION: u32 = 32;
+    // TLM interface (src/components/tlm_interface.rs)
+    pub const MODE: u32 = 33;
+    pub const TLM_ZC: u32 = 34;
+    pub const WAVE_IN: u32 = 35;
+    pub const WAVE_OUT: u32 = 36;
+    pub const INTERFACE_FORCE: u32 = 37;
 }
 
-const F: &[u32] = &[vr::FORCE];
+const F: &[u32] = &[vr::FORCE, vr::WAVE_IN];
 
 pub static VARIABLES: &[Var] = &[
     Var::time(vr::TIME),
@@ -85,6 +92,11 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::ANGLE0, "boom.initial_angle", 0.0, "rad", "Boom angle at the start (0 = resting on the transport rest, solved for static equilibrium)").display("deg").range(0.0, 1.7),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
     Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Boom angular acceleration").depends(F),
+    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.force; tlm.wave_to_mechanics is ignored), 1 = TLM delay line (input tlm.wave_to_mechanics, force = wave - Zc*velocity; cylinder.force is ignored)"),
+    Var::param(vr::TLM_ZC, "tlm.impedance", 3e6, "N.s/m", "Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the drive's").positive(),
+    Var::input(vr::WAVE_IN, "tlm.wave_to_mechanics", 0.0, "N", "TLM wave c_m = F_d + Zc*v_d sent by the drive, delayed by the master (used in interface.mode = 1)").display("kN"),
+    Var::output(vr::WAVE_OUT, "tlm.wave_to_drive", "N", "TLM wave b = F_m - Zc*v_m sent towards the drive (F_m: interface.force)").display("kN").depends(F),
+    Var::output(vr::INTERFACE_FORCE, "interface.force", "N", "Cylinder force the boom is actually driven with: cylinder.force (mode 0) or tlm.wave_to_mechanics - Zc*cylinder.velocity (mode 1)").display("kN").depends(F),
 ];
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -98,7 +110,8 @@ pub static INFO: ModelInfo = ModelInfo {
     equations_html: "<p>States &theta;, &omega;. J<sub>A</sub>&omega;' = F&middot;h(&theta;) + M<sub>g</sub>(&theta;) + M<sub>rest</sub> + F<sub>stop</sub>&middot;h(&theta;), J<sub>A</sub> = J<sub>L</sub> + M<sub>L</sub>|r<sub>G</sub>|&sup2;.</p>\
 <p>Geometry (Table 1): A = (0,0), C = (r1, &minus;r4), P = r3(cos&theta;, sin&theta;); l = |CP|, h = dl/d&theta;, cylinder velocity l' = h&middot;&omega; (eq. 11).</p>\
 <p>Joint A: R<sub>A</sub> = M a<sub>G</sub> &minus; F&middot;e<sub>CP</sub> &minus; M g (eq. 6). Joint C: R<sub>C</sub> = F&middot;e<sub>CP</sub> (massless cylinder).</p>\
-<p>With fmi2SetRealInputDerivatives the force is extrapolated linearly inside the step; fmi2GetRealOutputDerivatives gives d/dt of piston velocity, position, boom angle and rate.</p>",
+<p>With fmi2SetRealInputDerivatives the force is extrapolated linearly inside the step; fmi2GetRealOutputDerivatives gives d/dt of piston velocity, position, boom angle and rate.</p>\
+<p>interface.mode = 1 (TLM delay line, src/components/tlm_interface.rs): F = c<sub>m</sub> &minus; Z<sub>c</sub>&middot;v with the wave c<sub>m</sub> = tlm.wave_to_mechanics, solved implicitly with the equation of motion; output wave b = F &minus; Z<sub>c</sub>&middot;v. cylinder.force is then ignored (and tlm.wave_to_mechanics in mode 0).</p>",
     capabilities: Capabilities::COUPLING,
 };
 
@@ -113,6 +126,8 @@ pub struct AugerMechanics {
     l_max: f64,
     y: SVector<f64, 2>,
     solver: Rosenbrock23<2>,
+    /// `Some` in interface.mode 1 (TLM ports), `None` with force/velocity ports.
+    tlm: Option<TlmLine>,
 }
 
 /// Everything the equations give at one state.
@@ -144,6 +159,11 @@ impl AugerMechanics {
         if geo.cylinder(theta0).length > l_max {
             return Err(format!("boom.initial_angle = {} rad is beyond the cylinder's full stroke", theta0));
         }
+        let tlm = match v.integer(vr::MODE) {
+            0 => None,
+            1 => Some(TlmLine { impedance: v.real(vr::TLM_ZC) }),
+            m => return Err(format!("interface.mode = {} is not 0 (force/velocity) or 1 (TLM)", m)),
+        };
         Ok(AugerMechanics {
             geo,
             boom,
@@ -154,6 +174,7 @@ impl AugerMechanics {
             l_max,
             y: SVector::<f64, 2>::new(theta0, 0.0),
             solver: Rosenbrock23::new(Tolerances::from_nominal(rtol, [1.0, 0.01]), 0.05),
+            tlm,
         })
     }
 
@@ -219,8 +240,21 @@ impl AugerMechanics {
         self.y = SVector::<f64, 2>::new(th, 0.0);
     }
 
-    fn write_outputs(&self, v: &mut Values, force: f64) {
+    /// Force the boom is driven with at state `y`: the force input (mode 0), or the TLM line's
+    /// `c_m − Zc·v` with the piston velocity of this state (mode 1), see tlm_interface.rs.
+    #[inline]
+    fn applied_force(&self, y: &SVector<f64, 2>, force: f64, wave: f64) -> f64 {
+        match &self.tlm {
+            None => force,
+            Some(l) => l.mechanics_force(wave, self.geo.cylinder(y[0]).lever_arm * y[1]),
+        }
+    }
+
+    fn write_outputs(&self, v: &mut Values, force: f64, wave: f64) {
+        let force = self.applied_force(&self.y, force, wave);
         let s = self.evaluate(self.y[0], self.y[1], force);
+        v.set_real(vr::INTERFACE_FORCE, force);
+        v.set_real(vr::WAVE_OUT, TlmLine { impedance: v.real(vr::TLM_ZC) }.wave_from_mechanics(force, s.velocity));
         v.set_real(vr::VELOCITY, s.velocity);
         v.set_real(vr::POSITION, s.length - self.l_min);
         v.set_real(vr::LENGTH, s.length);
@@ -242,22 +276,25 @@ impl AugerMechanics {
 
 impl Model for AugerMechanics {
     fn initialize(&mut self, _time: f64, v: &mut Values) -> Result<(), String> {
-        let force = v.real(vr::FORCE);
+        let (force, wave) = (v.real(vr::FORCE), v.real(vr::WAVE_IN));
         self.y = SVector::<f64, 2>::new(v.real(vr::ANGLE0), 0.0);
         if self.y[0] == 0.0 {
-            self.settle_on_rest(force);
+            // at rest (ω = 0) the TLM line pushes with its wave
+            self.settle_on_rest(if self.tlm.is_some() { wave } else { force });
         }
-        self.write_outputs(v, force);
+        self.write_outputs(v, force, wave);
         Ok(())
     }
 
     fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
         let force = v.real(vr::FORCE);
         let dforce = v.real_derivative(vr::FORCE);
+        let (wave, dwave) = (v.real(vr::WAVE_IN), v.real_derivative(vr::WAVE_IN));
         let mut y = self.y;
         let this = &*self;
-        // Force held (zero-order hold) or extrapolated with its derivative from the master.
-        let mut f = |t: f64, y: &SVector<f64, 2>| this.rhs(y, force + dforce * (t - time));
+        // Force held (zero-order hold) or extrapolated with its derivative from the master; in
+        // TLM mode the wave is, and the line's damper Zc·v acts on the state (implicitly).
+        let mut f = |t: f64, y: &SVector<f64, 2>| this.rhs(y, this.applied_force(y, force + dforce * (t - time), wave + dwave * (t - time)));
         let mut solver = self.solver.clone();
         let r = solver.integrate(&mut f, time, time + step, &mut y);
         self.solver = solver;
@@ -266,7 +303,7 @@ impl Model for AugerMechanics {
             Ok(()) => time + step,
             Err((_, t)) => *t,
         };
-        self.write_outputs(v, force + dforce * (t_end - time));
+        self.write_outputs(v, force + dforce * (t_end - time), wave + dwave * (t_end - time));
         match r {
             Ok(()) => StepOutcome::Ok,
             Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
@@ -274,7 +311,7 @@ impl Model for AugerMechanics {
     }
 
     fn evaluate_outputs(&self, _time: f64, v: &mut Values) -> Result<(), String> {
-        self.write_outputs(v, v.real(vr::FORCE));
+        self.write_outputs(v, v.real(vr::FORCE), v.real(vr::WAVE_IN));
         Ok(())
     }
 
@@ -283,7 +320,7 @@ impl Model for AugerMechanics {
             return Err(format!("derivative order {} not available", order));
         }
         let (th, om) = (self.y[0], self.y[1]);
-        let s = self.evaluate(th, om, v.real(vr::FORCE));
+        let s = self.evaluate(th, om, self.applied_force(&self.y, v.real(vr::FORCE), v.real(vr::WAVE_IN)));
         Ok(match id {
             vr::ANGLE => om,
             vr::ANGULAR_VELOCITY => s.alpha,
