@@ -533,7 +533,7 @@ def _result(times, rows, **extra):
 
 
 def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: float, implicit: bool = False,
-                         tol: float = 1e-6, max_iter: int = 8, mech_params: dict | None = None,
+                         tol: float = 1e-5, max_iter: int = 8, mech_params: dict | None = None,
                          drive_params: dict | None = None, drive_inputs: dict | None = None,
                          record_every: float | None = None, stop_when=None, drive_input_fn=None):
     """Iterative (repeat-until-converged) master step with rollback (fmi2GetFMUstate /
@@ -545,7 +545,7 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
       guess F^0 = F_k + h*dF/dt (fmi2GetRealOutputDerivatives of the drive);
       sweep i: mechanics on the ramp to F^i -> v_k+1(F^i); drive on the ramp to that velocity
                -> F^(i+1) = Phi(F^i); residual r = F^(i+1) - F^i;
-      |r| <= tol * max(|F|, 1 kN) -> accept; else roll both FMUs back to t_k and repeat with
+      |r| <= tol * max(|F|, 100 kN) -> accept; else roll both FMUs back to t_k and repeat with
                F^(i+1) (fixed point, `implicit=False`), or with the linearly implicit (Newton)
                correction F^i + r / (1 - dPhi/dF) (`implicit=True`).
     dPhi/dF = S_d * S_m from fmi2GetDirectionalDerivative at t_k:
@@ -553,8 +553,14 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
             (the end value of a ramp moves its integral by h/2);
       S_d = dF_k+1/dv_k+1 = d(cylinder.force)/d(cylinder.velocity)  (direct friction term -r_f)
             + h/2 * d(cylinder.force_rate)/d(cylinder.velocity)     (minus the hydraulic stiffness).
+    This free-boom estimate is only a seed: on the transport rest (and at the end stop) the
+    boom's own stiffness and damping make the true dPhi/dF several times smaller, which no FMI
+    2.0 derivative of the outputs can show (they are instantaneous; the rest acts through the
+    states). So the slope is refined by secants between the sweeps of a step (quasi-Newton,
+    Broyden in one dimension), and the last secant slope is carried to the next step.
     A step that is not converged after `max_iter` sweeps is accepted as it is (counted).
-    The result has .iterations (sweeps per step) and .unconverged (steps).
+    The result has .iterations (sweeps per step), .unconverged (steps) and .slope (the last
+    dPhi/dF used).
     """
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech and n not in ("tlm.wave_to_drive",)]
@@ -575,6 +581,7 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))
     iterations, unconverged = [], 0
+    slope = None
     t = 0.0
     h = step
     try:
@@ -586,14 +593,17 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
             vk = u0["cylinder.velocity"]
             dfdt = drive.fmu.getRealOutputDerivatives([f_d], [1])[0]
             guess = fk + h * dfdt
-            if implicit:
+            if implicit and slope is None:
                 s_m = 0.5 * h * mech.fmu.getReal([arm_m])[0] * mech.fmu.getDirectionalDerivative([acc_m], [f_m], [1.0])[0]
                 dfv, drv = drive.fmu.getDirectionalDerivative([f_d, rate_d], [v_d], [1.0])
                 s_d = dfv + 0.5 * h * drv
-                gain = 1.0 / (1.0 - s_d * s_m)
+                slope = s_d * s_m
+            prev = None
             rb_m.save()
             rb_d.save()
-            scale = max(abs(fk), 1e3)
+            # floor 100 kN: the drive's force is only as exact as its integrator (rtol 1e-6 of
+            # the chamber pressures, i.e. about 0.03 N per Pa-scale tolerance on 0.025 m2)
+            scale = max(abs(fk), 1e5)
             for it in range(1, max_iter + 1):
                 if it > 1:
                     rb_m.restore()
@@ -609,7 +619,14 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
                 r = f1 - guess
                 if abs(r) <= tol * scale:
                     break
-                guess = guess + gain * r if implicit else f1
+                if not implicit:
+                    guess = f1
+                    continue
+                if prev is not None and abs(guess - prev[0]) > 10 * tol * scale:
+                    # secant of Phi between the last two sweeps
+                    slope = min(max((f1 - prev[1]) / (guess - prev[0]), -20.0), 0.5)
+                prev = (guess, f1)
+                guess = guess + r / (1.0 - slope)
             else:
                 unconverged += 1
             iterations.append(it)
@@ -623,7 +640,7 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
     finally:
         rb_m.free()
         rb_d.free()
-    return _result(times, rows, iterations=np.array(iterations), unconverged=unconverged)
+    return _result(times, rows, iterations=np.array(iterations), unconverged=unconverged, slope=slope)
 
 
 def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, impedance: float = 3e6,

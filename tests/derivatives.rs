@@ -9,14 +9,23 @@ use crane_fmu::models::ALL;
 
 /// A state in motion: the mechanics lifting at 30 deg, the drive pushing a moving piston.
 fn moving(info: &'static ModelInfo) -> (Instance, f64) {
+    moving_in_mode(info, 0)
+}
+
+/// The same with `interface.mode` = `mode` where the FMU has it (1: TLM ports, the waves at
+/// the force of the force/velocity case).
+fn moving_in_mode(info: &'static ModelInfo, mode: i32) -> (Instance, f64) {
     let mut i = Instance::new(info, "d", Logger::Rust(Box::new(|s, _, m| eprintln!("{:?} {}", s, m))), false).unwrap();
     i.setup_experiment(None, 0.0, None);
     if let Some(a) = info.var_by_name("boom.initial_angle") {
         i.set_real(&[a.vr], &[0.5]);
     }
+    if let Some(m) = info.var_by_name("interface.mode") {
+        assert_eq!(i.set_integer(&[m.vr], &[mode]), Status::Ok);
+    }
     i.enter_initialization_mode();
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    for (n, x) in [("cylinder.force", 2.9e5), ("cylinder.velocity", 0.008), ("cylinder.position", 0.5)] {
+    for (n, x) in [("cylinder.force", 2.9e5), ("cylinder.velocity", 0.008), ("cylinder.position", 0.5), ("tlm.wave_to_mechanics", 2.9e5), ("tlm.wave_to_drive", 2.9e5)] {
         if let Some(v) = info.var_by_name(n).filter(|v| v.causality == Causality::Input) {
             i.set_real(&[v.vr], &[x]);
         }
@@ -37,8 +46,12 @@ fn get(i: &mut Instance, vr: u32) -> f64 {
 
 #[test]
 fn output_derivatives_match_finite_differences_in_time() {
-    for info in ALL.iter().filter(|m| m.capabilities.max_output_derivative_order >= 1) {
-        let (mut i, t) = moving(info);
+    let cases = ALL.iter().filter(|m| m.capabilities.max_output_derivative_order >= 1).flat_map(|m| {
+        let modes: &[i32] = if m.var_by_name("interface.mode").is_some() { &[0, 1] } else { &[0] };
+        modes.iter().map(move |&k| (m, k))
+    });
+    for (info, mode) in cases {
+        let (mut i, t) = moving_in_mode(info, mode);
         let bytes = i.serialize("t").unwrap();
         let mut checked = 0;
         for v in info.variables.iter().filter(|v| v.causality == Causality::Output && v.kind == Kind::Real) {
@@ -59,7 +72,7 @@ fn output_derivatives_match_finite_differences_in_time() {
             // differences with a small step and a tolerance for the O(h) term.
             let fd = (y1 - y0) / h;
             let scale = d[0].abs().max(fd.abs()).max(1e-9 * y0.abs().max(1.0));
-            assert!((fd - d[0]).abs() <= 2e-3 * scale + 1e-12, "{}: {} d/dt = {} vs FD {}", info.model_name, v.name, d[0], fd);
+            assert!((fd - d[0]).abs() <= 2e-3 * scale + 1e-12, "{} (mode {}): {} d/dt = {} vs FD {}", info.model_name, mode, v.name, d[0], fd);
             checked += 1;
         }
         assert!(checked >= 1, "{} offers no output derivative", info.model_name);
@@ -74,8 +87,12 @@ fn output_derivatives_match_finite_differences_in_time() {
 
 #[test]
 fn directional_derivatives_match_finite_differences_and_declared_dependencies() {
-    for info in ALL.iter().filter(|m| m.capabilities.provides_directional_derivative) {
-        let (mut i, _) = moving(info);
+    let cases = ALL.iter().filter(|m| m.capabilities.provides_directional_derivative).flat_map(|m| {
+        let modes: &[i32] = if m.var_by_name("interface.mode").is_some() { &[0, 1] } else { &[0] };
+        modes.iter().map(move |&k| (m, k))
+    });
+    for (info, _mode) in cases {
+        let (mut i, _) = moving_in_mode(info, _mode);
         let inputs: Vec<_> = info.variables.iter().filter(|v| v.causality == Causality::Input && v.kind == Kind::Real).collect();
         let outputs: Vec<_> = info.variables.iter().filter(|v| v.causality == Causality::Output && v.kind == Kind::Real).collect();
         for u in &inputs {
@@ -148,4 +165,107 @@ fn input_derivative_equals_the_exact_linear_input_in_the_limit() {
     assert_eq!(i.set_real_input_derivatives(&[ang], &[1], &[1.0]), Status::Error);
     let (mut i, _) = moving(info);
     assert_eq!(i.set_real_input_derivatives(&[fvr], &[2], &[1.0]), Status::Error);
+}
+
+fn vr_of(info: &ModelInfo, name: &str) -> u32 {
+    info.var_by_name(name).unwrap_or_else(|| panic!("{} has no {}", info.model_name, name)).vr
+}
+
+fn ddir(i: &mut Instance, y: u32, u: u32) -> f64 {
+    let mut d = [0.0];
+    assert_eq!(i.get_directional_derivative(&[y], &[u], &[1.0], &mut d), Status::Ok);
+    d[0]
+}
+
+#[test]
+fn drive_force_rate_is_the_output_derivative_and_its_velocity_sensitivity_the_hydraulic_stiffness() {
+    // What an implicit master needs over a step: dF(t+h)/dv = -r_f + h/2 * d(force_rate)/dv for
+    // a velocity ramp, with d(force_rate)/dv = -beta (A_cap^2/V_cap + A_ann^2/V_rod) (eq. 18, 20).
+    let info = ALL.iter().find(|m| m.identifier == "auger_luffing_drive").unwrap();
+    let (mut i, mut t) = moving(info);
+    let (f, rate, v) = (vr_of(info, "cylinder.force"), vr_of(info, "cylinder.force_rate"), vr_of(info, "cylinder.velocity"));
+    // slow piston until the cap chamber is pressurised (valve opening ramp over)
+    assert_eq!(i.set_real(&[v], &[0.001]), Status::Ok);
+    for _ in 0..3000 {
+        assert_eq!(i.do_step(t, 1e-3), Status::Ok);
+        t += 1e-3;
+    }
+    let mut d = [0.0];
+    assert_eq!(i.get_real_output_derivatives(&[f], &[1], &mut d), Status::Ok);
+    let r = get(&mut i, rate);
+    assert!((r - d[0]).abs() <= 1e-9 * d[0].abs().max(1.0), "force_rate {} vs dF/dt {}", r, d[0]);
+    let g = |n: &str, i: &mut Instance| get(i, vr_of(info, n));
+    let (dp, dr, x) = (g("cylinder.piston_diameter", &mut i), g("cylinder.rod_diameter", &mut i), g("cylinder.position", &mut i));
+    let (stroke, vcap, vrod, beta) = (g("cylinder.stroke", &mut i), g("cylinder.cap_dead_volume", &mut i), g("cylinder.rod_dead_volume", &mut i), g("oil.bulk_modulus", &mut i));
+    // above tank pressure both chambers have the full bulk modulus (no cavitation softening)
+    assert!(g("cylinder.cap_pressure", &mut i) > 0.0 && g("cylinder.rod_pressure", &mut i) > 0.0, "chambers pressurised");
+    let a_cap = std::f64::consts::PI / 4.0 * dp * dp;
+    let a_ann = std::f64::consts::PI / 4.0 * (dp * dp - dr * dr);
+    let k_h = beta * (a_cap * a_cap / (vcap + a_cap * x) + a_ann * a_ann / (vrod + a_ann * (stroke - x)));
+    let d_rate = ddir(&mut i, rate, v);
+    assert!((d_rate + k_h).abs() < 1e-4 * k_h, "d(force_rate)/dv = {} vs -k_h = {}", d_rate, -k_h);
+}
+
+#[test]
+fn mechanics_piston_acceleration_sensitivity_to_force_is_one_over_the_reduced_mass() {
+    // S_m of the implicit master: d(piston acceleration)/dF = h * d(alpha)/dF = h^2 / J_A.
+    let info = ALL.iter().find(|m| m.identifier == "auger_luffing_mechanics").unwrap();
+    let (mut i, _) = moving(info);
+    let arm = get(&mut i, vr_of(info, "cylinder.lever_arm"));
+    let g = |n: &str, i: &mut Instance| get(i, vr_of(info, n));
+    let (m, jg, cx, cy) = (g("boom.mass", &mut i), g("boom.inertia", &mut i), g("boom.cg_x", &mut i), g("boom.cg_y", &mut i));
+    let j_a = jg + m * (cx * cx + cy * cy);
+    let d = ddir(&mut i, vr_of(info, "boom.angular_acceleration"), vr_of(info, "cylinder.force"));
+    assert!((arm * d - arm * arm / j_a).abs() < 1e-4 * arm * arm / j_a, "h*dalpha/dF = {} vs h^2/J_A = {}", arm * d, arm * arm / j_a);
+}
+
+#[test]
+fn tlm_ports_follow_the_line_equations() {
+    // src/components/tlm_interface.rs: mechanics F = c - Zc v, b = F - Zc v; drive
+    // v = (F_ch - c)/(Zc + r_f), F = c + Zc v, a = F + Zc v. Hand-calculated partials by the wave.
+    let mech = ALL.iter().find(|m| m.identifier == "auger_luffing_mechanics").unwrap();
+    let (mut i, _) = moving_in_mode(mech, 1);
+    let zc = get(&mut i, vr_of(mech, "tlm.impedance"));
+    let (c, v, f, b) = (get(&mut i, vr_of(mech, "tlm.wave_to_mechanics")), get(&mut i, vr_of(mech, "cylinder.velocity")), get(&mut i, vr_of(mech, "interface.force")), get(&mut i, vr_of(mech, "tlm.wave_to_drive")));
+    assert!(v > 1e-4, "boom moving: v = {}", v);
+    assert!((f - (c - zc * v)).abs() < 1e-9 * c.abs());
+    assert!((b - (f - zc * v)).abs() < 1e-9 * c.abs());
+    let w = vr_of(mech, "tlm.wave_to_mechanics");
+    assert!((ddir(&mut i, vr_of(mech, "interface.force"), w) - 1.0).abs() < 1e-6);
+    assert!((ddir(&mut i, vr_of(mech, "tlm.wave_to_drive"), w) - 1.0).abs() < 1e-6);
+    // in TLM mode the force input is ignored (and the wave in mode 0)
+    assert_eq!(ddir(&mut i, vr_of(mech, "interface.force"), vr_of(mech, "cylinder.force")), 0.0);
+    let (mut i0, _) = moving_in_mode(mech, 0);
+    assert_eq!(ddir(&mut i0, vr_of(mech, "interface.force"), w), 0.0);
+
+    let drive = ALL.iter().find(|m| m.identifier == "auger_luffing_drive").unwrap();
+    let (mut i, _) = moving_in_mode(drive, 1);
+    let g = |n: &str, i: &mut Instance| get(i, vr_of(drive, n));
+    let (zc, rf, c) = (g("tlm.impedance", &mut i), g("cylinder.friction", &mut i), g("tlm.wave_to_drive", &mut i));
+    let (dp, dr) = (g("cylinder.piston_diameter", &mut i), g("cylinder.rod_diameter", &mut i));
+    let a_cap = std::f64::consts::PI / 4.0 * dp * dp;
+    let a_ann = std::f64::consts::PI / 4.0 * (dp * dp - dr * dr);
+    let f_ch = a_cap * g("cylinder.cap_pressure", &mut i) - a_ann * g("cylinder.rod_pressure", &mut i);
+    let v = g("interface.velocity", &mut i);
+    assert!((v - (f_ch - c) / (zc + rf)).abs() < 1e-9 * v.abs().max(1e-6));
+    let f = g("cylinder.force", &mut i);
+    assert!((f - (c + zc * v)).abs() < 1e-9 * c.abs(), "F = {} vs c + Zc v = {}", f, c + zc * v);
+    assert!((f - (f_ch - rf * v)).abs() < 1e-6 * c.abs(), "massless piston: F = F_ch - r_f v");
+    assert!((g("tlm.wave_to_mechanics", &mut i) - (f + zc * v)).abs() < 1e-9 * c.abs());
+    let w = vr_of(drive, "tlm.wave_to_drive");
+    let (dv, df, da) = (ddir(&mut i, vr_of(drive, "interface.velocity"), w), ddir(&mut i, vr_of(drive, "cylinder.force"), w), ddir(&mut i, vr_of(drive, "tlm.wave_to_mechanics"), w));
+    assert!((dv + 1.0 / (zc + rf)).abs() < 1e-6 / (zc + rf), "dv/dc = {}", dv);
+    assert!((df - rf / (zc + rf)).abs() < 1e-6, "dF/dc = {}", df);
+    assert!((da - (rf - zc) / (zc + rf)).abs() < 1e-6, "da/dc = {}", da);
+    assert_eq!(ddir(&mut i, vr_of(drive, "cylinder.force"), vr_of(drive, "cylinder.velocity")), 0.0, "velocity input ignored in TLM mode");
+}
+
+#[test]
+fn interface_mode_other_than_0_or_1_is_refused() {
+    let info = ALL.iter().find(|m| m.identifier == "auger_luffing_drive").unwrap();
+    let mut i = Instance::new(info, "d", Logger::Rust(Box::new(|_, _, _| {})), false).unwrap();
+    i.setup_experiment(None, 0.0, None);
+    assert_eq!(i.set_integer(&[vr_of(info, "interface.mode")], &[2]), Status::Ok);
+    i.enter_initialization_mode();
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
 }
