@@ -160,7 +160,8 @@ def initial_value_connections(a: Slave, b: Slave):
 
 def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme: str = "gauss-seidel",
                mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
-               record_every: float | None = None, stop_when=None, drive_input_fn=None, inputs_at=None):
+               record_every: float | None = None, stop_when=None, drive_input_fn=None, inputs_at=None,
+               record_names=None):
     """Run the pair from 0 to stop_time with communication step `step`.
 
     scheme:
@@ -179,6 +180,7 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     drive_input_fn: optional t -> dict of drive inputs (e.g. a desired-angle profile), applied at
     t = 0 and before every drive step with the values at the start of the step
     (`inputs_at` is the same, e.g. the seed-002 speed command that drops to 0 at t = 10 s).
+    record_names: optional collection of output names to record (default: all outputs).
     Calculated parameters of one FMU that are parameters of the other (same name) are copied
     during initialisation mode, before the outputs are exchanged.
     """
@@ -186,7 +188,8 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
         drive_input_fn = inputs_at
     if scheme in ITERATIVE_SCHEMES or scheme == "tlm":
         kw = dict(mech_params=mech_params, drive_params=drive_params, drive_inputs=drive_inputs,
-                  record_every=record_every, stop_when=stop_when, drive_input_fn=drive_input_fn)
+                  record_every=record_every, stop_when=stop_when, drive_input_fn=drive_input_fn,
+                  record_names=record_names)
         if scheme == "tlm":
             return cosimulate_tlm(mech, drive, stop_time, step, **kw)
         return cosimulate_iterative(mech, drive, stop_time, step, implicit=(scheme == "iterative-implicit"), **kw)
@@ -214,8 +217,8 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     mech.set_by_name(drive.get(d2m))
     drive.set_by_name(mech.get(m2d))
 
-    rec_names_m = mech.outputs
-    rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real"]
+    rec_names_m = [n for n in mech.outputs if record_names is None or n in record_names]
+    rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real" and (record_names is None or n in record_names)]
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))
     times, rows = [], []
@@ -510,9 +513,9 @@ def _start_pair(mech: Slave, drive: Slave, stop_time, step, mech_params, drive_p
     exchange()
 
 
-def _recorder(mech: Slave, drive: Slave):
-    rec_names_m = mech.outputs
-    rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real"]
+def _recorder(mech: Slave, drive: Slave, record_names=None):
+    rec_names_m = [n for n in mech.outputs if record_names is None or n in record_names]
+    rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real" and (record_names is None or n in record_names)]
     times, rows = [], []
 
     def record(t):
@@ -535,7 +538,8 @@ def _result(times, rows, **extra):
 def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: float, implicit: bool = False,
                          tol: float = 1e-5, max_iter: int = 8, mech_params: dict | None = None,
                          drive_params: dict | None = None, drive_inputs: dict | None = None,
-                         record_every: float | None = None, stop_when=None, drive_input_fn=None):
+                         record_every: float | None = None, stop_when=None, drive_input_fn=None,
+                         record_names=None):
     """Iterative (repeat-until-converged) master step with rollback (fmi2GetFMUstate /
     fmi2SetFMUstate) for the seed-003 pair.
 
@@ -575,7 +579,7 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
         drive.set_by_name(mech.get(m2d))
 
     _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
-    times, rows, record = _recorder(mech, drive)
+    times, rows, record = _recorder(mech, drive, record_names)
     record(0.0)
     rb_m, rb_d = _Rollback(mech), _Rollback(drive)
     n_steps = int(round(stop_time / step))
@@ -645,7 +649,8 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
 
 def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, impedance: float = 3e6,
                    mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
-                   record_every: float | None = None, stop_when=None, drive_input_fn=None):
+                   record_every: float | None = None, stop_when=None, drive_input_fn=None,
+                   record_names=None):
     """TLM (bilateral delay line) coupling of the seed-003 pair, Hopsan MechanicInterfaceTLM style
     (equations and signs: src/components/tlm_interface.rs).
 
@@ -671,7 +676,7 @@ def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, imp
         drive.set_by_name(mech.get(motion))
 
     _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
-    times, rows, record = _recorder(mech, drive)
+    times, rows, record = _recorder(mech, drive, record_names)
     record(0.0)
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))

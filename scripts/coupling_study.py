@@ -136,18 +136,31 @@ class Run:
     metrics: dict = field(default_factory=dict)
 
 
-def cosim(fmu_dir: Path, stop: float, step: float, scheme: str, record_every_step: bool = True):
-    """One coupled run; returns (result, drive parameters, diverged, message, wall)."""
+# What the metrics need (recording every output at every step would cost as much as the steps).
+RECORD = ("boom.angle", "cylinder.cap_pressure", "cylinder.rod_pressure", "jointA.force", "cylinder.force",
+          "cylinder.position", "cylinder.velocity", "interface.force", "interface.velocity",
+          "tlm.wave_to_mechanics", "tlm.wave_to_drive")
+BLOWN_UP_PRESSURE = 4e7  # Pa: a cap pressure beyond 40 MPa (1.6 x the relief setting) is a blow-up
+
+
+def cosim(fmu_dir: Path, stop: float, step: float, scheme: str, record_every_step: bool = True, cpu: list | None = None):
+    """One coupled run; returns (result, drive parameters, diverged, message, wall). The CPU time
+    of this process for the run (FMUs included: they run in-process) is appended to `cpu`."""
     mech = cranemaster.Slave(str(fmu_dir / (MECH + ".fmu")))
     drive = cranemaster.Slave(str(fmu_dir / (DRIVE + ".fmu")))
     params = {}
     diverged, message, res = False, "", None
     try:
         t0 = time.perf_counter()
+        c0 = time.process_time()
         res = cranemaster.cosimulate(
             mech, drive, stop, step, scheme=scheme, record_every=step if record_every_step else stop,
-            stop_when=lambda row: not (abs(row["boom.angle"]) < DIVERGED_ANGLE and math.isfinite(row["cylinder.force"])))
+            record_names=RECORD,
+            stop_when=lambda row: not (abs(row["boom.angle"]) < DIVERGED_ANGLE and math.isfinite(row["cylinder.force"])
+                                       and row["cylinder.cap_pressure"] < BLOWN_UP_PRESSURE))
         wall = time.perf_counter() - t0
+        if cpu is not None:
+            cpu.append(time.process_time() - c0)
         params = drive.get(["cylinder.friction", "cylinder.piston_diameter", "cylinder.rod_diameter", "valve.close_angle"])
         if res.time[-1] < stop * (1 - 1e-9):
             diverged, message = True, f"blew up at t = {res.time[-1]:.3f} s"
@@ -272,16 +285,42 @@ def _worker_init(ref_paths: dict):
 
 def _worker(args):
     fmu_dir, wname, stop, step, scheme = args
+    if wname == "cost":
+        return cost_run(Path(fmu_dir), stop, step, scheme)
     return one_run(Path(fmu_dir), _WORKER_REFS[wname], wname, stop, step, scheme)
 
 
-def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, ref_paths: dict | None = None) -> list[Run]:
+def cost_stop(step: float, stop: float = 2.0) -> float:
+    return min(stop, 0.5) if step < 2e-4 else stop
+
+
+def cost_run(fmu_dir: Path, stop: float, step: float, scheme: str):
+    """CPU seconds per simulated second (and steps of both FMUs per simulated second) of a run
+    without per-step recording. CPU time of the process, not wall time: the machine is shared,
+    and the FMUs run in-process."""
+    cpu = []
+    res, _p, diverged, _m, wall = cosim(fmu_dir, stop, step, scheme, record_every_step=False, cpu=cpu)
+    sweeps = float(np.mean(res.iterations)) if (res is not None and hasattr(res, "iterations") and len(res.iterations)) else 1.0
+    return ("cost", step, scheme, cpu[0] / stop if cpu else float("nan"), diverged, 2 * sweeps / step)
+
+
+def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, ref_paths: dict | None = None,
+          cost_steps=(), costs: dict | None = None) -> list[Run]:
+    """All runs of the study (in `jobs` niced worker processes); the cost runs (`cost_steps`)
+    go into `costs` {(step, scheme): (cpu s per sim. s, diverged, FMU steps per sim. s)}."""
     tasks = [(str(fmu_dir), wname, stop, step, scheme)
              for wname, (stop, steps) in windows.items() for step in steps for scheme in SCHEMES]
+    if cost_steps:
+        tasks += [(str(fmu_dir), "cost", cost_stop(step), step, scheme) for step in cost_steps for scheme in SCHEMES]
     # longest first (small steps, full window), so the parallel workers finish together
-    tasks.sort(key=lambda a: -a[2] / a[3] * (2.5 if a[4] in cranemaster.ITERATIVE_SCHEMES else 1.0))
+    tasks.sort(key=lambda a: -a[2] / a[3] * (2.5 if a[4] in cranemaster.ITERATIVE_SCHEMES else 1.0) * (1.0 if a[1] != "cost" else 0.7))
 
     def show(run):
+        if isinstance(run, tuple):
+            _c, step, scheme, c, div, n = run
+            costs[(step, scheme)] = (c, div, n)
+            log(f"  cost   {step * 1e3:5.1f} ms {scheme:26s} {c:.3g} CPU s per simulated s{' (diverged)' if div else ''}")
+            return False
         if run.diverged:
             log(f"  {run.metrics['window']:6s} {run.step * 1e3:5.1f} ms {run.scheme:26s} DIVERGED ({run.message})  [{run.wall:.1f} s]")
         else:
@@ -294,27 +333,14 @@ def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, re
         from concurrent.futures import ProcessPoolExecutor
         with ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init, initargs=(ref_paths,)) as ex:
             for run in ex.map(_worker, tasks):
-                show(run)
-                runs.append(run)
+                if show(run) is not False:
+                    runs.append(run)
     else:
         for (_d, wname, stop, step, scheme) in tasks:
-            run = one_run(fmu_dir, refs[wname], wname, stop, step, scheme)
-            show(run)
-            runs.append(run)
+            run = cost_run(fmu_dir, stop, step, scheme) if wname == "cost" else one_run(fmu_dir, refs[wname], wname, stop, step, scheme)
+            if show(run) is not False:
+                runs.append(run)
     return runs
-
-
-def wall_times(fmu_dir: Path, steps, stop: float = 5.0) -> dict:
-    """Wall time per simulated second and FMU steps per simulated second (serial runs without
-    per-step recording, 0-stop s; 0.1 ms steps over 0-1 s only)."""
-    out = {}
-    for step in steps:
-        for scheme in SCHEMES:
-            st = min(stop, 1.0) if step < 2e-4 else stop
-            res, _p, diverged, _m, wall = cosim(fmu_dir, st, step, scheme, record_every_step=False)
-            sweeps = float(np.mean(res.iterations)) if (res is not None and hasattr(res, "iterations") and len(res.iterations)) else 1.0
-            out[(step, scheme)] = (wall / st, diverged, 2 * sweeps / step)
-    return out
 
 
 # ------------------------------------------------------------------------------------------
@@ -408,14 +434,36 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
         "(friction r_f·v) and is re-evaluated when the velocity input changes: in Gauss-Seidel the force the "
         "mechanics gets at t_k uses v(t_k), in Jacobi (force read before the new velocity is set) v(t_k−1).",
         "",
+        "Schemes beyond the zero-order hold (all in `python/cranemaster.py`):",
+        "",
+        "* **jacobi-extrapolated**: Jacobi, and each FMU extrapolates its inputs linearly over the step with the "
+        "partner's output derivatives (fmi2GetRealOutputDerivatives → fmi2SetRealInputDerivatives).",
+        "* **gauss-seidel-interpolated**: the mechanics extrapolates the force with dF/dt; the drive then gets the "
+        "exact linear interpolation of the piston velocity between t_k and t_k+1.",
+        "* **iterative**: repeat-until-converged step with rollback (fmi2GetFMUstate / fmi2SetFMUstate): force "
+        "and velocity linear over the step, the end force iterated as a fixed point until the interface residual "
+        "is below 1e-5 of the force (floor 100 kN, i.e. 1 N), at most 8 sweeps (`cosimulate_iterative`).",
+        "* **iterative-implicit**: the same with a linearly implicit (quasi-Newton) correction F ← F + r/(1 − dΦ/dF); "
+        "dΦ/dF is seeded from fmi2GetDirectionalDerivative (∂F/∂v and ∂(cylinder.force_rate)/∂v of the drive, "
+        "∂(boom.angular_acceleration)/∂F of the mechanics) and refined by secants between sweeps, because on the "
+        "transport rest the boom's own stiffness and damping (states, invisible to FMI 2.0 output derivatives) make "
+        "the free-boom estimate several times too large.",
+        "* **tlm**: bilateral delay line (interface.mode = 1, `src/components/tlm_interface.rs`), Zc = "
+        "tlm.impedance = 3e6 N·s/m, delay = one communication step with linear interpolation of the waves, Jacobi "
+        "(parallel) stepping, no iteration (`cosimulate_tlm`).",
+        "",
         "**Metrics** (against the reference at the same communication points): max |Δθ| over the window; "
         "relative error of the peak (over the communication points) cap pressure p3 and joint-A force; "
         "time to vertical t90 = first crossing of 90° (linear between communication points) and its error "
         "against the reference latch time; interface energy residual |W_drive − W_mech| / W_ref with "
-        "W_mech = Σ F_held·Δx (exact for the mechanics), W_drive = Σ v_held·∫F_drive dt (trapezoidal in the "
-        "chamber force), W_ref = ∫F·v dt of the reference; wall time per simulated second from a separate "
-        "0–5 s run without per-step recording (fmpy, Python master; the machine was shared with other "
-        "builds, so the wall times are indicative).",
+        "W_mech = ∫F_in·v dt with the force ramp the mechanics actually used (Σ F_held·Δx for zero-order hold), "
+        "W_drive = ∫(F_chamber − r_f·v_in)·v_in dt with the velocity ramp the drive used (chamber force linear "
+        "between communication points); for TLM each side's own force × velocity, so the residual there "
+        "includes the energy in flight in the line, T·(a² + b²)/(4·Zc), which is bounded. W_ref = ∫F·v dt of the "
+        "reference. Cost: CPU time of the master process (the FMUs run in it) per simulated second, from "
+        "separate runs without per-step recording (0–2 s; 0–0.5 s at 0.1 ms; fmpy, Python master). CPU time, "
+        "not wall time, because the machine was shared with other agents' builds; the Python master's own "
+        "overhead (ctypes calls) is included, so the ratios between schemes are indicative of a Python master.",
         "",
     ]
     lines += ["## Summary", ""]
@@ -470,7 +518,7 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
     for wname, title in (("full", "Full scenario, 0–300 s (lift, closure at 90°, settling); steps ≥ 1 ms (40 ms: stability probe)"),
                          ("window", f"Lift-off window, 0–{windows['window'][0]:g} s (all steps; orders are measured here)")):
         lines += [f"## {title}", "",
-                  "| step [ms] | scheme | max \\|Δθ\\| [deg] | peak p3 error | peak F_A error | t90 [s] | t90 error [s] | energy residual | wall [s per sim. s] |",
+                  "| step [ms] | scheme | max \\|Δθ\\| [deg] | peak p3 error | peak F_A error | t90 [s] | t90 error [s] | energy residual | CPU [s per sim. s] |",
                   "|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
         for r in sorted((r for r in runs if r.metrics.get("window") == wname), key=lambda r: (r.step, r.scheme)):
             w = walls.get((r.step, r.scheme), (float("nan"), False))[0]
@@ -537,44 +585,176 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
             cells.append(f"{la * 1e3:g} ms" if math.isfinite(la) else "none")
             lines.append(f"| {scheme} | {wname} | " + " | ".join(cells) + " |")
     lines.append("")
+    lines += cost_and_recommendation(runs, walls)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
     return lines
 
 
-def plot(path: Path, runs: list[Run]):
+def accurate(run: Run, target_angle_deg: float) -> bool:
+    """All four metrics within 1 % (angle: 1 % of the reference angle range of the window)."""
+    if run.diverged:
+        return False
+    m = run.metrics
+    return (m["angle_err_deg"] <= target_angle_deg and abs(m["p3_peak_rel"]) <= 0.01
+            and abs(m["ja_peak_rel"]) <= 0.01 and m["energy_rel"] <= 0.01)
+
+
+def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
+    steps = sorted({r.step for r in runs if r.metrics.get("window") == "window"})
+    lines = ["## Coupling error at a glance (0–20 s window, all steps)", "",
+             "Worst of the four metrics as a fraction of its 1 % target (max |Δθ| / 1 % of the angle range, "
+             "|peak p3 error|, |peak F_A error|, energy residual, each / 1 %): below 1 means within 1 % on all four; "
+             "'div' = unstable.", "",
+             "| step [ms] | " + " | ".join(SCHEMES) + " |", "|---:|" + "---:|" * len(SCHEMES)]
+    rw = [r for r in runs if r.metrics.get("window") == "window" and not r.diverged]
+    tgt_w = 0.01 * max(r.metrics["angle_ref_max_deg"] for r in rw) if rw else float("nan")
+    rf = [r for r in runs if r.metrics.get("window") == "full" and not r.diverged]
+    tgt_f = 0.01 * max(r.metrics["angle_ref_max_deg"] for r in rf) if rf else float("nan")
+
+    def worst(r, tgt):
+        m = r.metrics
+        return max(m["angle_err_deg"] / tgt, abs(m["p3_peak_rel"]) / 0.01, abs(m["ja_peak_rel"]) / 0.01, m["energy_rel"] / 0.01)
+
+    by = {(r.metrics.get("window"), r.step, r.scheme): r for r in runs}
+    for h in steps:
+        cells = []
+        for sc in SCHEMES:
+            r = by.get(("window", h, sc))
+            cells.append("–" if r is None else "div" if r.diverged else f"{worst(r, tgt_w):.2g}")
+        lines.append(f"| {h * 1e3:g} | " + " | ".join(cells) + " |")
+    lines.append("")
+
+    lines += ["## Cost per simulated second", "",
+              "CPU time [s] per simulated second of the Python master on fmpy (both FMUs, runs without "
+              "recording), and for the iterative masters the mean number of sweeps (mechanics + drive step pairs) "
+              "per communication step.", "",
+              "| scheme | " + " | ".join(f"{h * 1e3:g} ms" for h in steps) + " | sweeps per step (0–20 s) |",
+              "|---|" + "---:|" * (len(steps) + 1)]
+    for sc in SCHEMES:
+        cells = []
+        for h in steps:
+            w = walls.get((h, sc))
+            cells.append("–" if w is None else (f"{w[0]:.3g}" + (" (div)" if w[1] else "")))
+        sw = [f"{r.metrics['sweeps']:.2f} @ {r.step * 1e3:g} ms" for h in steps
+              for r in [by.get(("window", h, sc))] if r is not None and "sweeps" in r.metrics and h >= 1e-3]
+        lines.append(f"| {sc} | " + " | ".join(cells) + f" | {', '.join(sw) if sw else '1'} |")
+    lines.append("")
+
+    lines += ["## Step for 1 % and its cost", "",
+              "Largest tested step at which the run is within 1 % on all four metrics over the whole scenario "
+              "(0–300 s, steps ≥ 1 ms) and also over the lift-off window, and the CPU time per simulated second "
+              "at that step.", "",
+              "| scheme | largest step within 1 % (0–300 s and 0–20 s) | CPU [s per sim. s] at that step | first unstable step |",
+              "|---|---:|---:|---:|"]
+    best = {}
+    for sc in SCHEMES:
+        ok = [h for h in steps if h >= 1e-3 and by.get(("full", h, sc)) is not None and by.get(("window", h, sc)) is not None
+              and accurate(by[("full", h, sc)], tgt_f) and accurate(by[("window", h, sc)], tgt_w)]
+        # the step must be accurate and every smaller tested step too (no lucky isolated step)
+        ok = [h for h in ok if all(h2 in ok for h2 in steps if 1e-3 <= h2 <= h)]
+        hmax = max(ok) if ok else float("nan")
+        w = walls.get((hmax, sc), (float("nan"),))[0] if ok else float("nan")
+        best[sc] = (hmax, w)
+        unst = [r.step for r in runs if r.scheme == sc and r.diverged]
+        top = max(r.step for r in runs)
+        u = f"{min(unst) * 1e3:g} ms" if unst else f"none up to {top * 1e3:g} ms"
+        lines.append(f"| {sc} | {hmax * 1e3:g} ms | {w:.3g} | {u} |" if ok else f"| {sc} | none | – | {u} |")
+    lines.append("")
+
+    lines += ["## Recommendation", "",
+              "Which scheme to pick at a given communication step (the step a tool imposes), from the runs above: "
+              "among the schemes within 1 % on all four metrics over 0–300 s at that step, the cheapest, and the "
+              "most accurate (smallest worst-metric fraction).", "",
+              "| step [ms] | within 1 % | cheapest of them | most accurate |", "|---:|---|---|---|"]
+    for h in [x for x in steps if x >= 1e-3]:
+        good = [sc for sc in SCHEMES if by.get(("full", h, sc)) is not None and accurate(by[("full", h, sc)], tgt_f)
+                and by.get(("window", h, sc)) is not None and accurate(by[("window", h, sc)], tgt_w)]
+        if not good:
+            lines.append(f"| {h * 1e3:g} | none | – | – |")
+            continue
+        cheap = min(good, key=lambda sc: walls.get((h, sc), (float("inf"),))[0])
+        acc = min(good, key=lambda sc: worst(by[("full", h, sc)], tgt_f))
+        lines.append(f"| {h * 1e3:g} | {', '.join(good)} | {cheap} | {acc} ({worst(by[('full', h, acc)], tgt_f):.2g} of 1 %) |")
+    lines.append("")
+    return lines
+
+
+COLORS = {"jacobi": "tab:red", "gauss-seidel": "tab:blue", "jacobi-extrapolated": "tab:orange",
+          "gauss-seidel-interpolated": "tab:cyan", "iterative": "tab:green", "iterative-implicit": "tab:olive",
+          "tlm": "tab:purple"}
+
+
+def plot(path: Path, runs: list[Run], walls: dict | None = None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
-    colors = {"jacobi": "tab:red", "gauss-seidel": "tab:blue"}
-    for ax, (key, label) in zip(axes.flat, METRICS):
+    fig, axes = plt.subplots(2, 3, figsize=(16, 9.5))
+    panels = [("angle_err_deg", "max |Δθ| [deg]"), ("p3_peak_rel", "|error of peak cap pressure|"),
+              ("ja_peak_rel", "|error of peak joint-A force|"), ("t90_err", "|error of time to vertical| [s] (0–300 s)"),
+              ("energy_rel", "interface energy residual |W_drive − W_mech| / W_ref")]
+    for ax, (key, label) in zip(axes.flat, panels):
         for scheme in SCHEMES:
             for wname, style, mk in (("window", "-", "o"), ("full", "--", "s")):
+                if key == "t90_err" and wname == "window":
+                    continue
                 pts = sorted((r.step, abs(r.metrics[key])) for r in runs
-                             if r.scheme == scheme and r.metrics.get("window") == wname and not r.diverged)
+                             if r.scheme == scheme and r.metrics.get("window") == wname and not r.diverged
+                             and math.isfinite(r.metrics.get(key, float("nan"))))
                 pts = [(h, e) for h, e in pts if e > 0]
                 if pts:
                     h, e = zip(*pts)
-                    ax.loglog(np.array(h) * 1e3, e, style, marker=mk, color=colors[scheme], ms=5,
-                              label=f"{scheme}, {'0–20 s' if wname == 'window' else '0–300 s'}")
-        # first-order guide
+                    ax.loglog(np.array(h) * 1e3, e, style, marker=mk, color=COLORS[scheme], ms=4,
+                              label=f"{scheme}" if (wname == "window" or key == "t90_err") else None)
         h = np.array([0.1, 20.0])
-        ys = [abs(r.metrics[key]) for r in runs if not r.diverged and r.metrics.get(key)]
+        ys = [abs(r.metrics[key]) for r in runs if not r.diverged and math.isfinite(r.metrics.get(key, float("nan"))) and r.metrics.get(key)]
         if ys:
             y0 = np.median(ys)
             ax.loglog(h, y0 * h / 2.0, ":", color="gray", label="slope 1")
+            ax.loglog(h, y0 * (h / 2.0) ** 2, "-.", color="gray", label="slope 2")
+        if key in ("p3_peak_rel", "ja_peak_rel", "energy_rel"):
+            ax.axhline(0.01, color="k", lw=0.8, alpha=0.5)
         ax.set_xlabel("communication step [ms]")
-        ax.set_ylabel(label if key == "angle_err_deg" else f"|relative error| of {label}" if key != "energy_rel" else "|W_drive − W_mech| / W_ref")
-        ax.set_title(label)
+        ax.set_title(label, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-    axes.flat[0].legend(fontsize=8)
-    fig.suptitle("Seed-003 co-simulation (zero-order hold) vs monolithic reference; diverged runs omitted")
+    axes.flat[0].legend(fontsize=7, title="solid 0–20 s, dashed 0–300 s", title_fontsize=7)
+    ax = axes.flat[5]
+    for scheme in SCHEMES:
+        pts = []
+        for r in runs:
+            if r.scheme == scheme and r.metrics.get("window") == "window" and not r.diverged and walls and (r.step, scheme) in walls:
+                pts.append((walls[(r.step, scheme)][0], r.metrics["angle_err_deg"], r.step))
+        pts.sort()
+        if pts:
+            w, e, _h = zip(*pts)
+            ax.loglog(w, e, "-o", color=COLORS[scheme], ms=4, label=scheme)
+    ax.set_xlabel("CPU time per simulated second [s]")
+    ax.set_title("cost vs accuracy (max |Δθ| over 0–20 s)", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle("Seed-003 co-simulation vs monolithic reference, all coupling schemes; diverged runs omitted")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def zc_sweep(fmu_dir: Path, res_dir: Path, step: float = 1e-2, impedances=(3e5, 1e6, 3e6, 1e7, 3e7)):
+    """TLM error against the reference vs the characteristic impedance (0-20 s, one step)."""
+    ensure_fmus(fmu_dir, False)
+    ref = run_reference(WINDOW, WINDOW_DT, res_dir / "reference_window.csv")
+    print(f"TLM at {step * 1e3:g} ms, 0-{WINDOW:g} s: Zc [N.s/m] | max dtheta [deg] | peak p3 error | peak F_A error | energy residual")
+    for zc in impedances:
+        mech = cranemaster.Slave(str(fmu_dir / (MECH + ".fmu")))
+        drive = cranemaster.Slave(str(fmu_dir / (DRIVE + ".fmu")))
+        try:
+            res = cranemaster.cosimulate_tlm(mech, drive, WINDOW, step, impedance=zc)
+            params = drive.get(["cylinder.friction", "cylinder.piston_diameter", "cylinder.rod_diameter", "valve.close_angle"])
+        finally:
+            mech.free()
+            drive.free()
+        m = metrics(res, params, ref, "tlm", step)
+        print(f"| {zc:.0e} | {m['angle_err_deg']:.3g} | {100 * m['p3_peak_rel']:+.3g} % | {100 * m['ja_peak_rel']:+.3g} % | {100 * m['energy_rel']:.3g} % |", flush=True)
 
 
 def _newest_source_mtime() -> float:
@@ -614,13 +794,18 @@ def main(argv=None):
     ap.add_argument("--out-md", default=str(ROOT / "docs" / "coupling_study.md"))
     ap.add_argument("--out-png", default=str(ROOT / "docs" / "coupling_study.png"))
     ap.add_argument("--results", default=str(ROOT / "results" / "coupling"), help="directory for the reference CSVs")
-    ap.add_argument("--jobs", type=int, default=2, help="parallel worker processes (niced) for the co-simulations")
+    ap.add_argument("--jobs", type=int, default=3, help="parallel worker processes (niced) for the co-simulations")
+    ap.add_argument("--zc-sweep", action="store_true",
+                    help="only print the TLM error vs tlm.impedance at 10 ms over 0-20 s (no report)")
     ap.add_argument("--quick", action="store_true", help="smoke run: 0-2 s window, 0-30 s 'full', few steps")
     ap.add_argument("--report-only", action="store_true",
                     help="rewrite the report from the saved results (results/coupling/study.json and the reference CSVs)")
     a = ap.parse_args(argv)
     t_start = time.perf_counter()
     res_dir = Path(a.results)
+    if a.zc_sweep:
+        zc_sweep(Path(a.fmu_dir), res_dir)
+        return
     saved = res_dir / "study.json"
     if a.report_only:
         d = json.loads(saved.read_text())
@@ -656,9 +841,9 @@ def main(argv=None):
         }
         print("== co-simulations", flush=True)
         ref_paths = {k: (str(res_dir / f"reference_{k}.csv"), r.latch_time, r.dt) for k, r in refs.items()}
-        runs = study(fmu_dir, refs, windows, log=lambda s: print(s, flush=True), jobs=a.jobs, ref_paths=ref_paths)
-        print("== wall time per simulated second (0-5 s, no per-step recording)", flush=True)
-        walls = wall_times(fmu_dir, windows["window"][1], stop=min(5.0, window_stop))
+        walls = {}
+        runs = study(fmu_dir, refs, windows, log=lambda s: print(s, flush=True), jobs=a.jobs, ref_paths=ref_paths,
+                     cost_steps=windows["window"][1], costs=walls)
         total = time.perf_counter() - t_start
         res_dir.mkdir(parents=True, exist_ok=True)
         saved.write_text(json.dumps({
@@ -669,7 +854,7 @@ def main(argv=None):
             "walls": [[k[0], k[1], *v] for k, v in walls.items()],
         }, indent=1))
     lines = write_markdown(Path(a.out_md), runs, refs, walls, windows, total, tol_check, revision)
-    plot(Path(a.out_png), runs)
+    plot(Path(a.out_png), runs, walls)
     print("\n".join(lines))
     print(f"== wrote {a.out_md} and {a.out_png} ({total:.0f} s)")
 
