@@ -2,10 +2,12 @@
 """Coupling-error study of the seed-003 two-FMU co-simulation against the monolithic reference.
 
     python3 scripts/coupling_study.py [--fmu-dir dist] [--build] [--out-md docs/coupling_study.md]
-                                      [--out-png docs/coupling_study.png] [--quick]
+                                      [--out-png docs/coupling_study.png] [--jobs 3] [--quick]
+                                      [--report-only] [--zc-sweep]
 
-The mechanics FMU and the drive FMU are coupled by python/cranemaster.py ``cosimulate``
-(zero-order hold, Jacobi or Gauss-Seidel) for communication steps 0.1 ... 20 ms and compared
+The mechanics FMU and the drive FMU are coupled by python/cranemaster.py ``cosimulate`` with
+every scheme (jacobi, gauss-seidel, jacobi-extrapolated, gauss-seidel-interpolated, iterative,
+iterative-implicit, tlm) for communication steps 0.1 ... 20 ms (40 ms: stability probe) and compared
 with ``cargo run --release --bin reference`` (both FMUs' equations in one 8-state ODE,
 Rosenbrock 2(3) at rtol 1e-9, valve latch located in continuous time).
 
@@ -25,7 +27,7 @@ Metrics of one run (all against the reference sampled at the same communication 
   for the mechanics, whose force input is held over the step), W_drive = sum v_held *
   integral F_drive dt (trapezoidal in the drive's chamber force between communication points,
   friction with the held velocity), W_ref = integral F v dt of the reference;
-* wall time per simulated second, from a separate run without per-step recording (0-5 s).
+* CPU time per simulated second (cost), from separate runs without per-step recording (0-2 s).
 """
 
 from __future__ import annotations
@@ -304,16 +306,42 @@ def cost_run(fmu_dir: Path, stop: float, step: float, scheme: str):
     return ("cost", step, scheme, cpu[0] / stop if cpu else float("nan"), diverged, 2 * sweeps / step)
 
 
+def task_priority(a) -> tuple:
+    """Order of the runs: the lift-off window at steps >= 0.5 ms, the cost runs, the full
+    scenario from the large steps down, then the 0.1 ms window runs, then the full scenario at
+    2 and 1 ms (the most expensive). With --partial every finished run is saved at once, so a
+    study cut short still reports everything that ran."""
+    _d, wname, stop, step, scheme = a
+    if wname == "window" and step >= 5e-4:
+        return (0, -step)
+    if wname == "cost":
+        return (1, -step)
+    if wname == "full" and step >= 5e-3:
+        return (2, -step)
+    if wname == "window":
+        return (3, -step)
+    return (4, -step)
+
+
+def _save_partial(path: Path | None, item):
+    if path is None:
+        return
+    with open(path, "a") as f:
+        if isinstance(item, tuple):
+            f.write(json.dumps({"cost": list(item[1:])}) + "\n")
+        else:
+            f.write(json.dumps({"run": dataclasses.asdict(item)}) + "\n")
+
+
 def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, ref_paths: dict | None = None,
-          cost_steps=(), costs: dict | None = None) -> list[Run]:
+          cost_steps=(), costs: dict | None = None, partial: Path | None = None) -> list[Run]:
     """All runs of the study (in `jobs` niced worker processes); the cost runs (`cost_steps`)
     go into `costs` {(step, scheme): (cpu s per sim. s, diverged, FMU steps per sim. s)}."""
     tasks = [(str(fmu_dir), wname, stop, step, scheme)
              for wname, (stop, steps) in windows.items() for step in steps for scheme in SCHEMES]
     if cost_steps:
         tasks += [(str(fmu_dir), "cost", cost_stop(step), step, scheme) for step in cost_steps for scheme in SCHEMES]
-    # longest first (small steps, full window), so the parallel workers finish together
-    tasks.sort(key=lambda a: -a[2] / a[3] * (2.5 if a[4] in cranemaster.ITERATIVE_SCHEMES else 1.0) * (1.0 if a[1] != "cost" else 0.7))
+    tasks.sort(key=task_priority)
 
     def show(run):
         if isinstance(run, tuple):
@@ -331,13 +359,18 @@ def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, re
     runs = []
     if jobs > 1 and ref_paths:
         from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures import as_completed
         with ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init, initargs=(ref_paths,)) as ex:
-            for run in ex.map(_worker, tasks):
+            futures = [ex.submit(_worker, t) for t in tasks]
+            for fut in as_completed(futures):
+                run = fut.result()
+                _save_partial(partial, run)
                 if show(run) is not False:
                     runs.append(run)
     else:
         for (_d, wname, stop, step, scheme) in tasks:
             run = cost_run(fmu_dir, stop, step, scheme) if wname == "cost" else one_run(fmu_dir, refs[wname], wname, stop, step, scheme)
+            _save_partial(partial, run)
             if show(run) is not False:
                 runs.append(run)
     return runs
@@ -466,6 +499,13 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
         "overhead (ctypes calls) is included, so the ratios between schemes are indicative of a Python master.",
         "",
     ]
+    done = {(r.metrics.get("window"), round(r.step * 1e6), r.scheme) for r in runs}
+    missing = [(w, h, sc) for w, (_stop, hs) in windows.items() for h in hs for sc in SCHEMES
+               if (w, round(h * 1e6), sc) not in done]
+    if missing:
+        lines += ["**Not run** (the study was cut short by its time budget on the shared machine; "
+                  "`--from-partial` report): " + ", ".join(f"{sc} {h * 1e3:g} ms ({'0–300 s' if w == 'full' else '0–20 s'})"
+                                                          for w, h, sc in sorted(missing, key=lambda x: (x[0], x[1], x[2]))) + ".", ""]
     lines += ["## Summary", ""]
     for scheme in SCHEMES:
         unstable = first_unstable(runs, "window", scheme)
@@ -652,7 +692,8 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
         ok = [h for h in steps if h >= 1e-3 and by.get(("full", h, sc)) is not None and by.get(("window", h, sc)) is not None
               and accurate(by[("full", h, sc)], tgt_f) and accurate(by[("window", h, sc)], tgt_w)]
         # the step must be accurate and every smaller tested step too (no lucky isolated step)
-        ok = [h for h in ok if all(h2 in ok for h2 in steps if 1e-3 <= h2 <= h)]
+        ran = [h2 for h2 in steps if h2 >= 1e-3 and by.get(("full", h2, sc)) is not None and by.get(("window", h2, sc)) is not None]
+        ok = [h for h in ok if all(h2 in ok for h2 in ran if h2 <= h)]
         hmax = max(ok) if ok else float("nan")
         w = walls.get((hmax, sc), (float("nan"),))[0] if ok else float("nan")
         best[sc] = (hmax, w)
@@ -675,7 +716,31 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
             continue
         cheap = min(good, key=lambda sc: walls.get((h, sc), (float("inf"),))[0])
         acc = min(good, key=lambda sc: worst(by[("full", h, sc)], tgt_f))
-        lines.append(f"| {h * 1e3:g} | {', '.join(good)} | {cheap} | {acc} ({worst(by[('full', h, acc)], tgt_f):.2g} of 1 %) |")
+        lines.append(f"| {h * 1e3:g} | {', '.join(good)} | {cheap} | {acc} ({worst(by[('full', h, acc)], tgt_f):.2g} × the 1 % target) |")
+    lines.append("")
+
+    # By what the user's master can do: the schemes it can run, and the best of them.
+    classes = [
+        ("a fixed-step parallel (Jacobi) master without derivatives or rollback, e.g. fmpy.ssp, distributed or real-time runs",
+         ("jacobi", "tlm")),
+        ("a master that steps the FMUs in sequence (mechanics first), no other FMI options", ("gauss-seidel",)),
+        ("a master that also sets input derivatives / reads output derivatives", ("gauss-seidel", "gauss-seidel-interpolated", "jacobi-extrapolated")),
+        ("a master with rollback (fmi2Get/SetFMUstate) and directional derivatives", ("gauss-seidel", "gauss-seidel-interpolated", "iterative", "iterative-implicit")),
+    ]
+    lines += ["**By what the master can do** (largest step within 1 % on all four metrics over 0–300 s and "
+              "0–20 s; accuracy and CPU cost at 10 ms):", ""]
+    for label, schemes in classes:
+        cand = [sc for sc in schemes if math.isfinite(best[sc][0])]
+        if not cand:
+            lines.append(f"* {label}: none of {', '.join(schemes)} is within 1 % at 1 ms or above.")
+            continue
+        top = max(cand, key=lambda sc: (best[sc][0], -worst(by[("full", best[sc][0], sc)], tgt_f)))
+        r10 = by.get(("full", 1e-2, top))
+        at10 = (f"; at 10 ms worst metric {worst(r10, tgt_f):.2g} × its 1 % target, {walls.get((1e-2, top), (float('nan'),))[0]:.3g} CPU s per simulated s"
+                if r10 is not None and not r10.diverged else "; unstable at 10 ms" if r10 is not None else "")
+        unst = [r.step for r in runs if r.scheme == top and r.diverged]
+        lines.append(f"* {label}: **{top}**, within 1 % up to {best[top][0] * 1e3:g} ms"
+                     + (f" (diverges at {min(unst) * 1e3:g} ms)" if unst else " (stable at every tested step)") + at10 + ".")
     lines.append("")
     return lines
 
@@ -795,6 +860,8 @@ def main(argv=None):
     ap.add_argument("--out-png", default=str(ROOT / "docs" / "coupling_study.png"))
     ap.add_argument("--results", default=str(ROOT / "results" / "coupling"), help="directory for the reference CSVs")
     ap.add_argument("--jobs", type=int, default=3, help="parallel worker processes (niced) for the co-simulations")
+    ap.add_argument("--from-partial", action="store_true",
+                    help="rewrite the report from the runs saved so far (results/coupling/partial.jsonl), e.g. of a study cut short")
     ap.add_argument("--zc-sweep", action="store_true",
                     help="only print the TLM error vs tlm.impedance at 10 ms over 0-20 s (no report)")
     ap.add_argument("--quick", action="store_true", help="smoke run: 0-2 s window, 0-30 s 'full', few steps")
@@ -807,7 +874,21 @@ def main(argv=None):
         zc_sweep(Path(a.fmu_dir), res_dir)
         return
     saved = res_dir / "study.json"
-    if a.report_only:
+    if a.from_partial:
+        d = json.loads((res_dir / "partial_header.json").read_text())
+        windows = {k: (v[0], tuple(v[1])) for k, v in d["windows"].items()}
+        refs = {k: load_reference(res_dir / f"reference_{k}.csv", **d["refs"][k]) for k in ("window", "full")}
+        runs, walls = [], {}
+        for line in (res_dir / "partial.jsonl").read_text().splitlines():
+            item = json.loads(line)
+            if "run" in item:
+                runs.append(Run(**item["run"]))
+            else:
+                step, scheme, c, div, n = item["cost"]
+                walls[(step, scheme)] = (c, div, n)
+        tol_check, revision = d["tol_check"], d["revision"]
+        total = (res_dir / "partial.jsonl").stat().st_mtime - d["start_epoch"]
+    elif a.report_only:
         d = json.loads(saved.read_text())
         windows = {k: (v[0], tuple(v[1])) for k, v in d["windows"].items()}
         refs = {k: load_reference(res_dir / f"reference_{k}.csv", **d["refs"][k]) for k in ("window", "full")}
@@ -842,8 +923,14 @@ def main(argv=None):
         print("== co-simulations", flush=True)
         ref_paths = {k: (str(res_dir / f"reference_{k}.csv"), r.latch_time, r.dt) for k, r in refs.items()}
         walls = {}
+        partial = res_dir / "partial.jsonl"
+        partial.write_text("")
+        (res_dir / "partial_header.json").write_text(json.dumps({
+            "revision": revision, "tol_check": tol_check, "start_epoch": time.time() - (time.perf_counter() - t_start),
+            "windows": {k: [v[0], list(v[1])] for k, v in windows.items()},
+            "refs": {k: {"latch_time": r.latch_time, "dt": r.dt, "wall": r.wall} for k, r in refs.items()}}, indent=1))
         runs = study(fmu_dir, refs, windows, log=lambda s: print(s, flush=True), jobs=a.jobs, ref_paths=ref_paths,
-                     cost_steps=windows["window"][1], costs=walls)
+                     cost_steps=windows["window"][1], costs=walls, partial=partial)
         total = time.perf_counter() - t_start
         res_dir.mkdir(parents=True, exist_ok=True)
         saved.write_text(json.dumps({
