@@ -146,7 +146,7 @@ def large_step(fmus, reference):
     fmu_dir = fmus["mech"].parent
     out = {}
     for scheme, step in (("gauss-seidel", LARGE), ("iterative", LARGE), ("iterative", LARGE / 2),
-                         ("iterative-implicit", LARGE), ("iterative-implicit", 2 * LARGE),
+                         ("iterative", 2 * LARGE), ("iterative-implicit", LARGE), ("iterative-implicit", 2 * LARGE),
                          ("tlm", LARGE), ("tlm", 2 * LARGE)):
         res, params, diverged, message, _wall = cs.cosim(fmu_dir, WINDOW, step, scheme)
         assert not diverged, f"{scheme} at {step * 1e3:g} ms: {message}"
@@ -182,8 +182,13 @@ def test_implicit_correction_converges_where_the_fixed_point_is_slow(large_step)
     # 20 ms: on the transport rest (lift-off) the plain fixed point needs up to 8 sweeps; the
     # linearly implicit (quasi-Newton) correction converges everywhere in at most 4
     res, m = large_step[("iterative-implicit", 2 * LARGE)]
+    fixed, mf = large_step[("iterative", 2 * LARGE)]
     assert res.unconverged == 0 and res.iterations.max() <= 4, res.iterations.max()
     assert res.iterations.mean() < 1.5
+    assert fixed.iterations.max() > res.iterations.max() and fixed.iterations.mean() > 1.15 * res.iterations.mean(), \
+        (fixed.iterations.mean(), res.iterations.mean())
+    # same converged coupling, same answer
+    assert abs(m["angle_err_deg"] - mf["angle_err_deg"]) < 0.05 * mf["angle_err_deg"], (m, mf)
     # its slope estimate is negative (more force -> more velocity -> less drive force), |.| < 1
     assert -1.0 < res.slope < 0.0, res.slope
 
