@@ -25,9 +25,15 @@ fn moving_in_mode(info: &'static ModelInfo, mode: i32) -> (Instance, f64) {
     }
     i.enter_initialization_mode();
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
-    for (n, x) in [("cylinder.force", 2.9e5), ("cylinder.velocity", 0.008), ("cylinder.position", 0.5), ("tlm.wave_to_mechanics", 2.9e5), ("tlm.wave_to_drive", 2.9e5)] {
+    for (n, x) in [("cylinder.force", 2.9e5), ("cylinder.velocity", 0.008), ("cylinder.position", 0.5)] {
         if let Some(v) = info.var_by_name(n).filter(|v| v.causality == Causality::Input) {
             i.set_real(&[v.vr], &[x]);
+        }
+    }
+    // seed 003 TLM ports: the waves at the force of the force/velocity case
+    for n in ["tlm.wave_to_mechanics", "tlm.wave_to_drive"] {
+        if let Some(v) = info.var_by_name(n).filter(|v| v.causality == Causality::Input) {
+            i.set_real(&[v.vr], &[2.9e5]);
         }
     }
     let mut t = 0.0;
