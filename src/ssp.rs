@@ -20,10 +20,9 @@
 //! with the model's own initialisation for each scenario and written into the set.
 
 use crate::fmi::model::{ModelInfo, Values};
-use crate::fmi::units::unit;
 use crate::fmi::vars::{Causality, Kind, Start, Var};
-use crate::fmi::xml::fmt_real;
-use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use crate::fmi::xml::{base_unit_attrs, empty, end, fmt_real, start, W};
+use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::collections::BTreeSet;
 use std::io::Write;
@@ -179,18 +178,27 @@ impl SystemSpec {
     }
 }
 
-type W = Writer<Vec<u8>>;
-
-fn el(w: &mut W, name: &str, attrs: &[(&str, String)], empty: bool) {
-    let mut e = BytesStart::new(name);
-    for (k, v) in attrs {
-        e.push_attribute((*k, v.as_str()));
+fn el(w: &mut W, name: &str, attrs: &[(&str, String)], is_empty: bool) {
+    if is_empty {
+        empty(w, name, attrs)
+    } else {
+        start(w, name, attrs)
     }
-    w.write_event(if empty { Event::Empty(e) } else { Event::Start(e) }).unwrap();
 }
 
-fn end(w: &mut W, name: &str) {
-    w.write_event(Event::End(BytesEnd::new(name))).unwrap();
+/// `<container>` with one `ssc:Unit` per name (SSP 1.0: every unit a `ssc:Real` uses).
+fn units<'a>(w: &mut W, container: &str, names: impl IntoIterator<Item = &'a str>) {
+    let names: Vec<&str> = names.into_iter().collect();
+    if names.is_empty() {
+        return;
+    }
+    start(w, container, &[]);
+    for name in names {
+        start(w, "ssc:Unit", &[("name", name.into())]);
+        empty(w, "ssc:BaseUnit", &base_unit_attrs(name));
+        end(w, "ssc:Unit");
+    }
+    end(w, container);
 }
 
 fn finish(w: W) -> String {
@@ -264,6 +272,25 @@ pub fn system_structure(sys: &SystemSpec) -> String {
             end(&mut w, "ssd:Connector");
         }
         end(&mut w, "ssd:Connectors");
+        // The nominal set once more, inline at the component (names without the component
+        // prefix, SI without unit attributes): for SSP readers that apply only inline values of
+        // a component's binding (libcosim's loader ignores the system-level .ssv reference).
+        if let Some(nominal) = sys.scenarios.first() {
+            let vals = sys.scenario_values(nominal).unwrap_or_default();
+            let prefix = format!("{}.", c.name);
+            let mine: Vec<(&str, &Value)> = vals.iter().filter_map(|(n, v, _)| n.strip_prefix(prefix.as_str()).map(|n| (n, v))).collect();
+            if !mine.is_empty() {
+                start(&mut w, "ssd:ParameterBindings", &[]);
+                start(&mut w, "ssd:ParameterBinding", &[("description", format!("scenario {} (the same values as {}, inline)", nominal.name, ssv_path(nominal)))]);
+                start(&mut w, "ssd:ParameterValues", &[]);
+                start(&mut w, "ssv:ParameterSet", &[("version", "1.0".into()), ("name", format!("{}_{}", nominal.name, c.name))]);
+                parameters(&mut w, mine.iter().map(|(n, v)| (*n, *v, "")));
+                end(&mut w, "ssv:ParameterSet");
+                end(&mut w, "ssd:ParameterValues");
+                end(&mut w, "ssd:ParameterBinding");
+                end(&mut w, "ssd:ParameterBindings");
+            }
+        }
         end(&mut w, "ssd:Component");
     }
     end(&mut w, "ssd:Elements");
@@ -282,18 +309,7 @@ pub fn system_structure(sys: &SystemSpec) -> String {
     // Units of every connector (SSP 1.0: units used by ssc:Real must be defined here).
     let used: BTreeSet<&str> = sys.components.iter().flat_map(|c| sys.connectors(c)).filter(|v| !v.unit.is_empty()).map(|v| v.unit).collect();
     let used: BTreeSet<&str> = used.into_iter().chain(sys.scenarios.iter().flat_map(|s| sys.scenario_values(s).unwrap_or_default()).map(|(_, _, u)| u).filter(|u| !u.is_empty())).collect();
-    if !used.is_empty() {
-        el(&mut w, "ssd:Units", &[], false);
-        for name in used {
-            let u = unit(name).expect("unit checked by the table");
-            el(&mut w, "ssc:Unit", &[("name", name.into())], false);
-            let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
-            el(&mut w, "ssc:BaseUnit", &attrs, true);
-            end(&mut w, "ssc:Unit");
-        }
-        end(&mut w, "ssd:Units");
-    }
+    units(&mut w, "ssd:Units", used);
     let e = sys.experiment;
     el(&mut w, "ssd:DefaultExperiment", &[("startTime", fmt_real(e.start_time)), ("stopTime", fmt_real(e.stop_time))], false);
     el(&mut w, "ssd:Annotations", &[], false);
@@ -312,38 +328,31 @@ pub fn parameter_set(sys: &SystemSpec, s: &Scenario) -> Result<String, String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
     el(&mut w, "ssv:ParameterSet", &[("xmlns:ssc", NS_SSC.into()), ("xmlns:ssv", NS_SSV.into()), ("version", "1.0".into()), ("name", s.name.clone()), ("description", s.description.clone()), ("generationTool", format!("crane_fmu {}", env!("CARGO_PKG_VERSION")))], false);
-    el(&mut w, "ssv:Parameters", &[], false);
-    for (name, val, unit) in &values {
-        el(&mut w, "ssv:Parameter", &[("name", name.clone())], false);
+    parameters(&mut w, values.iter().map(|(n, v, u)| (n.as_str(), v, *u)));
+    units(&mut w, "ssv:Units", values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect::<BTreeSet<&str>>());
+    end(&mut w, "ssv:ParameterSet");
+    Ok(finish(w))
+}
+
+/// `ssv:Parameters` of (name, value, unit); the unit attribute is left out where it is empty.
+fn parameters<'a>(w: &mut W, values: impl Iterator<Item = (&'a str, &'a Value, &'a str)>) {
+    start(w, "ssv:Parameters", &[]);
+    for (name, val, unit) in values {
+        start(w, "ssv:Parameter", &[("name", name.into())]);
         match val {
             Value::Real(x) => {
                 let mut a = vec![("value", fmt_real(*x))];
                 if !unit.is_empty() {
                     a.push(("unit", unit.to_string()));
                 }
-                el(&mut w, "ssv:Real", &a, true)
+                empty(w, "ssv:Real", &a)
             }
-            Value::Integer(x) => el(&mut w, "ssv:Integer", &[("value", x.to_string())], true),
-            Value::Boolean(x) => el(&mut w, "ssv:Boolean", &[("value", x.to_string())], true),
+            Value::Integer(x) => empty(w, "ssv:Integer", &[("value", x.to_string())]),
+            Value::Boolean(x) => empty(w, "ssv:Boolean", &[("value", x.to_string())]),
         }
-        end(&mut w, "ssv:Parameter");
+        end(w, "ssv:Parameter");
     }
-    end(&mut w, "ssv:Parameters");
-    let units: BTreeSet<&str> = values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect();
-    if !units.is_empty() {
-        el(&mut w, "ssv:Units", &[], false);
-        for name in units {
-            let u = unit(name).expect("unit checked by the table");
-            el(&mut w, "ssc:Unit", &[("name", name.into())], false);
-            let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let attrs: Vec<(&str, String)> = labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect();
-            el(&mut w, "ssc:BaseUnit", &attrs, true);
-            end(&mut w, "ssc:Unit");
-        }
-        end(&mut w, "ssv:Units");
-    }
-    end(&mut w, "ssv:ParameterSet");
-    Ok(finish(w))
+    end(w, "ssv:Parameters");
 }
 
 /// Start value of a real parameter in a model's table.
@@ -356,7 +365,7 @@ pub fn real_start(m: &ModelInfo, name: &str) -> f64 {
 
 /// The seed systems of this crate.
 pub fn systems() -> Vec<SystemSpec> {
-    use crate::models::{auger_drive, auger_mechanics, crane_drive, crane_mechanics};
+    use crate::models::{auger_drive, auger_mechanics, crane_drive, crane_mechanics, pile_luffing_drive, pile_luffing_mechanics, slewing_drive, slewing_mechanics};
     let am = &auger_mechanics::INFO;
     let mut s003 = vec![Scenario { name: "nominal".into(), description: "seed 003 Table 1 geometry (the variable tables' start values)".into(), values: vec![] }];
     for r in ["geometry.r1", "geometry.r3", "geometry.r4"] {
@@ -394,6 +403,43 @@ pub fn systems() -> Vec<SystemSpec> {
             ],
         },
     ];
+    // Seed 002: the three controller settings of the seed (rotary 1 = the table's defaults).
+    let sd = &slewing_drive::INFO;
+    let rotary = [(5.0, 0.10, 0.4), (10.0, 0.12, 0.4), (25.0, 0.128, 0.4)];
+    let defaults = (real_start(sd, "controller.kp"), real_start(sd, "controller.tp"), real_start(sd, "controller.tv"));
+    assert_eq!(defaults, rotary[0], "the slewing drive's default gains are the seed's rotary 1");
+    let s002 = rotary
+        .iter()
+        .enumerate()
+        .map(|(i, &(kp, tp, tv))| Scenario {
+            name: format!("rotary{}", i + 1),
+            description: format!("seed 002 rotary {}: PID Kp = {}, Tp = {} s, Tv = {} s (error gain k and everything else: the tables' defaults)", i + 1, fmt_real(kp), fmt_real(tp), fmt_real(tv)),
+            values: vec![("drive", "controller.kp", Value::Real(kp)), ("drive", "controller.tp", Value::Real(tp)), ("drive", "controller.tv", Value::Real(tv))],
+        })
+        .collect();
+    // Seed 001: the three retraction strategies; the table's default strategy first (bound).
+    let pd = &pile_luffing_drive::INFO;
+    let default_strategy = match pd.var_by_name("strategy").map(|v| v.start) {
+        Some(Start::Integer(k)) => k,
+        _ => panic!("PileLuffingDrive has no integer parameter strategy"),
+    };
+    let order: Vec<i32> = std::iter::once(default_strategy).chain((1..=3).filter(|&k| k != default_strategy)).collect();
+    let s001 = order
+        .iter()
+        .map(|&k| Scenario {
+            name: format!("strategy{}", k),
+            description: format!(
+                "seed 001 retraction strategy {}: {} (the drive's initial holding forces computed by the mechanics' initialisation)",
+                k,
+                match k {
+                    1 => "rear pair fully first, then the front pair",
+                    2 => "front pair fully first, then the rear pair",
+                    _ => "both pairs at once",
+                }
+            ),
+            values: vec![("drive", "strategy", Value::Integer(k))],
+        })
+        .collect();
     vec![
         SystemSpec {
             name: "AugerLuffingSystem",
@@ -410,6 +456,22 @@ pub fn systems() -> Vec<SystemSpec> {
             experiment: SystemExperiment { start_time: 0.0, stop_time: 20.0, step_size: 5e-4 },
             master_note: "Gauss-Seidel with the mechanics first at 1 ms; Jacobi needs 0.5 ms (at 1 ms it diverges after about 6 s); the mechanics' calculated cylinder.initial_force is copied to the drive in these parameter sets",
             scenarios: s000,
+        },
+        SystemSpec {
+            name: "SlewingCraneSystem",
+            description: "Seed 002 mobile crane slewing: superstructure with flexible boom and pendulum load (mechanics FMU) + hydrostatic slewing drive with PID speed control (drive FMU), coupled by motor torque and motor speed",
+            components: vec![Component { name: "mechanics", model: &slewing_mechanics::INFO }, Component { name: "drive", model: sd }],
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3 },
+            master_note: "Gauss-Seidel with the mechanics first at 2 ms (docs/seed002.md); Jacobi (e.g. fmpy.ssp, libcosim) adds a step of delay to the stiff speed loop: rotary 1 within 0.5 % of Gauss-Seidel at 2 ms, but rotary 3 (Kp = 25) rings in the motor torque even at 0.5 ms; the desired slewing speed controller.setpoint is not a connector: it keeps its start value 0.5 rpm unless the tool drives it (the seed drops it to 0 at 10 s)",
+            scenarios: s002,
+        },
+        SystemSpec {
+            name: "PileLuffingSystem",
+            description: "Seed 001 pile driver luffing: 2-DOF mast and luffing-frame mechanism (mechanics FMU) + load-sensing drive of the front and rear cylinder pairs (drive FMU), coupled by the planar pair forces and piston motion",
+            components: vec![Component { name: "mechanics", model: &pile_luffing_mechanics::INFO }, Component { name: "drive", model: pd }],
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3 },
+            master_note: "Gauss-Seidel with the mechanics first at 5 ms; 10 ms is unstable (docs/seed001.md); Jacobi (e.g. fmpy.ssp, libcosim) needs 0.5 ms: at 1 ms it diverges once the valves open; the mechanics' calculated holding forces are copied to the drive in these parameter sets",
+            scenarios: s001,
         },
     ]
 }

@@ -11,6 +11,7 @@ pub mod elastic_rope;
 pub mod end_stop;
 pub mod flexible_boom;
 pub mod luffing_2dof;
+pub mod load_holding;
 pub mod luffing_boom;
 pub mod ls_valve;
 pub mod orifice;
@@ -25,6 +26,7 @@ pub mod rope_spring;
 pub mod servo_valve;
 pub mod spool_actuator;
 pub mod slew_profile;
+pub mod tied_boom;
 pub mod timoshenko_beam;
 pub mod tlm_interface;
 pub mod volume;
@@ -43,6 +45,24 @@ pub fn smooth_ramp(x: f64, w: f64) -> f64 {
 }
 
 /// Smooth clamp of `x` to `[0, 1]` with rounding width `w`.
+/// d/dx of [`smooth_ramp`].
+#[inline]
+pub fn smooth_ramp_slope(x: f64, w: f64) -> f64 {
+    if x <= -w {
+        0.0
+    } else if x >= w {
+        1.0
+    } else {
+        (x + w) / (2.0 * w)
+    }
+}
+
+/// d/dx of [`smooth_unit`].
+#[inline]
+pub fn smooth_unit_slope(x: f64, w: f64) -> f64 {
+    smooth_ramp_slope(x, w) - smooth_ramp_slope(x - 1.0, w)
+}
+
 #[inline]
 pub fn smooth_unit(x: f64, w: f64) -> f64 {
     smooth_ramp(x, w) - smooth_ramp(x - 1.0, w)

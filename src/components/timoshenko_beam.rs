@@ -83,7 +83,7 @@ impl BandMatrix {
         }
     }
     #[inline]
-    fn add_upper(&mut self, i: usize, j: usize, x: f64) {
+    pub fn add_upper(&mut self, i: usize, j: usize, x: f64) {
         debug_assert!(i <= j && j - i <= BAND);
         self.band[i * (BAND + 1) + (j - i)] += x;
     }
@@ -128,8 +128,16 @@ pub struct BandCholesky {
 
 impl BandCholesky {
     pub fn new(a: &BandMatrix) -> Result<Self, String> {
+        let mut c = BandCholesky { n: a.n, l: vec![0.0; a.n * (BAND + 1)] };
+        c.refactor(a)?;
+        Ok(c)
+    }
+    /// Factorise `a` (same size as the factor) into the existing storage: no allocation, so
+    /// an integrator can refactor an iteration matrix every step.
+    pub fn refactor(&mut self, a: &BandMatrix) -> Result<(), String> {
         let n = a.n;
-        let mut l = vec![0.0; n * (BAND + 1)];
+        assert_eq!(n, self.n, "band factor size");
+        let l = &mut self.l;
         for i in 0..n {
             for k in (0..=BAND.min(i)).rev() {
                 let j = i - k; // L[i][j]
@@ -152,7 +160,7 @@ impl BandCholesky {
                 }
             }
         }
-        Ok(BandCholesky { n, l })
+        Ok(())
     }
     /// Solve `A·x = b` in place.
     pub fn solve(&self, x: &mut [f64]) {
@@ -196,6 +204,16 @@ pub struct Cantilever {
 
 impl Cantilever {
     pub fn new(section: BeamSection, length: f64, elements: usize, foot_radius: f64, cos_beta: f64) -> Cantilever {
+        let le = length / elements as f64;
+        let profile: Vec<[f64; 2]> = (0..=elements).map(|k| [foot_radius + k as f64 * le * cos_beta, cos_beta]).collect();
+        Self::with_radius_profile(section, length, elements, &profile)
+    }
+
+    /// As [`Cantilever::new`], with the distance from the slewing axis given per node as
+    /// `[r_k, dr/ds_k]` (`elements + 1` nodes, foot first): the boom axis in its statically
+    /// deflected in-plane shape (Hermite interpolation of r between the nodes).
+    pub fn with_radius_profile(section: BeamSection, length: f64, elements: usize, profile: &[[f64; 2]]) -> Cantilever {
+        assert_eq!(profile.len(), elements + 1, "one [r, dr/ds] per node");
         let n = 2 * elements;
         let le = length / elements as f64;
         let ke = section.stiffness(le);
@@ -204,7 +222,7 @@ impl Cantilever {
         let mut mass = BandMatrix::zeros(n);
         let mut coupling = vec![0.0; n];
         let mut slew_inertia = 0.0;
-        let rigid = |node: usize| [foot_radius + node as f64 * le * cos_beta, cos_beta];
+        let rigid = |node: usize| profile[node];
         for e in 0..elements {
             // global indices of the element DOFs (None = clamped)
             let idx = |a: usize| -> Option<usize> {
@@ -235,6 +253,33 @@ impl Cantilever {
         let rigid_mode = (1..=elements).flat_map(|k| rigid(k)).collect();
         Cantilever { section, length, elements, stiffness, mass, coupling, rigid_mode, slew_inertia }
     }
+    /// Add the geometric (P-Δ) stiffness of the axial forces, `compression[e]` per element
+    /// (positive = compression, softening), with the consistent Euler–Bernoulli matrix
+    /// `N/(30 L)·[36, 3L, −36, 3L; 3L, 4L², −3L, −L²; …]`, and a lateral spring `tip_spring` at
+    /// the tip (e.g. the string stiffness T/ℓ of a tensioned tie).
+    pub fn add_geometric_stiffness(&mut self, compression: &[f64], tip_spring: f64) {
+        assert_eq!(compression.len(), self.elements);
+        let l = self.length / self.elements as f64;
+        let kg = [[36.0, 3.0 * l, -36.0, 3.0 * l], [3.0 * l, 4.0 * l * l, -3.0 * l, -l * l], [-36.0, -3.0 * l, 36.0, -3.0 * l], [3.0 * l, -l * l, -3.0 * l, 4.0 * l * l]];
+        for (e, n) in compression.iter().enumerate() {
+            let c = -n / (30.0 * l);
+            for a in 0..4 {
+                for b in 0..4 {
+                    let (na, nb) = (e + a / 2, e + b / 2);
+                    if na == 0 || nb == 0 {
+                        continue;
+                    }
+                    let (i, j) = (2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2);
+                    if i <= j {
+                        self.stiffness.add_upper(i, j, c * kg[a][b]);
+                    }
+                }
+            }
+        }
+        let t = self.tip();
+        self.stiffness.add_upper(t, t, tip_spring);
+    }
+
     pub fn dofs(&self) -> usize {
         2 * self.elements
     }
@@ -248,6 +293,31 @@ impl Cantilever {
         let s = &self.section;
         self.length.powi(3) / (3.0 * s.youngs_modulus * s.second_moment) + self.length / (s.shear_modulus * s.shear_area)
     }
+}
+
+/// Lowest natural frequency [Hz] of `K x = ω² M x` (K, M banded, K positive definite), by
+/// inverse iteration with the Rayleigh quotient.
+pub fn lowest_frequency(k: &BandMatrix, m: &BandMatrix) -> Result<f64, String> {
+    let n = k.n;
+    let ch = BandCholesky::new(k)?;
+    let mut x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+    let mut y = vec![0.0; n];
+    let mut lam = 0.0;
+    for _ in 0..1000 {
+        m.mul_into(&x, &mut y);
+        ch.solve(&mut y);
+        let nrm = y.iter().map(|a| a * a).sum::<f64>().sqrt();
+        for i in 0..n {
+            x[i] = y[i] / nrm;
+        }
+        let l = k.quad(&x, &x) / m.quad(&x, &x);
+        let done = (l - lam).abs() < 1e-14 * l;
+        lam = l;
+        if done {
+            break;
+        }
+    }
+    Ok(lam.sqrt() / (2.0 * std::f64::consts::PI))
 }
 
 #[cfg(test)]
@@ -277,6 +347,32 @@ mod tests {
             let j = 550.0 * 96.0 * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
             assert!((c.slew_inertia / j - 1.0).abs() < 1e-12, "{} vs {}", c.slew_inertia, j);
         }
+    }
+
+    #[test]
+    fn geometric_stiffness_gives_the_beam_column_tip_deflection() {
+        // Cantilever under axial compression P and a lateral tip force F (shear rigid):
+        // w = F (tan kL − kL)/(P k), k = sqrt(P/EI).
+        let e = 1.08e11;
+        let s = BeamSection { youngs_modulus: e, shear_modulus: 1e20, second_moment: 0.0665, shear_area: 1.0, mass_per_length: 550.0 };
+        let p = 1.0e6;
+        let k = (p / (e * 0.0665)).sqrt();
+        let hand = (((k * 96.0).tan() - k * 96.0) / (p * k)) * 1.0;
+        let mut prev = 0.0;
+        for n in [4, 8, 16] {
+            let mut c = Cantilever::new(s, 96.0, n, 1.5, 0.1);
+            c.add_geometric_stiffness(&vec![p; n], 0.0);
+            let ch = BandCholesky::new(&c.stiffness).unwrap();
+            let mut x = vec![0.0; c.dofs()];
+            x[c.tip()] = 1.0;
+            ch.solve(&mut x);
+            let w = x[c.tip()];
+            assert!((w / hand - 1.0).abs() < 0.01, "n = {}: {} vs {}", n, w, hand);
+            assert!((w - hand).abs() <= (prev - hand).abs() + 1e-15 || n == 4, "converges");
+            prev = w;
+        }
+        // softer than without the axial force
+        assert!(hand > 96f64.powi(3) / (3.0 * e * 0.0665) * 1.5);
     }
 
     #[test]
