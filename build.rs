@@ -15,5 +15,10 @@ fn main() {
         let mut f = std::fs::File::create(&script).unwrap();
         writeln!(f, "{{\n  global: fmi2*;\n  local: *;\n}};").unwrap();
         println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={}", script.display());
+        // rustc's own version script lists every `#[no_mangle]` function of every linked crate
+        // as global (fmi-sys's `callback_log`), and the linker takes the union of both scripts.
+        // Symbols that come from dependency archives (rlibs, C static libraries) are hidden here;
+        // this crate's own objects (the fmi2* functions) are not archives and stay exported.
+        println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");
     }
 }

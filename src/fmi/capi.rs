@@ -13,7 +13,9 @@ use super::model::Capabilities;
 use super::model::ModelInfo;
 use fmi::fmi2::binding as b;
 use std::ffi::{c_char, c_void, CStr, CString};
+use std::collections::{BTreeMap, BTreeSet};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::RwLock;
 
 /// Instance handle behind `fmi2Component`: a magic word guards against stale or foreign pointers.
 struct Handle {
@@ -26,6 +28,33 @@ const STATE_MAGIC: u64 = 0x4352_414e_4553_5441; // "CRANESTA"
 struct Saved {
     magic: u64,
     state: SavedState,
+}
+
+// Registries of the live instances and FMU states (their addresses). A handle or state pointer
+// is dereferenced only if it is registered, so a call with a freed, stale or foreign pointer is
+// refused without reading freed memory (the magic words alone would have to read it). Each
+// state belongs to the instance that created it and is freed with it by fmi2FreeInstance
+// (FMI 2.0: fmi2FreeInstance frees all memory allocated through the FMU interface).
+static LIVE_INSTANCES: RwLock<BTreeSet<usize>> = RwLock::new(BTreeSet::new());
+static LIVE_STATES: RwLock<BTreeMap<usize, usize>> = RwLock::new(BTreeMap::new());
+
+fn instance_is_live(h: *const Handle) -> bool {
+    !h.is_null() && LIVE_INSTANCES.read().unwrap_or_else(|e| e.into_inner()).contains(&(h as usize))
+}
+fn state_is_live(s: *const Saved) -> bool {
+    !s.is_null() && LIVE_STATES.read().unwrap_or_else(|e| e.into_inner()).contains_key(&(s as usize))
+}
+/// Allocate a registered state owned by instance `c`.
+fn new_state(c: b::fmi2Component, bytes: Vec<u8>) -> b::fmi2FMUstate {
+    let p = Box::into_raw(Box::new(Saved { magic: STATE_MAGIC, state: SavedState { bytes } }));
+    LIVE_STATES.write().unwrap_or_else(|e| e.into_inner()).insert(p as usize, c as usize);
+    p as b::fmi2FMUstate
+}
+/// Unregister and free one state (it must be live).
+unsafe fn drop_state(s: *mut Saved) {
+    LIVE_STATES.write().unwrap_or_else(|e| e.into_inner()).remove(&(s as usize));
+    (*s).magic = 0;
+    drop(Box::from_raw(s));
 }
 
 /// The host's logger and environment pointer. The FMI standard lets the FMU call the logger
@@ -96,7 +125,7 @@ where
     F: FnOnce(&mut Instance) -> Status,
 {
     let h = c as *mut Handle;
-    if h.is_null() || (*h).magic != HANDLE_MAGIC {
+    if !instance_is_live(h) || (*h).magic != HANDLE_MAGIC {
         return Status::Error as b::fmi2Status;
     }
     let inst = &mut (*h).inst;
@@ -215,7 +244,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         let l = Logger::C(Box::new(move |s, cat, msg| logger.log(s, cat, msg)));
         match Instance::new(info, &name, l, logging_on != 0) {
-            Ok(inst) => Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, inst })) as b::fmi2Component,
+            Ok(inst) => {
+                let h = Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, inst }));
+                LIVE_INSTANCES.write().unwrap_or_else(|e| e.into_inner()).insert(h as usize);
+                h as b::fmi2Component
+            }
             Err(_) => std::ptr::null_mut(),
         }
     }));
@@ -238,8 +271,16 @@ const _: b::fmi2InstantiateTYPE = Some(fmi2Instantiate);
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: b::fmi2Component) {
     let h = c as *mut Handle;
-    if h.is_null() || (*h).magic != HANDLE_MAGIC {
+    if !instance_is_live(h) || (*h).magic != HANDLE_MAGIC {
         return;
+    }
+    LIVE_INSTANCES.write().unwrap_or_else(|e| e.into_inner()).remove(&(h as usize));
+    let owned: Vec<usize> = {
+        let states = LIVE_STATES.read().unwrap_or_else(|e| e.into_inner());
+        states.iter().filter(|(_, &owner)| owner == h as usize).map(|(&s, _)| s).collect()
+    };
+    for s in owned {
+        drop_state(s as *mut Saved);
     }
     (*h).magic = 0;
     let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(h))));
@@ -393,10 +434,10 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: b::fmi2Component, state: *mut b::fmi
         }
         let bytes = tryst!(i.serialize("fmi2GetFMUstate"));
         let existing = *state as *mut Saved;
-        if !existing.is_null() && (*existing).magic == STATE_MAGIC {
+        if state_is_live(existing) && (*existing).magic == STATE_MAGIC {
             (*existing).state.bytes = bytes;
         } else {
-            *state = Box::into_raw(Box::new(Saved { magic: STATE_MAGIC, state: SavedState { bytes } })) as b::fmi2FMUstate;
+            *state = new_state(c, bytes);
         }
         Status::Ok
     })
@@ -408,7 +449,7 @@ unsafe fn saved<'a>(i: &mut Instance, function: &str, state: b::fmi2FMUstate) ->
     if s.is_null() {
         return Err(i.fail(function, "FMUstate is a null pointer"));
     }
-    if (*s).magic != STATE_MAGIC {
+    if !state_is_live(s) || (*s).magic != STATE_MAGIC {
         return Err(i.fail(function, "FMUstate was not created by fmi2GetFMUstate of this library (or was freed)"));
     }
     Ok(&*s)
@@ -434,11 +475,10 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: b::fmi2Component, state: *mut b::fm
         if s.is_null() {
             return Status::Ok; // freeing nothing is allowed
         }
-        if (*s).magic != STATE_MAGIC {
+        if !state_is_live(s) || (*s).magic != STATE_MAGIC {
             return i.fail("fmi2FreeFMUstate", "FMUstate was not created by fmi2GetFMUstate of this library (or was freed)");
         }
-        (*s).magic = 0;
-        drop(Box::from_raw(s));
+        drop_state(s);
         *state = std::ptr::null_mut();
         Status::Ok
     })
@@ -489,10 +529,10 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: b::fmi2Component, data: *con
             return i.fail("fmi2DeSerializeFMUstate", &e);
         }
         let existing = *state as *mut Saved;
-        if !existing.is_null() && (*existing).magic == STATE_MAGIC {
+        if state_is_live(existing) && (*existing).magic == STATE_MAGIC {
             (*existing).state.bytes = bytes;
         } else {
-            *state = Box::into_raw(Box::new(Saved { magic: STATE_MAGIC, state: SavedState { bytes } })) as b::fmi2FMUstate;
+            *state = new_state(c, bytes);
         }
         Status::Ok
     })
