@@ -222,7 +222,8 @@ fn instances_are_independent_and_deterministic_across_threads() {
                 run(&mut i, 0.0, 500, 1e-3)
             })
             .collect();
-        let handles: Vec<_> = (0..8)
+        // 16 instances stepped in parallel threads (canBeInstantiatedOnlyOncePerProcess = false)
+        let handles: Vec<_> = (0..16)
             .map(|_| {
                 std::thread::spawn(move || {
                     let (mut i, _) = initialized(info);
@@ -231,8 +232,9 @@ fn instances_are_independent_and_deterministic_across_threads() {
                 })
             })
             .collect();
+        let bits = |r: &Vec<Vec<f64>>| -> Vec<u64> { r.iter().flatten().map(|x| x.to_bits()).collect() };
         for h in handles {
-            assert_eq!(h.join().unwrap(), sequential[0]);
+            assert_eq!(bits(&h.join().unwrap()), bits(&sequential[0]), "{}: a parallel instance differs from the sequential run", info.model_name);
         }
         assert!(sequential.iter().all(|r| r == &sequential[0]));
     }
@@ -261,5 +263,16 @@ fn outputs_are_finite_after_initialisation_and_steps() {
         for row in run(&mut i, 0.0, 100, 1e-3) {
             assert!(row.iter().all(|x| x.is_finite()));
         }
+    }
+}
+
+#[test]
+fn xml_allows_many_instances_per_process() {
+    // The claim that the 16-thread test above makes true, in every modelDescription.xml.
+    for info in ALL {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription").join(format!("{}.xml", info.model_name));
+        let xml = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {}", path.display(), e));
+        assert!(xml.contains(r#"canBeInstantiatedOnlyOncePerProcess="false""#), "{}", path.display());
+        assert!(!xml.contains(r#"canBeInstantiatedOnlyOncePerProcess="true""#));
     }
 }
