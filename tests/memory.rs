@@ -1,6 +1,7 @@
 //! No memory growth: 10^4 instantiate/free cycles and many steps per FMU (2·10^5 by default,
 //! `CRANE_MEMORY_STEPS=1000000 cargo test --release --test memory -- --nocapture` for the full
-//! 10^6), resident memory measured from /proc/self/statm (Linux).
+//! 10^6 on every FMU, without the wall-time budget of the default run), resident memory measured
+//! from /proc/self/statm (Linux).
 
 use crane_fmu::fmi::capi::*;
 use crane_fmu::models::ALL;
@@ -52,12 +53,14 @@ fn many_steps_and_ten_thousand_instances_do_not_grow_memory() {
             assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1) }, 0);
         }
         let r2 = rss_bytes();
-        // Heavy (flexible-boom) models get a wall-time budget instead of the full count.
+        // Heavy (flexible-boom) models get a wall-time budget instead of the full count, unless
+        // the count was asked for explicitly (CRANE_MEMORY_STEPS): then every model runs all of it.
+        let full = std::env::var_os("CRANE_MEMORY_STEPS").is_some();
         let budget = std::time::Instant::now();
         let mut done = n;
         for k in n / 10..n {
             assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1) }, 0);
-            if k % 1000 == 0 && budget.elapsed().as_secs_f64() > 6.0 {
+            if !full && k % 1000 == 0 && budget.elapsed().as_secs_f64() > 6.0 {
                 done = k + 1;
                 break;
             }
