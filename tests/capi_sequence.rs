@@ -31,20 +31,29 @@ fn byte_driven_call_sequences_follow_the_state_machine_on_every_fmu() {
 
 #[test]
 fn committed_corpus_replays_cleanly() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/capi_sequence");
+    // CRANE_CORPUS_DIR replays another corpus (e.g. fuzz/work_corpus after a libFuzzer run).
+    let dir = match std::env::var_os("CRANE_CORPUS_DIR") {
+        Some(d) => std::path::PathBuf::from(d),
+        None => std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/capi_sequence"),
+    };
     let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {}", dir.display(), e)).map(|e| e.unwrap().path()).collect();
     files.sort();
     assert!(files.len() >= ALL.len(), "corpus has {} inputs, expected at least one per FMU", files.len());
     let mut total = Stats::default();
     let mut seen = vec![false; ALL.len()];
+    let mut per_fmu = vec![Stats::default(); ALL.len()];
     for f in &files {
         let data = std::fs::read(f).unwrap();
-        if let Some(&b0) = data.first() {
-            seen[b0 as usize % ALL.len()] = true;
-        }
-        total += run_input(&data);
+        let k = data.first().map(|&b0| b0 as usize % ALL.len()).unwrap_or(0);
+        seen[k] = true;
+        let st = run_input(&data);
+        per_fmu[k] += st;
+        total += st;
     }
     assert!(seen.iter().all(|&s| s), "corpus misses an FMU");
+    for (info, st) in ALL.iter().zip(&per_fmu) {
+        println!("corpus {}: {} inputs, {} calls, {} successful steps", info.model_name, st.sequences, st.calls, st.steps_ok);
+    }
     println!("corpus: {} inputs, {} calls, 0 crashes", total.sequences, total.calls);
 }
 
