@@ -52,7 +52,14 @@ fn new_state(c: b::fmi2Component, bytes: Vec<u8>) -> b::fmi2FMUstate {
 }
 /// Unregister and free one state (it must be live).
 unsafe fn drop_state(s: *mut Saved) {
-    LIVE_STATES.write().unwrap_or_else(|e| e.into_inner()).remove(&(s as usize));
+    let mut states = LIVE_STATES.write().unwrap_or_else(|e| e.into_inner());
+    states.remove(&(s as usize));
+    if states.is_empty() {
+        // An emptied B-tree keeps its root node; drop it, or it is lost when the host unloads
+        // the library (valgrind: "definitely lost" after dlclose).
+        drop(std::mem::take(&mut *states));
+    }
+    drop(states);
     (*s).magic = 0;
     drop(Box::from_raw(s));
 }
@@ -274,7 +281,13 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: b::fmi2Component) {
     if !instance_is_live(h) || (*h).magic != HANDLE_MAGIC {
         return;
     }
-    LIVE_INSTANCES.write().unwrap_or_else(|e| e.into_inner()).remove(&(h as usize));
+    {
+        let mut live = LIVE_INSTANCES.write().unwrap_or_else(|e| e.into_inner());
+        live.remove(&(h as usize));
+        if live.is_empty() {
+            drop(std::mem::take(&mut *live)); // see drop_state
+        }
+    }
     let owned: Vec<usize> = {
         let states = LIVE_STATES.read().unwrap_or_else(|e| e.into_inner());
         states.iter().filter(|(_, &owner)| owner == h as usize).map(|(&s, _)| s).collect()
