@@ -324,10 +324,13 @@ def system_connections(slaves: dict):
 
     Every input of an FMU is connected to the output of the same name of another FMU. An input
     that no other FMU outputs stays unconnected (it keeps its start value or what the master
-    sets); an input that two other FMUs output is an error (ambiguous)."""
+    sets); an input that two other FMUs output is an error (ambiguous). The TLM wave ports
+    (`tlm.*`) are not matched: they belong to a delay-line master (`cosimulate_tlm`)."""
     con = []
     for dn, d in slaves.items():
         for n in d.inputs:
+            if n.startswith("tlm."):
+                continue
             src = [sn for sn, s in slaves.items() if s is not d and n in s.outputs]
             if len(src) > 1:
                 raise ValueError(f"input {dn}.{n} is an output of several FMUs: {src}")

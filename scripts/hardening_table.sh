@@ -18,9 +18,9 @@ nice cargo test --release --test bad_input -q
     for f in target/hardening/*.md; do cat "$f"; done
     echo "## Findings"
     echo
-    echo "* SlewingCraneDrive: the closed-loop line pressures (seed 002, eq. 25-32, constant capacity Ch) have no"
-    echo "  cavitation limit; a motor speed far above the pump flow drives a line to about -112 bar gauge with fmi2OK."
-    echo "  The other drives saturate at absolute zero (components/volume.rs). Not changed here (model file)."
+    echo "* SlewingCraneDrive (fixed): the closed-loop line pressures and the regulator chambers had no cavitation"
+    echo "  limit (a motor speed far above the pump flow drove a line to about -112 bar gauge with fmi2OK); both now"
+    echo "  saturate at absolute zero like the other drives (components/hydrostatic_loop.rs, regulator_unit.rs)."
     echo "* End stops are stiff spring-dampers: under an impact the peak penetration is far above the static F/k"
     echo "  (see the end-stop table); the test bounds it by 10 % of the stroke."
 } > docs/hardening.md

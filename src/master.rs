@@ -100,8 +100,9 @@ impl Pair {
     pub fn load(mech: &str, drive: &str) -> Result<Pair, String> {
         let mech = Unit::load(mech, "mechanics")?;
         let drive = Unit::load(drive, "drive")?;
-        let m2d: Vec<String> = mech.outputs.iter().filter(|n| drive.inputs.contains(n)).cloned().collect();
-        let d2m: Vec<String> = drive.outputs.iter().filter(|n| mech.inputs.contains(n)).cloned().collect();
+        // TLM wave ports (`tlm.*`) belong to a delay-line master, not to this one
+        let m2d: Vec<String> = mech.outputs.iter().filter(|n| drive.inputs.contains(n) && !n.starts_with("tlm.")).cloned().collect();
+        let d2m: Vec<String> = drive.outputs.iter().filter(|n| mech.inputs.contains(n) && !n.starts_with("tlm.")).cloned().collect();
         let m2d_link = Link::new(&mech, &drive, &m2d);
         let d2m_link = Link::new(&drive, &mech, &d2m);
         Ok(Pair { mech, drive, m2d, d2m, m2d_link, d2m_link })

@@ -91,7 +91,9 @@ impl SystemSpec {
     pub fn connections(&self) -> Vec<Connection> {
         let mut out = Vec::new();
         for dst in &self.components {
-            for v in dst.model.variables.iter().filter(|v| v.causality == Causality::Input) {
+            // the TLM wave ports (`tlm.*`) need a delay-line master (interface.mode = 1), not a
+            // direct name-matched connection: they are left to the user
+            for v in dst.model.variables.iter().filter(|v| v.causality == Causality::Input && !v.name.starts_with("tlm.")) {
                 let src: Vec<&Component> = self.components.iter().filter(|c| c.name != dst.name && c.model.var_by_name(v.name).map(|o| o.causality == Causality::Output).unwrap_or(false)).collect();
                 assert!(src.len() <= 1, "{}: input {}.{} is an output of several components", self.name, dst.name, v.name);
                 if let Some(s) = src.first() {

@@ -20,10 +20,10 @@ const H: f64 = 1e-3;
 /// Absolute zero as gauge pressure: the cavitation limit of the oil volumes (components/volume.rs).
 const CAVITATION_PRESSURE: f64 = -1e5;
 
-/// FMUs whose pressures are NOT oil volumes with a cavitation limit: the seed-002 closed loop
-/// integrates its line pressures through a constant capacity (components/hydrostatic_loop.rs).
-/// Reported as a finding in docs/hardening.md; for these only finiteness is asserted.
-const NO_CAVITATION_LIMIT: &[&str] = &["SlewingCraneDrive"];
+/// FMUs allowed below the cavitation limit (reported as a finding in docs/hardening.md; only
+/// finiteness is asserted for them). Empty: the seed-002 closed loop has the limit too since
+/// components/hydrostatic_loop.rs got it.
+const NO_CAVITATION_LIMIT: &[&str] = &[];
 
 /// Check the lowest pressure of a run; returns a FINDING note for the FMUs without the limit.
 fn check_cavitation(info: &ModelInfo, pmin: f64, what: &str) -> String {

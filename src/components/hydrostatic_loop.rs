@@ -13,11 +13,29 @@
 //!   direction (braking makes B the high side). Cross-port reliefs A→B and B→A at p_set.
 //!   `ṗ_A = (Q_in − Q_m − Q_rAB + Q_rBA + Q_bA)/Ch`, `ṗ_B = (−Q_in + Q_m + Q_rAB − Q_rBA + Q_bB)/Ch`,
 //!   `M2 = (p_A − p_B)·V2`.
+//!   Cavitation limit (two-line form): a falling line pressure saturates at absolute zero
+//!   (−1 bar gauge), as in [`super::volume::Volume`]: the effective capacity stiffness fades out
+//!   over the last bar, so an overrunning motor that the boost cannot feed empties its line
+//!   instead of pulling it to arbitrarily negative pressure.
 //! * `Literal`: eq. 32 as printed, one pressure p_h with the low side fixed at p0,
 //!   `ṗ_h = (Q_in − Q_r − Q_m)/Ch`, `Q_r = Kr·(p_h − sign(p_h)·p_set)` for |p_h| > p_set,
 //!   `M2 = (p_h − p0)·V2`. Braking drives p_h below p0 (down to −p_set).
 
 use super::smooth_ramp;
+
+/// Absolute zero as gauge pressure [Pa]: the cavitation limit of the lines (two-line form).
+pub const CAVITATION_PRESSURE: f64 = -1e5;
+
+/// Factor on a falling line pressure's rate: 1 above 0 Pa gauge, fading smoothly to 0 at
+/// [`CAVITATION_PRESSURE`] (the smoothstep of `Volume::effective_bulk_modulus`).
+#[inline]
+fn cavitation_factor(p: f64, rate: f64) -> f64 {
+    if rate >= 0.0 {
+        return 1.0;
+    }
+    let s = ((p - CAVITATION_PRESSURE) / 1e5).clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoopForm {
@@ -95,13 +113,15 @@ impl HydrostaticLoop {
                 let s = 0.5 + 0.5 * ((pa - pb) / 1e5).tanh();
                 let b_a = self.boost_conductance * (self.low_pressure - pa) * (1.0 - s);
                 let b_b = self.boost_conductance * (self.low_pressure - pb) * s;
+                let dpa = (q_in - q_m - r_ab + r_ba + b_a) / self.capacity;
+                let dpb = (-q_in + q_m + r_ab - r_ba + b_b) / self.capacity;
                 LoopFlows {
                     pump: q_in,
                     motor: q_m,
                     relief: r_ab + r_ba,
                     boost: b_a + b_b,
-                    dpa: (q_in - q_m - r_ab + r_ba + b_a) / self.capacity,
-                    dpb: (-q_in + q_m + r_ab - r_ba + b_b) / self.capacity,
+                    dpa: cavitation_factor(pa, dpa) * dpa,
+                    dpb: cavitation_factor(pb, dpb) * dpb,
                 }
             }
             LoopForm::Literal => {

@@ -16,6 +16,8 @@
 
 use super::end_stop::EndStop;
 use super::smooth_ramp;
+use super::hydrostatic_loop::CAVITATION_PRESSURE;
+use super::volume::Volume;
 
 #[derive(Clone, Copy, Debug)]
 pub struct RegulatorUnit {
@@ -85,11 +87,13 @@ impl RegulatorUnit {
         let va = self.chamber_volume + a * xs;
         let vb = self.chamber_volume - a * xs;
         let spring = self.spring_stiffness * xs + self.spring_preload * (xs / 1e-4).tanh();
+        let oil = Volume { bulk_modulus: self.bulk_modulus, cavitation_pressure: CAVITATION_PRESSURE };
         [
             vs,
             ((pa - pb) * a - self.piston_damping * vs - spring - q.stop_force) / self.piston_mass,
-            self.bulk_modulus / va * (q.q1 - q.q2 - a * vs),
-            self.bulk_modulus / vb * (q.q4 - q.q3 + a * vs),
+            // chamber continuity with the cavitation limit of an oil volume (absolute zero)
+            oil.pressure_rate(pa, va, q.q1 - q.q2, a * vs),
+            oil.pressure_rate(pb, vb, q.q4 - q.q3, -a * vs),
             vv,
             (f_r - self.spool_damping * vv - self.spool_stiffness * xv) / self.spool_mass,
         ]

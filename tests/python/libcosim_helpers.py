@@ -58,8 +58,8 @@ class LibcosimRun:
         run.connections = []
         for dn, md in mds.items():
             for v in md.modelVariables:
-                if v.causality != "input":
-                    continue
+                if v.causality != "input" or v.name.startswith("tlm."):
+                    continue  # TLM wave ports need a delay-line master (not used here)
                 for sn, smd in mds.items():
                     if sn != dn and any(o.name == v.name and o.causality == "output" for o in smd.modelVariables):
                         ok = ex.connect_real_variables(idx[sn], run.vars[sn][v.name], idx[dn], run.vars[dn][v.name])

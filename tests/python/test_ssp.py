@@ -369,10 +369,17 @@ def test_libcosim_ssp_loader_seed002_seed001_seed000(ssps, system, step, window,
     else:
         # libcosim's loader reads only inline ssd:ParameterValues of a component's binding, not the
         # system-level .ssv reference; the .ssd carries the bound set inline as well, so the drive
-        # starts from the set's holding force (-326734.455 N), not the table's rounded -326734 N
+        # starts from the set's holding forces (the mechanics' own values), not the table's values
+        # rounded to 1 N: the pair whose rounding differs most proves the set was applied
         from fmpy import read_model_description
-        start = float(next(v.start for v in read_model_description(str(fmu_path(drive))).modelVariables if v.name == "front.holding_force"))
-        _, f1 = run.series("drive", "front.force", n + 1)
-        print(f"[libcosim SSP loader] drive front force at the first sample {f1[0]:.3f} N; bound set "
-              f"{params['drive']['front.holding_force']:.3f} N; table start {start:.3f} N")
-        assert abs(f1[0] - params["drive"]["front.holding_force"]) < 1e-6 * abs(f1[0]) and abs(f1[0] - start) > 0.1
+        mv = {v.name: v for v in read_model_description(str(fmu_path(drive))).modelVariables}
+        gaps = []
+        for pair in ("front", "rear"):
+            start = float(mv[f"{pair}.holding_force"].start)
+            _, f = run.series("drive", f"{pair}.force", n + 1)
+            bound = params["drive"][f"{pair}.holding_force"]
+            print(f"[libcosim SSP loader] drive {pair} force at the first sample {f[0]:.3f} N; bound set "
+                  f"{bound:.3f} N; table start {start:.3f} N")
+            assert abs(f[0] - bound) < 1e-6 * abs(f[0])
+            gaps.append(abs(f[0] - start))
+        assert max(gaps) > 0.1, "set and table agree to 0.1 N: this run cannot tell whether the set was applied"

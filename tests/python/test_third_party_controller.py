@@ -50,6 +50,11 @@ def test_controller_fmus_are_valid_fmi2_cs(pi_fmu, sequencer_fmu):
 
 TH0, TH1 = math.radians(10.0), math.radians(20.0)
 STEP = 1e-3
+# Both runs leak-free (the seed's assumption 3): with internal leakage the built-in PI starts in
+# the valve bridge's rest state with its integrator preset to the spool opening that feeds the
+# leak, a state an external controller cannot know; this comparison is about the controller in
+# the loop, and 10-20 deg is inside the range where the leak-free loop is stable (docs/seed000.md).
+LEAK_FREE = {"cylinder.leakage_coefficient": 0.0}
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +68,8 @@ def seed000_runs(pi_fmu):
     t0 = time.time()
     m, d = Slave(cranemaster.fmu_path("CraneLuffingMechanics"), "mechanics"), Slave(drive_fmu, "drive")
     try:
-        builtin = cosimulate(m, d, stop, STEP, scheme="gauss-seidel", drive_input_fn=fn, record_every=0.01)
+        builtin = cosimulate(m, d, stop, STEP, scheme="gauss-seidel", drive_params=LEAK_FREE, drive_input_fn=fn,
+                             record_every=0.01)
     finally:
         _free(m, d)
     t1 = time.time()
@@ -74,7 +80,7 @@ def seed000_runs(pi_fmu):
         c = Slave(str(pi_fmu), "controller")
         try:
             return cosimulate_system({"mechanics": m, "controller": c, "drive": d}, stop, STEP, scheme="gauss-seidel",
-                                     params={"drive": {"controller.enabled": False}, "controller": ctrl_params},
+                                     params={"drive": {"controller.enabled": False, **LEAK_FREE}, "controller": ctrl_params},
                                      input_fn=fn, record_every=0.01)
         finally:
             _free(m, c, d)
@@ -340,13 +346,20 @@ def test_seed001_third_party_sequencer_matches_the_builtin_strategy(retraction_f
     con = set(map(tuple, b.connections))
     assert {("sequencer", "drive", "front.command"), ("sequencer", "drive", "rear.command"),
             ("mechanics", "sequencer", "front.position"), ("mechanics", "drive", "front.position")} <= con
-    # the drive ran on the external commands; both pairs retract, sharing the rated 90 L/min
-    # (strategy 3 asks for more: each pair runs below its uniform speed)
+    # the drive ran on the external commands; both pairs retract at their uniform speeds, and the
+    # supply delivers the sum of the two nominal rod-side flows, 2 A_ann cos(gamma) v per pair
+    # (about 81 L/min, under the rated 90 L/min)
     assert np.array_equal(b["drive.front.opening"][1:], b["sequencer.front.command"][1:])
     assert np.max(b["drive.rear.opening"]) > 0.99
-    assert b["supply.flow"][-1] == pytest.approx(1.5e-3, rel=0.01)
+    g = start_values(drive_fmu, ["front.piston_diameter", "front.rod_diameter", "rear.piston_diameter",
+                                 "rear.rod_diameter", "front.angle_to_plane"])
+    ann = {p: math.pi / 4 * (g[f"{p}.piston_diameter"] ** 2 - g[f"{p}.rod_diameter"] ** 2) for p in ("front", "rear")}
+    q_nominal = (2 * ann["front"] * math.cos(g["front.angle_to_plane"]) * seq["front.speed"]
+                 + 2 * ann["rear"] * seq["rear.speed"])
+    assert q_nominal < 1.5e-3
+    assert b["supply.flow"][-1] == pytest.approx(q_nominal, rel=0.01)
     for p, v in (("front", seq["front.speed"]), ("rear", seq["rear.speed"])):
-        assert -v < b[f"mechanics.{p}.velocity"][-1] < -0.7 * v
+        assert b[f"mechanics.{p}.velocity"][-1] == pytest.approx(-v, rel=0.02)
     f0 = a["front.force"][0]
     diffs = {}
     for n, scale in (("front.force", abs(f0)), ("rear.force", abs(a["rear.force"][0])), ("mast.angle", np.ptp(a["mast.angle"])),
