@@ -16,10 +16,11 @@ const FMI2_CS_API: &[&str] = &[
 #[test]
 #[cfg(target_os = "linux")]
 fn shared_library_exports_exactly_the_fmi2_cs_api() {
-    // target/<profile>/deps/exports-<hash> -> target/<profile>/libcrane_fmu.so
-    let exe = std::env::current_exe().unwrap();
-    let lib = exe.parent().unwrap().parent().unwrap().join("libcrane_fmu.so");
-    assert!(lib.exists(), "{} not built", lib.display());
+    // `cargo test` builds the cdylib next to this test, target/<profile>/deps/libcrane_fmu.so
+    // (`cargo build` also copies it up to target/<profile>/; a fresh clone has only the deps one)
+    let deps = std::env::current_exe().unwrap().parent().unwrap().to_path_buf();
+    let lib = [deps.join("libcrane_fmu.so"), deps.parent().unwrap().join("libcrane_fmu.so")].into_iter().find(|p| p.exists());
+    let lib = lib.unwrap_or_else(|| panic!("libcrane_fmu.so not built in {} or its parent", deps.display()));
     let out = std::process::Command::new("nm").args(["-D", "--defined-only"]).arg(&lib).output().expect("nm (binutils) is needed");
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
