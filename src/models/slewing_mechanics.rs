@@ -37,7 +37,7 @@ use crate::components::tied_boom::{InPlaneState, TiedBoom};
 use crate::components::timoshenko_beam::{lowest_frequency, BandCholesky, BandMatrix, BeamSection, Cantilever};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
-use crate::solver::{Rosenbrock23Dyn, SecondOrderLinear};
+use crate::solver::{Rosenbrock23Dyn, StructuredJacobian};
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 
 pub mod vr {
@@ -386,7 +386,7 @@ impl System {
 /// `H = 𝓜 + hd·∂r/∂v + hd²·∂r/∂p`. H is the banded boom block `M + hd·βK + hd²(K − Ω²M)` (plus
 /// the rope at the tip DOF) bordered by four rows and columns (φ, x, y, z): φ couples to every
 /// node, the load only to the tip. Block elimination on the border: five band solves to
-/// prepare, one per solve, a 4×4 Schur complement, i.e. O(n) work and no allocation.
+/// factorise, one per solve, a 4×4 Schur complement, i.e. O(n) work and no allocation.
 #[derive(Clone, Debug)]
 struct JacWs {
     b: BandMatrix,
@@ -409,6 +409,8 @@ struct JacWs {
     j_phi: f64,
     xy: [f64; 2],
     forcing: bool,
+    /// `hd = h·d` of the last factorisation (the solves need it).
+    hd: f64,
     w: Vec<f64>,
     t1: Vec<f64>,
     t2: Vec<f64>,
@@ -435,6 +437,7 @@ impl JacWs {
             j_phi: 0.0,
             xy: [0.0; 2],
             forcing: false,
+            hd: 0.0,
             w: z(),
             t1: z(),
             t2: z(),
@@ -442,16 +445,17 @@ impl JacWs {
     }
 }
 
-/// The model's [`SecondOrderLinear`] for one step: the system (immutable) and the workspace.
+/// The model's [`StructuredJacobian`] for one step: the system (immutable) and the workspace.
 struct Structured<'a> {
     sys: &'a System,
     ws: &'a mut JacWs,
 }
 
-impl SecondOrderLinear for Structured<'_> {
-    fn prepare(&mut self, _t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool {
+impl StructuredJacobian for Structured<'_> {
+    fn factor(&mut self, _t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool {
         let s = self.sys;
         let ws = &mut *self.ws;
+        ws.hd = hd;
         let nq = s.nq();
         let np = s.npos();
         let tip = s.beam.tip();
@@ -569,9 +573,10 @@ impl SecondOrderLinear for Structured<'_> {
         }
     }
 
-    fn solve(&mut self, hd: f64, xv: &mut DVector<f64>) {
+    fn solve(&mut self, xv: &mut DVector<f64>) {
         let s = self.sys;
         let ws = &mut *self.ws;
+        let hd = ws.hd;
         let nq = s.nq();
         let np = s.npos();
         let tip = s.beam.tip();
@@ -901,7 +906,7 @@ impl Model for SlewingMechanics {
         };
         let r = if self.structured {
             let mut lin = Structured { sys, ws: &mut self.jac };
-            self.solver.integrate_second_order(&mut f, &mut lin, time, time + step, &mut self.y)
+            self.solver.integrate_structured(&mut f, &mut lin, time, time + step, &mut self.y)
         } else {
             self.solver.integrate(&mut f, time, time + step, &mut self.y)
         };
@@ -974,9 +979,9 @@ mod tests {
             let b = DVector::from_iterator(n, (0..n).map(|i| ((i as f64) * 1.3).cos()));
             let dense = w.lu().solve(&b).unwrap();
             let mut lin = Structured { sys: &sys, ws: &mut me.jac };
-            assert!(lin.prepare(t, &y, &f0, hd));
+            assert!(lin.factor(t, &y, &f0, hd));
             let mut k = b.clone();
-            lin.solve(hd, &mut k);
+            lin.solve(&mut k);
             let err = (&k - &dense).amax() / dense.amax();
             assert!(err < 1e-6, "forcing {}: structured vs dense relative error {:e}", forcing, err);
         }

@@ -14,7 +14,7 @@ pub use rosenbrock::{Rosenbrock23, SolveError, Tolerances};
 /// Dynamic-size variant (state dimension chosen by a parameter, e.g. the number of beam
 /// elements), with its workspace allocated once at construction.
 mod rosenbrock_dyn;
-pub use rosenbrock_dyn::{Rosenbrock23Dyn, SecondOrderLinear, StructuredJacobian};
+pub use rosenbrock_dyn::{Rosenbrock23Dyn, StructuredJacobian};
 
 /// Band and bordered-band (arrow) solves for flexible-body models.
 pub mod bordered_band;

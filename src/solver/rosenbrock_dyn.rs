@@ -7,12 +7,14 @@
 //! construction ([`Rosenbrock23Dyn::new`]); a step does not allocate. The right-hand side writes
 //! into a caller-provided vector: `f(t, y, out)`.
 //!
-//! Structure: [`Rosenbrock23Dyn::integrate`] differences a dense Jacobian column by column.
-//! [`Rosenbrock23Dyn::integrate_second_order`] (same method and step control) lets the model supply
-//! the linear algebra of `W = I − hd·J` through [`SecondOrderLinear`] instead, e.g. an analytic
-//! Jacobian with a bordered-banded solve (the seed-002 slewing mechanics: superstructure and load
-//! coupled to every boom node), so a step costs O(n) instead of O(n²) right-hand-side work and an
-//! O(n³) factorisation.
+//! Structure: one step loop (`Loop::run`) serves both entry points; they differ only in who
+//! builds and solves the iteration matrix `W = I − hd·J`. [`Rosenbrock23Dyn::integrate`]
+//! differences a dense Jacobian column by column (optionally only its acceleration rows, with a
+//! half-size Schur solve, [`Rosenbrock23Dyn::with_second_order`]).
+//! [`Rosenbrock23Dyn::integrate_structured`] lets the model supply the linear algebra through
+//! [`StructuredJacobian`] instead, e.g. an analytic Jacobian with a banded or bordered-banded
+//! solve (seed-000 crane and seed-002 slewing mechanics), so a step costs O(n) instead of O(n²)
+//! right-hand-side work and an O(n³) factorisation.
 
 use super::SolveError;
 use nalgebra::{DMatrix, DVector};
@@ -20,14 +22,11 @@ use nalgebra::{DMatrix, DVector};
 mod structured;
 pub use structured::StructuredJacobian;
 
+/// Vectors of the Rosenbrock stages (used by the step loop of every path).
 #[derive(Clone, Debug)]
-struct Workspace {
-    jac: DMatrix<f64>,
-    lu: DMatrix<f64>,
-    piv: Vec<usize>,
+struct Stages {
     f0: DVector<f64>,
     ft: DVector<f64>,
-    fp: DVector<f64>,
     f1: DVector<f64>,
     f2: DVector<f64>,
     k1: DVector<f64>,
@@ -35,6 +34,17 @@ struct Workspace {
     k3: DVector<f64>,
     ytmp: DVector<f64>,
     ynew: DVector<f64>,
+}
+
+/// Work of the dense difference-Jacobian path.
+#[derive(Clone, Debug)]
+struct DenseWork {
+    jac: DMatrix<f64>,
+    lu: DMatrix<f64>,
+    piv: Vec<usize>,
+    /// Perturbed state and its right-hand side (also the Schur solve's scratch).
+    yp: DVector<f64>,
+    fp: DVector<f64>,
 }
 
 /// Rosenbrock 2(3) integrator with a run-time state dimension.
@@ -57,11 +67,125 @@ pub struct Rosenbrock23Dyn {
     /// differenced and `W` is solved through its half-size Schur complement
     /// `S = I − hd·A_v − (hd)²·A_p` (8× fewer flops for the factorisation).
     second_order: Option<usize>,
-    ws: Workspace,
+    st: Stages,
+    dense: DenseWork,
 }
 
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
+
+/// Who builds and solves `W = I − hd·J` for the step loop.
+trait Linearisation<F> {
+    /// True if `∂f/∂t = 0` (then it is not differenced).
+    fn autonomous(&self) -> bool;
+    /// Build and factorise `W` at `(t, y)`, `f0 = f(t, y)`; count right-hand sides in `n_rhs`.
+    /// False if singular (the step is rejected and retried smaller).
+    fn factor(&mut self, f: &mut F, t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64, n_rhs: &mut u64) -> bool;
+    /// `x ← W⁻¹ x` with the last factorisation.
+    fn solve(&mut self, x: &mut DVector<f64>);
+}
+
+/// The dense difference Jacobian of [`Rosenbrock23Dyn::integrate`].
+struct DenseJacobian<'a> {
+    w: &'a mut DenseWork,
+    abs: &'a DVector<f64>,
+    rel: f64,
+    second_order: Option<usize>,
+    hd: f64,
+}
+
+impl<F> Linearisation<F> for DenseJacobian<'_>
+where
+    F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
+{
+    fn autonomous(&self) -> bool {
+        false
+    }
+
+    fn factor(&mut self, f: &mut F, t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64, n_rhs: &mut u64) -> bool {
+        let (w, abs, rel) = (&mut *self.w, self.abs, self.rel);
+        let n = y.len();
+        self.hd = hd;
+        // Jacobian by forward differences (only the acceleration rows when second order).
+        w.yp.copy_from(y);
+        let i0 = self.second_order.unwrap_or(0);
+        for j in 0..n {
+            let dy = 1e-7 * y[j].abs().max(abs[j] / rel.max(1e-14) * 1e-2).max(1e-10);
+            w.yp[j] = y[j] + dy;
+            f(t, &w.yp, &mut w.fp);
+            w.yp[j] = y[j];
+            for i in i0..n {
+                w.jac[(i, j)] = (w.fp[i] - f0[i]) / dy;
+            }
+        }
+        *n_rhs += n as u64;
+        match self.second_order {
+            None => {
+                for j in 0..n {
+                    for i in 0..n {
+                        w.lu[(i, j)] = -hd * w.jac[(i, j)];
+                    }
+                    w.lu[(j, j)] += 1.0;
+                }
+            }
+            Some(np) => {
+                // S = I − hd·A_v − hd²·A_p with A_p = J[np.., ..np], A_v = J[np.., np..]
+                for j in 0..np {
+                    for i in 0..np {
+                        w.lu[(i, j)] = -hd * w.jac[(np + i, np + j)] - hd * hd * w.jac[(np + i, j)];
+                    }
+                    w.lu[(j, j)] += 1.0;
+                }
+            }
+        }
+        lu_factor(&mut w.lu, &mut w.piv)
+    }
+
+    fn solve(&mut self, x: &mut DVector<f64>) {
+        let (w, hd) = (&mut *self.w, self.hd);
+        match self.second_order {
+            None => lu_solve(&w.lu, &w.piv, x),
+            Some(np) => {
+                // W [kp; kv] = [bp; bv]: S kv = bv + hd A_p bp, kp = bp + hd kv
+                let rhs = &mut w.fp;
+                for i in 0..np {
+                    let mut s = x[np + i];
+                    for j in 0..np {
+                        s += hd * w.jac[(np + i, j)] * x[j];
+                    }
+                    rhs[i] = s;
+                }
+                for i in 0..np {
+                    x[np + i] = rhs[i];
+                }
+                lu_solve_part(&w.lu, &w.piv, x, np);
+                for i in 0..np {
+                    x[i] += hd * x[np + i];
+                }
+            }
+        }
+    }
+}
+
+/// A model's [`StructuredJacobian`] as the step loop's linearisation.
+struct Supplied<'a, J>(&'a mut J);
+
+impl<F, J: StructuredJacobian> Linearisation<F> for Supplied<'_, J> {
+    fn autonomous(&self) -> bool {
+        self.0.autonomous()
+    }
+
+    fn factor(&mut self, _f: &mut F, t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64, n_rhs: &mut u64) -> bool {
+        let before = self.0.rhs_evaluations();
+        let ok = self.0.factor(t, y, f0, hd);
+        *n_rhs += self.0.rhs_evaluations() - before;
+        ok
+    }
+
+    fn solve(&mut self, x: &mut DVector<f64>) {
+        self.0.solve(x)
+    }
+}
 
 impl Rosenbrock23Dyn {
     /// `abs[i] = rel * nominal[i]`.
@@ -79,21 +203,8 @@ impl Rosenbrock23Dyn {
             n_rejected: 0,
             n_rhs: 0,
             second_order: None,
-            ws: Workspace {
-                jac: DMatrix::zeros(n, n),
-                lu: DMatrix::zeros(n, n),
-                piv: vec![0; n],
-                f0: z(),
-                ft: z(),
-                fp: z(),
-                f1: z(),
-                f2: z(),
-                k1: z(),
-                k2: z(),
-                k3: z(),
-                ytmp: z(),
-                ynew: z(),
-            },
+            st: Stages { f0: z(), ft: z(), f1: z(), f2: z(), k1: z(), k2: z(), k3: z(), ytmp: z(), ynew: z() },
+            dense: DenseWork { jac: DMatrix::zeros(n, n), lu: DMatrix::zeros(n, n), piv: vec![0; n], yp: z(), fp: z() },
         }
     }
 
@@ -102,8 +213,8 @@ impl Rosenbrock23Dyn {
         let n = self.dim();
         assert_eq!(2 * np, n, "second-order structure needs n = 2 np");
         self.second_order = Some(np);
-        self.ws.lu = DMatrix::zeros(np, np);
-        self.ws.piv = vec![0; np];
+        self.dense.lu = DMatrix::zeros(np, np);
+        self.dense.piv = vec![0; np];
         self
     }
 
@@ -111,25 +222,69 @@ impl Rosenbrock23Dyn {
         self.abs.len()
     }
 
-    /// Integrate `y' = f(t, y)` from `t0` to `t1`. On error, `y` holds the state at the
-    /// returned last successful time.
+    /// Integrate `y' = f(t, y)` from `t0` to `t1` with the dense difference Jacobian. On error,
+    /// `y` holds the state at the returned last successful time.
     pub fn integrate<F>(&mut self, f: &mut F, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
     where
         F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
     {
-        let n = self.dim();
+        let second_order = self.second_order;
+        let (lp, w) = self.split();
+        let mut lin = DenseJacobian { w, abs: lp.abs, rel: lp.rel, second_order, hd: 0.0 };
+        lp.run(f, &mut lin, t0, t1, y)
+    }
+
+    /// As [`Rosenbrock23Dyn::integrate`] (same method, step control and saved state), but `W`
+    /// is built and solved by the model's `jac`: no difference Jacobian (only `∂f/∂t` is
+    /// differenced, unless `jac` says the system is autonomous), and the dense work is unused.
+    pub fn integrate_structured<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
+        J: StructuredJacobian,
+    {
+        self.split().0.run(f, &mut Supplied(jac), t0, t1, y)
+    }
+
+    /// The step loop's view of the integrator, and the dense work (disjoint borrows).
+    fn split(&mut self) -> (Loop<'_>, &mut DenseWork) {
+        let Rosenbrock23Dyn { rel, abs, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, second_order: _, st, dense } = self;
+        let lp = Loop { rel: *rel, abs, h_next, h_min: *h_min, h_max: *h_max, max_steps: *max_steps, n_steps, n_rejected, n_rhs, ws: st };
+        (lp, dense)
+    }
+}
+
+/// What the step loop reads and updates of a [`Rosenbrock23Dyn`].
+struct Loop<'a> {
+    rel: f64,
+    abs: &'a DVector<f64>,
+    h_next: &'a mut f64,
+    h_min: f64,
+    h_max: f64,
+    max_steps: usize,
+    n_steps: &'a mut u64,
+    n_rejected: &'a mut u64,
+    n_rhs: &'a mut u64,
+    ws: &'a mut Stages,
+}
+
+impl Loop<'_> {
+    /// The Rosenbrock 2(3) step loop with its step-size control, for any linearisation.
+    fn run<F, L>(self, f: &mut F, lin: &mut L, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
+        L: Linearisation<F>,
+    {
+        let Loop { rel, abs, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, ws } = self;
+        let n = abs.len();
         assert_eq!(y.len(), n, "state dimension does not match the integrator");
         let mut t = t0;
         let span = t1 - t0;
         if span <= 0.0 {
             return Ok(());
         }
-        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
-        h = h.min(self.h_max);
-        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, second_order } = self;
-        let second_order = *second_order;
-        let rel = *rel;
-        let (h_min, h_max, max_steps) = (*h_min, *h_max, *max_steps);
+        let mut h = if *h_next > 0.0 { *h_next } else { (span * 0.1).min(h_max).max(1e-6 * span) };
+        h = h.min(h_max);
+        let autonomous = lin.autonomous();
         f(t, y, &mut ws.f0);
         *n_rhs += 1;
         if !ws.f0.iter().all(|x| x.is_finite()) {
@@ -149,82 +304,25 @@ impl Rosenbrock23Dyn {
             if steps > max_steps {
                 return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
             }
-            // Jacobian by forward differences, and df/dt.
-            ws.ytmp.copy_from(y);
-            for j in 0..n {
-                let dy = 1e-7 * y[j].abs().max(abs[j] / rel.max(1e-14) * 1e-2).max(1e-10);
-                ws.ytmp[j] = y[j] + dy;
-                f(t, &ws.ytmp, &mut ws.fp);
-                ws.ytmp[j] = y[j];
-                let i0 = second_order.unwrap_or(0);
-                for i in i0..n {
-                    ws.jac[(i, j)] = (ws.fp[i] - ws.f0[i]) / dy;
+            // df/dt by a forward difference
+            if autonomous {
+                ws.ft.fill(0.0);
+            } else {
+                let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
+                f(t + dt, y, &mut ws.ft);
+                for i in 0..n {
+                    ws.ft[i] = (ws.ft[i] - ws.f0[i]) / dt;
                 }
+                *n_rhs += 1;
             }
-            let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
-            f(t + dt, y, &mut ws.ft);
-            for i in 0..n {
-                ws.ft[i] = (ws.ft[i] - ws.f0[i]) / dt;
-            }
-            *n_rhs += n as u64 + 1;
-
-            // W = I - h d J, factorised in place.
             let hd = h_try * D;
-            let ok = match second_order {
-                None => {
-                    for j in 0..n {
-                        for i in 0..n {
-                            ws.lu[(i, j)] = -hd * ws.jac[(i, j)];
-                        }
-                        ws.lu[(j, j)] += 1.0;
-                    }
-                    lu_factor(&mut ws.lu, &mut ws.piv)
-                }
-                Some(np) => {
-                    // S = I − hd·A_v − hd²·A_p with A_p = J[np.., ..np], A_v = J[np.., np..]
-                    for j in 0..np {
-                        for i in 0..np {
-                            ws.lu[(i, j)] = -hd * ws.jac[(np + i, np + j)] - hd * hd * ws.jac[(np + i, j)];
-                        }
-                        ws.lu[(j, j)] += 1.0;
-                    }
-                    lu_factor(&mut ws.lu, &mut ws.piv)
-                }
-            };
-            let solve = |ws: &mut Workspace, which: u8| {
-                let x = match which {
-                    1 => &mut ws.k1,
-                    2 => &mut ws.k2,
-                    _ => &mut ws.k3,
-                };
-                match second_order {
-                    None => lu_solve(&ws.lu, &ws.piv, x),
-                    Some(np) => {
-                        // W [kp; kv] = [bp; bv]: S kv = bv + hd A_p bp, kp = bp + hd kv
-                        let rhs = &mut ws.fp;
-                        for i in 0..np {
-                            let mut s = x[np + i];
-                            for j in 0..np {
-                                s += hd * ws.jac[(np + i, j)] * x[j];
-                            }
-                            rhs[i] = s;
-                        }
-                        for i in 0..np {
-                            x[np + i] = rhs[i];
-                        }
-                        lu_solve_part(&ws.lu, &ws.piv, x, np);
-                        for i in 0..np {
-                            x[i] += hd * x[np + i];
-                        }
-                    }
-                }
-            };
+            let ok = lin.factor(f, t, y, &ws.f0, hd, n_rhs);
             let errn = if ok {
                 // k1 = W^-1 (f0 + h d ft)
                 for i in 0..n {
                     ws.k1[i] = ws.f0[i] + ws.ft[i] * hd;
                 }
-                solve(ws, 1);
+                lin.solve(&mut ws.k1);
                 for i in 0..n {
                     ws.ytmp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
                 }
@@ -233,7 +331,7 @@ impl Rosenbrock23Dyn {
                 for i in 0..n {
                     ws.k2[i] = ws.f1[i] - ws.k1[i];
                 }
-                solve(ws, 2);
+                lin.solve(&mut ws.k2);
                 for i in 0..n {
                     ws.k2[i] += ws.k1[i];
                     ws.ynew[i] = y[i] + ws.k2[i] * h_try;
@@ -242,131 +340,7 @@ impl Rosenbrock23Dyn {
                 for i in 0..n {
                     ws.k3[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * hd;
                 }
-                solve(ws, 3);
-                *n_rhs += 2;
-                let mut s = 0.0;
-                let mut finite = true;
-                for i in 0..n {
-                    let e = (ws.k1[i] - ws.k2[i] * 2.0 + ws.k3[i]) * (h_try / 6.0);
-                    let sc = abs[i] + rel * y[i].abs().max(ws.ynew[i].abs());
-                    s += (e / sc) * (e / sc);
-                    finite &= ws.ynew[i].is_finite() && ws.f2[i].is_finite();
-                }
-                let e = (s / n as f64).sqrt();
-                if finite && e.is_finite() {
-                    e
-                } else {
-                    f64::INFINITY
-                }
-            } else {
-                f64::INFINITY
-            };
-            if errn <= 1.0 {
-                t = if clipped && h_try == remaining { t1 } else { t + h_try };
-                y.copy_from(&ws.ynew);
-                std::mem::swap(&mut ws.f0, &mut ws.f2);
-                *n_steps += 1;
-                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
-                let h_prop = (h_try * fac).min(h_max);
-                h = if clipped { h.max(h_prop) } else { h_prop };
-            } else {
-                *n_rejected += 1;
-                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
-                h = h_try * fac;
-                if h < h_min {
-                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
-                }
-            }
-        }
-        *h_next = h;
-        Ok(())
-    }
-}
-
-/// Model-supplied linear algebra for a second-order system `y = [p, v]`, `ṗ = v`: the model
-/// knows its Jacobian `J = [[0, I], [A_p, A_v]]` (analytically, or in structured form) and solves
-/// `W·k = b` with `W = I − hd·J` itself, e.g. through a banded or bordered factorisation.
-/// Used by [`Rosenbrock23Dyn::integrate_second_order`].
-pub trait SecondOrderLinear {
-    /// Build and factorise the iteration matrix for `hd = h·d` at `(t, y)`, `f0 = f(t, y)`.
-    /// Return false when it is singular (the step is then rejected and retried smaller).
-    fn prepare(&mut self, t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool;
-    /// Overwrite `x = [b_p; b_v]` with the solution `[k_p; k_v]` of `W·k = b`.
-    fn solve(&mut self, hd: f64, x: &mut DVector<f64>);
-}
-
-impl Rosenbrock23Dyn {
-    /// As [`Rosenbrock23Dyn::integrate`] (same method, step control and saved state), but the
-    /// Jacobian is not differenced: `lin` prepares and solves `W = I − hd·J` (only `∂f/∂t` is
-    /// differenced, one right-hand side per step). Needs the second-order structure
-    /// ([`Rosenbrock23Dyn::with_second_order`]); the dense workspace is not used.
-    pub fn integrate_second_order<F, L>(&mut self, f: &mut F, lin: &mut L, t0: f64, t1: f64, y: &mut DVector<f64>) -> Result<(), (SolveError, f64)>
-    where
-        F: FnMut(f64, &DVector<f64>, &mut DVector<f64>),
-        L: SecondOrderLinear,
-    {
-        let n = self.dim();
-        assert_eq!(y.len(), n, "state dimension does not match the integrator");
-        assert!(self.second_order.is_some(), "integrate_second_order needs the second-order structure");
-        let mut t = t0;
-        let span = t1 - t0;
-        if span <= 0.0 {
-            return Ok(());
-        }
-        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
-        h = h.min(self.h_max);
-        let Rosenbrock23Dyn { rel, abs, ws, h_next, h_min, h_max, max_steps, n_steps, n_rejected, n_rhs, .. } = self;
-        let rel = *rel;
-        let (h_min, h_max, max_steps) = (*h_min, *h_max, *max_steps);
-        f(t, y, &mut ws.f0);
-        *n_rhs += 1;
-        if !ws.f0.iter().all(|x| x.is_finite()) {
-            return Err((SolveError::NonFinite { time: t }, t));
-        }
-        let mut steps = 0usize;
-        while t < t1 {
-            let remaining = t1 - t;
-            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
-                (remaining, true)
-            } else if h > 0.5 * remaining {
-                (0.5 * remaining, true)
-            } else {
-                (h, false)
-            };
-            steps += 1;
-            if steps > max_steps {
-                return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
-            }
-            let dt = 1e-7 * t.abs().max(h_try).max(1e-9);
-            f(t + dt, y, &mut ws.ft);
-            for i in 0..n {
-                ws.ft[i] = (ws.ft[i] - ws.f0[i]) / dt;
-            }
-            *n_rhs += 1;
-            let hd = h_try * D;
-            let ok = lin.prepare(t, y, &ws.f0, hd);
-            let errn = if ok {
-                for i in 0..n {
-                    ws.k1[i] = ws.f0[i] + ws.ft[i] * hd;
-                }
-                lin.solve(hd, &mut ws.k1);
-                for i in 0..n {
-                    ws.ytmp[i] = y[i] + ws.k1[i] * (0.5 * h_try);
-                }
-                f(t + 0.5 * h_try, &ws.ytmp, &mut ws.f1);
-                for i in 0..n {
-                    ws.k2[i] = ws.f1[i] - ws.k1[i];
-                }
-                lin.solve(hd, &mut ws.k2);
-                for i in 0..n {
-                    ws.k2[i] += ws.k1[i];
-                    ws.ynew[i] = y[i] + ws.k2[i] * h_try;
-                }
-                f(t + h_try, &ws.ynew, &mut ws.f2);
-                for i in 0..n {
-                    ws.k3[i] = ws.f2[i] - (ws.k2[i] - ws.f1[i]) * E32 - (ws.k1[i] - ws.f0[i]) * 2.0 + ws.ft[i] * hd;
-                }
-                lin.solve(hd, &mut ws.k3);
+                lin.solve(&mut ws.k3);
                 *n_rhs += 2;
                 let mut s = 0.0;
                 let mut finite = true;
