@@ -138,8 +138,7 @@ impl<const N: usize> Rosenbrock23<N> {
         if span <= 0.0 {
             return Ok(());
         }
-        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
-        h = h.min(self.h_max);
+        let mut h = control::first_step(self.h_next, span, self.h_max);
         let mut f0 = f(t, y);
         self.n_rhs += 1;
         if !f0.iter().all(|x| x.is_finite()) {
@@ -148,14 +147,7 @@ impl<const N: usize> Rosenbrock23<N> {
         let mut steps = 0usize;
         while t < t1 {
             let remaining = t1 - t;
-            // Land exactly on t1; avoid a sliver step at the end.
-            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
-                (remaining, true)
-            } else if h > 0.5 * remaining {
-                (0.5 * remaining, true)
-            } else {
-                (h, false)
-            };
+            let (h_try, clipped) = control::step_to_try(h, remaining);
             steps += 1;
             if steps > self.max_steps {
                 return Err((SolveError::TooManySteps { time: t, steps: self.max_steps }, t));
@@ -193,14 +185,10 @@ impl<const N: usize> Rosenbrock23<N> {
                 *y = ynew;
                 f0 = f2;
                 self.n_steps += 1;
-                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
-                let h_prop = (h_try * fac).min(self.h_max);
-                // A step shortened to hit t1 says nothing about the next: keep the larger.
-                h = if clipped { h.max(h_prop) } else { h_prop };
+                h = control::after_accept(h, h_try, errn, clipped, self.h_max);
             } else {
                 self.n_rejected += 1;
-                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
-                h = h_try * fac;
+                h = control::after_reject(h_try, errn);
                 if h < self.h_min {
                     return Err((SolveError::StepTooSmall { time: t, step: h }, t));
                 }
@@ -208,6 +196,49 @@ impl<const N: usize> Rosenbrock23<N> {
         }
         self.h_next = h;
         Ok(())
+    }
+}
+
+/// Step-size control shared by [`Rosenbrock23`] and `Rosenbrock23Dyn` (one definition, so both
+/// take the same steps).
+pub(super) mod control {
+    /// First step of a call: the saved proposal, else a tenth of the span; at most `h_max`.
+    #[inline]
+    pub fn first_step(h_next: f64, span: f64, h_max: f64) -> f64 {
+        let h = if h_next > 0.0 { h_next } else { (span * 0.1).min(h_max).max(1e-6 * span) };
+        h.min(h_max)
+    }
+
+    /// Step to try and whether it was shortened: land exactly on t1, avoid a sliver step.
+    #[inline]
+    pub fn step_to_try(h: f64, remaining: f64) -> (f64, bool) {
+        if h >= remaining * (1.0 - 1e-12) {
+            (remaining, true)
+        } else if h > 0.5 * remaining {
+            (0.5 * remaining, true)
+        } else {
+            (h, false)
+        }
+    }
+
+    /// Next step after an accepted step with error norm `errn` (≤ 1).
+    #[inline]
+    pub fn after_accept(h: f64, h_try: f64, errn: f64, clipped: bool, h_max: f64) -> f64 {
+        let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
+        let h_prop = (h_try * fac).min(h_max);
+        // A step shortened to hit t1 says nothing about the next: keep the larger.
+        if clipped {
+            h.max(h_prop)
+        } else {
+            h_prop
+        }
+    }
+
+    /// Next step after a rejected step with error norm `errn` (> 1, or infinite).
+    #[inline]
+    pub fn after_reject(h_try: f64, errn: f64) -> f64 {
+        let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
+        h_try * fac
     }
 }
 

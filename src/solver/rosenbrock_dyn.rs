@@ -16,6 +16,7 @@
 //! solve (seed-000 crane and seed-002 slewing mechanics), so a step costs O(n) instead of O(n²)
 //! right-hand-side work and an O(n³) factorisation.
 
+use super::rosenbrock::control;
 use super::SolveError;
 use nalgebra::{DMatrix, DVector};
 
@@ -282,8 +283,7 @@ impl Loop<'_> {
         if span <= 0.0 {
             return Ok(());
         }
-        let mut h = if *h_next > 0.0 { *h_next } else { (span * 0.1).min(h_max).max(1e-6 * span) };
-        h = h.min(h_max);
+        let mut h = control::first_step(*h_next, span, h_max);
         let autonomous = lin.autonomous();
         f(t, y, &mut ws.f0);
         *n_rhs += 1;
@@ -293,13 +293,7 @@ impl Loop<'_> {
         let mut steps = 0usize;
         while t < t1 {
             let remaining = t1 - t;
-            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
-                (remaining, true)
-            } else if h > 0.5 * remaining {
-                (0.5 * remaining, true)
-            } else {
-                (h, false)
-            };
+            let (h_try, clipped) = control::step_to_try(h, remaining);
             steps += 1;
             if steps > max_steps {
                 return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
@@ -364,13 +358,10 @@ impl Loop<'_> {
                 y.copy_from(&ws.ynew);
                 std::mem::swap(&mut ws.f0, &mut ws.f2);
                 *n_steps += 1;
-                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
-                let h_prop = (h_try * fac).min(h_max);
-                h = if clipped { h.max(h_prop) } else { h_prop };
+                h = control::after_accept(h, h_try, errn, clipped, h_max);
             } else {
                 *n_rejected += 1;
-                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
-                h = h_try * fac;
+                h = control::after_reject(h_try, errn);
                 if h < h_min {
                     return Err((SolveError::StepTooSmall { time: t, step: h }, t));
                 }
