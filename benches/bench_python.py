@@ -294,8 +294,8 @@ def fmt_tables(a, b, c):
     L.append(f"\nTight reference: latch (time to vertical) {a['ref']['_latch']:.6f} s, peak cap pressure "
              f"{a['ref']['cylinder.cap_pressure'].max() / 1e6:.6f} MPa. The Rust wall time is the one the binary "
              f"prints (integration only, best of several runs); the subprocess time minus a trivial-subprocess "
-             f"baseline ({a['baseline'] * 1e3:.1f} ms) also includes writing the CSV. The Rust reference stops at "
-             f"every 0.01 s output point (30000 forced steps), SciPy does not.\n")
+             f"baseline ({a['baseline'] * 1e3:.1f} ms) also includes writing the CSV. Both fill the 0.01 s output "
+             f"grid from their integrator's dense output (Rust: the ode23s interpolant).\n")
     L.append("SciPy rtol scan (single runs):\n")
     L.append("| method | rtol | wall [s] | max \\|Δθ\\| [rad] | max \\|Δp_cap\\| [MPa] | \\|Δt_latch\\| [s] | steps | nfev | as accurate as Rust 1e-6 |")
     L.append("|---|---|---|---|---|---|---|---|---|")

@@ -15,20 +15,28 @@
 //! * valve command 1;
 //! * the directional-valve closing latch is located in continuous time: the crossing of
 //!   `valve.close_angle` is bisected to [`LATCH_TIME_TOLERANCE`] and the latch is set at that
-//!   time (the drive FMU only checks `boom.angle` at communication points). The start and the
-//!   end of the closing ramp are integrator breakpoints.
+//!   time (the drive FMU only checks `boom.angle` at communication points). The end of the
+//!   opening ramp and the start and end of the closing ramp are integrator breakpoints.
+//!
+//! The integrator does not stop at output points: it steps freely between breakpoints and
+//! the output grid is filled from its continuous extension (the ode23s interpolant,
+//! [`DenseStep`]). The step that crosses `valve.close_angle` is the exception: the crossing
+//! is located on that step's interpolant, then refined by Newton iterations on the
+//! integrated solution (each iterate integrated from the step's start, stopping exactly
+//! there) to [`LATCH_TIME_TOLERANCE`].
 
 use crate::fmi::model::{Model, Values};
 use crate::models::auger_drive::{self, AugerDrive, DriveInputs};
 use crate::models::auger_mechanics::{self, AugerMechanics};
-use crate::solver::{Rosenbrock23, SolveError, Tolerances};
+use crate::solver::{DenseStep, Rosenbrock23, SolveError, Tolerances};
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::io::Write;
 
 /// State vector of the monolithic system: θ, ω, p1..p6.
 pub type State = SVector<f64, 8>;
 
-/// Width of the final bisection interval of the valve-closing crossing [s].
+/// Tolerance of the valve-closing crossing time (bisection on the interpolant, then the
+/// Newton refinement on the integrated solution) [s].
 pub const LATCH_TIME_TOLERANCE: f64 = 1e-8;
 
 /// Time series of the reference on its output grid (`time[k] = k·output_dt`, last point at
@@ -227,6 +235,15 @@ impl Seed003System {
         }
         solver.integrate_with_jacobian(&mut f, &mut jac, t, t1, y)
     }
+
+    /// Integrate from `t0` to `t1` without stopping at output points; `on_step` receives each
+    /// accepted step with its continuous extension (see
+    /// [`Rosenbrock23::integrate_dense_with_jacobian`]).
+    fn integrate_dense<C: FnMut(&DenseStep<8>) -> bool>(&self, solver: &mut Rosenbrock23<8>, t0: f64, t1: f64, y: &mut State, on_step: &mut C) -> Result<Option<DenseStep<8>>, (SolveError, f64)> {
+        let mut f = |t: f64, y: &State| self.rhs(t, y);
+        let mut jac = |f: &mut _, t: f64, y: &State, f0: &State, h: f64| (self.jacobian(t, y), Rosenbrock23::<8>::time_derivative_fd(f, t, y, f0, h));
+        solver.integrate_dense_with_jacobian(&mut f, &mut jac, t0, t1, y, on_step)
+    }
 }
 
 /// Monolithic reference of the seed-003 system from the two FMUs' parameter values
@@ -295,51 +312,87 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
     };
     push(&mut res, &sys, 0.0, &y);
 
+    // Integrate freely between the breakpoints of the valve ramps (end of the opening ramp,
+    // start and end of the closing ramp), filling the output grid from the integrator's
+    // continuous extension.
+    let grid = |k: usize| if k == n_out { stop_time } else { k as f64 * output_dt };
+    let open_end = drive_values.real(auger_drive::vr::OPEN_TIME);
+    let mut next_k = 1usize;
     let mut t = 0.0;
-    for k in 1..=n_out {
-        let t_next = if k == n_out { stop_time } else { k as f64 * output_dt };
-        let bps: Vec<f64> = latch_time.map(|tl| vec![tl + close_time]).unwrap_or_default();
-        let y_start = y;
-        let solver_start = solver.clone();
-        sys.integrate(&mut solver, t, t_next, &mut y, &bps).unwrap_or_else(fail);
-        if auto_close && latch_time.is_none() && y[0] >= close_angle {
-            // The boom crossed the closing angle in (t, t_next]: bisect, advancing the lower
-            // end (angle below) with its state, on the latch-free equations.
-            let (mut lo, mut hi) = (t, t_next);
-            let mut y_lo = y_start;
-            let mut s_lo = solver_start;
-            while hi - lo > LATCH_TIME_TOLERANCE {
-                let mid = 0.5 * (lo + hi);
-                let mut ym = y_lo;
-                let mut sm = s_lo.clone();
-                sys.integrate(&mut sm, lo, mid, &mut ym, &[]).unwrap_or_else(fail);
-                if ym[0] >= close_angle {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                    y_lo = ym;
-                    s_lo = sm;
-                }
-            }
-            let tl = 0.5 * (lo + hi);
-            let mut s = s_lo;
-            y = y_lo;
-            sys.integrate(&mut s, lo, tl, &mut y, &[]).unwrap_or_else(fail);
-            sys.drive.update_latch(tl, close_angle);
-            latch_time = Some(tl);
-            sys.integrate(&mut s, tl, t_next, &mut y, &[tl + close_time]).unwrap_or_else(fail);
-            solver = s;
+    while t < stop_time {
+        let mut seg_end = stop_time;
+        if open_end > t && open_end < seg_end {
+            seg_end = open_end;
         }
-        t = t_next;
-        push(&mut res, &sys, t, &y);
+        if let Some(tl) = latch_time {
+            let b = tl + close_time;
+            if b > t && b < seg_end {
+                seg_end = b;
+            }
+        }
+        let watch = auto_close && latch_time.is_none();
+        let hit = {
+            let mut on_step = |st: &DenseStep<8>| {
+                if watch && st.y1[0] >= close_angle {
+                    return true; // the grid points of this step are filled after the latch
+                }
+                while next_k <= n_out && grid(next_k) <= st.t1 {
+                    push(&mut res, &sys, grid(next_k), &st.eval(grid(next_k)));
+                    next_k += 1;
+                }
+                false
+            };
+            sys.integrate_dense(&mut solver, t, seg_end, &mut y, &mut on_step).unwrap_or_else(fail)
+        };
+        let Some(st) = hit else {
+            t = seg_end;
+            continue;
+        };
+        // The boom crossed the closing angle in this step: locate the crossing on the
+        // interpolant, then refine it on the integrated solution (Newton on θ(t) − θ_close,
+        // dθ/dt = ω, each iterate integrated from the step's start, stopping exactly there).
+        let (mut lo, mut hi) = (st.t0, st.t1);
+        while hi - lo > LATCH_TIME_TOLERANCE {
+            let mid = 0.5 * (lo + hi);
+            if st.eval(mid)[0] >= close_angle {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let mut tl = 0.5 * (lo + hi);
+        let base = solver.clone();
+        let (mut s, mut yl) = (base.clone(), st.y0);
+        for _ in 0..8 {
+            s = base.clone();
+            yl = st.y0;
+            sys.integrate(&mut s, st.t0, tl, &mut yl, &[]).unwrap_or_else(fail);
+            let dt = if yl[1] > 0.0 { -(yl[0] - close_angle) / yl[1] } else { 0.0 };
+            let t_new = (tl + dt).clamp(st.t0, st.t1);
+            if (t_new - tl).abs() <= LATCH_TIME_TOLERANCE {
+                break;
+            }
+            tl = t_new;
+        }
+        // Grid points before the latch from the latch-free step.
+        while next_k <= n_out && grid(next_k) <= tl {
+            push(&mut res, &sys, grid(next_k), &st.eval(grid(next_k)));
+            next_k += 1;
+        }
+        sys.drive.update_latch(tl, close_angle);
+        latch_time = Some(tl);
+        y = yl;
+        solver = s;
+        t = tl;
     }
+    assert_eq!(next_k, n_out + 1, "seed-003 reference: output grid not filled");
     res.latch_time = latch_time;
     res.n_steps = solver.n_steps;
     res.n_rejected = solver.n_rejected;
     res
 }
 
-fn fail((e, t): (SolveError, f64)) {
+fn fail<T>((e, t): (SolveError, f64)) -> T {
     panic!("seed-003 reference: {} (t = {} s)", e, t)
 }
 

@@ -318,7 +318,7 @@ fn main() {
     let verdict = |ok: bool| if ok { "**met**" } else { "**not met**" };
     if let (Some(s), Some(r)) = (scipy_best, ref_wall) {
         let x = s / r;
-        writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script at equal accuracy: {} — {:.1}× (fastest SciPy method {:.3} s vs {:.3} s).{}", verdict(x >= 20.0), x, s, r, if x >= 20.0 { "" } else { " Why: the reference stops at each of the 30 000 output points of the 0.01 s grid (30 000 of its 34 501 steps end there, SciPy fills the grid from its dense output); a dense output of the Rosenbrock pair would remove most of these forced steps (docs/benchmarks_profile.md)." }).unwrap();
+        writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script at equal accuracy: {} — {:.1}× (fastest SciPy method {:.3} s vs {:.3} s).{}", verdict(x >= 20.0), x, s, r, if x >= 20.0 { "" } else { " Why: see docs/benchmarks_profile.md (the reference already integrates freely between the valve-ramp breakpoints and fills the grid from the ode23s interpolant)." }).unwrap();
     } else {
         writeln!(md, "* Monolithic reference ≥ 20× faster than the SciPy script: not measured in this run (--no-python).").unwrap();
     }

@@ -9,7 +9,7 @@
 //! Fixed-size `nalgebra` vectors keep the step free of heap allocation.
 
 mod rosenbrock;
-pub use rosenbrock::{Rosenbrock23, SolveError, Tolerances};
+pub use rosenbrock::{DenseStep, Rosenbrock23, SolveError, Tolerances};
 
 /// Dynamic-size variant (state dimension chosen by a parameter, e.g. the number of beam
 /// elements), with its workspace allocated once at construction.

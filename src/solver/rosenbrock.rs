@@ -211,6 +211,128 @@ impl<const N: usize> Rosenbrock23<N> {
     }
 }
 
+/// One accepted step of [`Rosenbrock23::integrate_dense_with_jacobian`] with its continuous
+/// extension: the second-order interpolant of ode23s (Shampine & Reichelt 1997) from the
+/// stages k1, k2,
+/// `y(t0 + s·h) = y0 + h·( s(1−s)/(1−2d)·k1 + s(s−2d)/(1−2d)·k2 )`, `d = 1/(2+√2)`,
+/// which is `y0` at `s = 0` and the step's result `y0 + h·k2` at `s = 1`.
+#[derive(Clone, Copy, Debug)]
+pub struct DenseStep<const N: usize> {
+    pub t0: f64,
+    pub t1: f64,
+    pub y0: SVector<f64, N>,
+    pub y1: SVector<f64, N>,
+    k1: SVector<f64, N>,
+    k2: SVector<f64, N>,
+}
+
+impl<const N: usize> DenseStep<N> {
+    /// State at `t` in `[t0, t1]` (the step's ends exactly at `t0`, `t1`).
+    pub fn eval(&self, t: f64) -> SVector<f64, N> {
+        if t >= self.t1 {
+            return self.y1;
+        }
+        if t <= self.t0 {
+            return self.y0;
+        }
+        let h = self.t1 - self.t0;
+        let s = (t - self.t0) / h;
+        let c = 1.0 / (1.0 - 2.0 * D);
+        self.y0 + (self.k1 * (s * (1.0 - s) * c) + self.k2 * (s * (s - 2.0 * D) * c)) * h
+    }
+}
+
+impl<const N: usize> Rosenbrock23<N> {
+    /// [`integrate_with_jacobian`](Self::integrate_with_jacobian) without stopping at output
+    /// points: after every accepted step `on_step` receives the step with its continuous
+    /// extension ([`DenseStep`]), from which the caller fills its output grid. When `on_step`
+    /// returns `true` (e.g. an event lies in the step) integration stops after that step and
+    /// `Ok(Some(step))` is returned with `y` at the step's end; otherwise `y` is the state at
+    /// `t1` and `Ok(None)` is returned. Same step-size control as `integrate_with_jacobian`
+    /// (which is left unchanged: the FMUs' results do not depend on this method).
+    pub fn integrate_dense_with_jacobian<F, J, C>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, on_step: &mut C) -> Result<Option<DenseStep<N>>, (SolveError, f64)>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
+        C: FnMut(&DenseStep<N>) -> bool,
+    {
+        let mut t = t0;
+        let span = t1 - t0;
+        if span <= 0.0 {
+            return Ok(None);
+        }
+        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
+        h = h.min(self.h_max);
+        let mut f0 = f(t, y);
+        self.n_rhs += 1;
+        if !f0.iter().all(|x| x.is_finite()) {
+            return Err((SolveError::NonFinite { time: t }, t));
+        }
+        let mut steps = 0usize;
+        while t < t1 {
+            let remaining = t1 - t;
+            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
+                (remaining, true)
+            } else if h > 0.5 * remaining {
+                (0.5 * remaining, true)
+            } else {
+                (h, false)
+            };
+            steps += 1;
+            if steps > self.max_steps {
+                return Err((SolveError::TooManySteps { time: t, steps: self.max_steps }, t));
+            }
+            let (jm, ft) = jac(f, t, y, &f0, h_try);
+            self.n_jac_analytic += 1;
+            let w = SMatrix::<f64, N, N>::identity() - jm * (h_try * D);
+            let lu = Lu::new(w);
+            let ok = (|| {
+                let k1 = lu.solve(&(f0 + ft * (h_try * D)))?;
+                let f1 = f(t + 0.5 * h_try, &(*y + k1 * (0.5 * h_try)));
+                let k2 = lu.solve(&(f1 - k1))? + k1;
+                let ynew = *y + k2 * h_try;
+                let f2 = f(t + h_try, &ynew);
+                let k3 = lu.solve(&(f2 - (k2 - f1) * E32 - (k1 - f0) * 2.0 + ft * (h_try * D)))?;
+                let err = (k1 - k2 * 2.0 + k3) * (h_try / 6.0);
+                Some((ynew, f2, err, k1, k2))
+            })();
+            self.n_rhs += 2;
+            let (ynew, f2, errn, k1, k2) = match ok {
+                Some((ynew, f2, err, k1, k2)) => {
+                    let e = self.err_norm(&err, y, &ynew);
+                    let finite = ynew.iter().all(|x| x.is_finite()) && f2.iter().all(|x| x.is_finite());
+                    (ynew, f2, if finite && e.is_finite() { e } else { f64::INFINITY }, k1, k2)
+                }
+                None => (*y, f0, f64::INFINITY, f0, f0),
+            };
+            if errn <= 1.0 {
+                let t_new = if clipped && h_try == remaining { t1 } else { t + h_try };
+                let step = DenseStep { t0: t, t1: t_new, y0: *y, y1: ynew, k1, k2 };
+                t = t_new;
+                *y = ynew;
+                f0 = f2;
+                self.n_steps += 1;
+                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
+                let h_prop = (h_try * fac).min(self.h_max);
+                h = if clipped { h.max(h_prop) } else { h_prop };
+                if on_step(&step) {
+                    self.h_next = h;
+                    return Ok(Some(step));
+                }
+            } else {
+                self.n_rejected += 1;
+                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
+                h = h_try * fac;
+                if h < self.h_min {
+                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
+                }
+            }
+        }
+        self.h_next = h;
+        Ok(None)
+    }
+}
+
 /// Dense LU with partial pivoting on a fixed-size matrix (stack only, no allocation).
 /// nalgebra's own `lu()` needs type-level dimension bounds that a `const N` generic cannot
 /// name, so the few lines are written here.
@@ -337,5 +459,65 @@ mod tests {
         let b = run(50);
         assert_eq!(a, b);
         assert!((run(1)[0] - a[0]).abs() < 1e-4);
+    }
+
+    /// Oscillator y'' = -y with its Jacobian, integrated by the dense method; returns the steps.
+    fn oscillator_steps(rel: f64, stop_after: Option<usize>) -> (Vec<DenseStep<2>>, SVector<f64, 2>, Option<DenseStep<2>>) {
+        let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(rel, [1.0, 1.0]), 1.0);
+        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+        let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0]);
+        let mut jac = |_f: &mut _, _t: f64, _y: &SVector<f64, 2>, _f0: &SVector<f64, 2>, _h: f64| (SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1.0, 0.0), SVector::<f64, 2>::zeros());
+        let mut steps = vec![];
+        let mut on_step = |st: &DenseStep<2>| {
+            steps.push(*st);
+            stop_after.map_or(false, |n| steps.len() >= n)
+        };
+        let hit = s.integrate_dense_with_jacobian(&mut f, &mut jac, 0.0, 10.0, &mut y, &mut on_step).unwrap();
+        (steps, y, hit)
+    }
+
+    #[test]
+    fn dense_output_is_continuous_and_follows_the_solution_between_steps() {
+        let (steps, y, hit) = oscillator_steps(1e-4, None);
+        assert!(hit.is_none());
+        assert!(steps.len() > 10, "{}", steps.len());
+        assert_eq!(steps.last().unwrap().t1, 10.0);
+        assert_eq!(steps.last().unwrap().y1, y);
+        let (mut worst_dense, mut worst_linear, mut worst_end) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for (n, st) in steps.iter().enumerate() {
+            // the interpolant passes through both step ends, and steps join up
+            assert_eq!(st.eval(st.t0), st.y0);
+            assert_eq!(st.eval(st.t1), st.y1);
+            if n > 0 {
+                assert_eq!(steps[n - 1].t1, st.t0);
+                assert_eq!(steps[n - 1].y1, st.y0);
+            }
+            // Against the exact solution from the step's start (local error) at its end and at
+            // interior points: the interpolant's error stays at the level of the step's own
+            // error, while straight lines between the ends would be far worse.
+            let exact = |t: f64| {
+                let (c, s) = ((t - st.t0).cos(), (t - st.t0).sin());
+                SVector::<f64, 2>::new(st.y0[0] * c + st.y0[1] * s, -st.y0[0] * s + st.y0[1] * c)
+            };
+            worst_end = worst_end.max((st.y1 - exact(st.t1)).amax());
+            for q in [0.25, 0.5, 0.75] {
+                let t = st.t0 + q * (st.t1 - st.t0);
+                worst_dense = worst_dense.max((st.eval(t) - exact(t)).amax());
+                let lin = st.y0 + (st.y1 - st.y0) * q;
+                worst_linear = worst_linear.max((lin - exact(t)).amax());
+            }
+        }
+        assert!(worst_dense < 2.0 * worst_end, "dense {worst_dense:e}, step ends {worst_end:e}");
+        assert!(worst_dense < 0.2 * worst_linear, "dense {worst_dense:e}, linear {worst_linear:e}");
+    }
+
+    #[test]
+    fn dense_integration_stops_after_the_step_the_caller_flags() {
+        let (steps, y, hit) = oscillator_steps(1e-6, Some(3));
+        assert_eq!(steps.len(), 3);
+        let st = hit.expect("stopped");
+        assert_eq!(st.t1, steps[2].t1);
+        assert!(st.t1 < 10.0);
+        assert_eq!(y, st.y1);
     }
 }
