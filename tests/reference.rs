@@ -1,6 +1,6 @@
 //! The monolithic seed-003 reference (`crane_fmu::reference`): it completes the luffing
 //! manoeuvre, converges as its tolerance tightens, locates the valve latch independently of
-//! the output grid and satisfies the quasi-static moment balance during the lift.
+//! the output grid (its steps do not depend on the grid) and satisfies the quasi-static moment balance during the lift.
 
 use crane_fmu::fmi::model::Values;
 use crane_fmu::models::auger_drive;
@@ -70,6 +70,24 @@ fn latch_time_is_independent_of_the_output_grid() {
     let a = nominal().latch_time.unwrap();
     let b = seed003_reference_default(240.0, 1e-9, 0.07).latch_time.unwrap();
     assert!((a - b).abs() < 1e-5, "latch times {a} vs {b}");
+}
+
+#[test]
+fn integration_does_not_depend_on_the_output_grid() {
+    // The integrator steps freely between the valve-ramp breakpoints and the grid is filled
+    // from its continuous extension: the same steps on a 0.01 s and a 0.5 s grid, the same
+    // latch, and the same values at the common times (up to the rounding of the grid times).
+    let fine = seed003_reference_default(300.0, 1e-6, 0.01);
+    let coarse = seed003_reference_default(300.0, 1e-6, 0.5);
+    assert_eq!((fine.n_steps, fine.n_rejected), (coarse.n_steps, coarse.n_rejected));
+    assert_eq!(fine.latch_time, coarse.latch_time);
+    assert_eq!(coarse.len(), 601);
+    for (j, &t) in coarse.time.iter().enumerate() {
+        let k = (t / 0.01).round() as usize;
+        assert!((fine.time[k] - t).abs() < 1e-9, "grid times {} vs {}", fine.time[k], t);
+        assert!((fine.angle[k] - coarse.angle[j]).abs() < 1e-10, "angle at {t} s");
+        assert!((fine.pressures[2][k] - coarse.pressures[2][j]).abs() < 1e-3, "cap pressure at {t} s");
+    }
 }
 
 #[test]
