@@ -14,7 +14,7 @@
 //!   extrapolates it linearly from the communication point);
 //! * valve command 1;
 //! * the directional-valve closing latch is located in continuous time: the crossing of
-//!   `valve.close_angle` is bisected to [`LATCH_TIME_TOLERANCE`] and the latch is set at that
+//!   `valve.close_angle` is found to [`LATCH_TIME_TOLERANCE`] and the latch is set at that
 //!   time (the drive FMU only checks `boom.angle` at communication points). The end of the
 //!   opening ramp and the start and end of the closing ramp are integrator breakpoints.
 //!
@@ -363,14 +363,14 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
         let mut tl = 0.5 * (lo + hi);
         let base = solver.clone();
         let (mut s, mut yl) = (base.clone(), st.y0);
-        for _ in 0..8 {
+        for iteration in 0..8 {
             s = base.clone();
             yl = st.y0;
             sys.integrate(&mut s, st.t0, tl, &mut yl, &[]).unwrap_or_else(fail);
             let dt = if yl[1] > 0.0 { -(yl[0] - close_angle) / yl[1] } else { 0.0 };
             let t_new = (tl + dt).clamp(st.t0, st.t1);
-            if (t_new - tl).abs() <= LATCH_TIME_TOLERANCE {
-                break;
+            if (t_new - tl).abs() <= LATCH_TIME_TOLERANCE || iteration == 7 {
+                break; // (tl, yl) stay a consistent pair
             }
             tl = t_new;
         }
