@@ -129,3 +129,59 @@ fn monolithic_reference_jacobian_matches_central_differences() {
         assert_close(&format!("reference at t = {}", t), &an, &fd, 8, 1e-5);
     }
 }
+
+#[test]
+fn seed002_drive_jacobian_matches_central_differences() {
+    use crane_fmu::models::slewing_drive::{self as sd, vr, DriveInputs as SdInputs, SlewingDrive};
+    let bar = 1e5;
+    let rpm = std::f64::consts::PI / 30.0;
+    let scale = [1e5, 1e5, 1e-4, 1e-3, 1e5, 1e5, 1e-6, 1e-3, 1.0, 1.0];
+    // (clamp, literal, state [pA, pB, xs, ẋs, pa, pb, xv, ẋv, xi, z], motor speed, setpoint)
+    let x1 = 43.62e-3;
+    let cases: [(bool, bool, [f64; 10], f64, f64); 7] = [
+        // driving, relief A→B inside its smoothing band, valve opening P→a
+        (false, false, [300.0 * bar + 400.0, 20.0 * bar, 0.03, 0.01, 60.0 * bar, 40.0 * bar, 2e-4, 0.01, 0.3, -0.1], 100.0, 0.5 * rpm),
+        // shuttle inside its band (pA ≈ pB), both chambers laminar (pa ≈ 0, pb ≈ ps)
+        (false, false, [20.0 * bar + 3e4, 20.0 * bar, -0.002, -0.05, 0.05 * bar, 99.95 * bar, -5e-4, -0.02, -0.1, 0.2], -50.0, 0.0),
+        // line B near cavitation, the pump drawing more than the boost refills, spool inside the lap band
+        (false, false, [120.0 * bar, -0.5 * bar, 0.06, 0.0, 50.0 * bar, 50.0 * bar, 1e-3 - 3e-7, 0.0, 0.0, 0.0], 0.0, 0.5 * rpm),
+        // regulator chamber a near cavitation, emptying (spool far negative)
+        (false, false, [50.0 * bar, 20.0 * bar, 0.02, 0.05, -0.4 * bar, 70.0 * bar, -2e-3, 0.0, 0.0, 0.0], 80.0, 0.5 * rpm),
+        // clamped: in the swash-plate stop, anti-windup gate inside its band
+        (true, false, [200.0 * bar, 20.0 * bar, x1 + 1e-5, 0.001, 80.0 * bar, 20.0 * bar, 3e-4, 0.0, 1.0, 0.0], 50.0, 0.5 * rpm),
+        // clamped, negative stroke in the stop, reversed error
+        (true, false, [20.0 * bar, 150.0 * bar, -x1 - 2e-5, -0.002, 20.0 * bar, 80.0 * bar, -3e-4, 0.0, -1.0, 0.0], -50.0, -0.5 * rpm),
+        // literal one-pressure loop, p_h in the negative relief band (braking)
+        (false, true, [-300.0 * bar - 200.0, 0.0, -0.01, 0.0, 40.0 * bar, 60.0 * bar, -1e-4, 0.0, 0.0, 0.0], 150.0, 0.0),
+    ];
+    let (mut seen_stop, mut seen_gate, mut seen_cav) = (false, false, false);
+    for (k, (clamp, literal, st, n2, w)) in cases.iter().enumerate() {
+        let mut v = Values::from_table(sd::VARIABLES);
+        v.bools[vr::CLAMP as usize] = *clamp;
+        v.bools[vr::LITERAL as usize] = *literal;
+        let d = SlewingDrive::new(&v).unwrap();
+        let s = SVector::<f64, 10>::from(*st);
+        let inp = SdInputs { motor_speed: *n2, setpoint: *w, external_force: 0.0 };
+        let j = d.jacobian(&s, &inp);
+        let mut fd = [0.0; 100];
+        let mut an = [0.0; 100];
+        for c in 0..10 {
+            let h = 1e-7 * s[c].abs().max(scale[c]);
+            let (mut sp, mut sm) = (s, s);
+            sp[c] += h;
+            sm[c] -= h;
+            let col = (d.evaluate(&sp, &inp).0 - d.evaluate(&sm, &inp).0) / (2.0 * h);
+            // columns scaled by the state nominal (rate per nominal change), so the row-scale
+            // criterion compares like with like across Pa, m and m/s columns
+            for r in 0..10 {
+                fd[r * 10 + c] = col[r] * scale[c];
+                an[r * 10 + c] = j[(r, c)] * scale[c];
+            }
+        }
+        assert_close(&format!("seed-002 drive case {}", k), &an, &fd, 10, 1e-5);
+        seen_stop |= *clamp && j[(3, 2)] < -1e6; // stop stiffness 1e7 N/m on a 1 kg piston
+        seen_gate |= j[(8, 2)] != 0.0;
+        seen_cav |= k == 2 && j[(1, 1)] < -1e4; // cavitation-factor slope x falling rate (boost alone: -Gb/Ch = -985 1/s)
+    }
+    assert!(seen_stop && seen_gate && seen_cav, "cases must reach the stop, the anti-windup band and the cavitation band: {} {} {}", seen_stop, seen_gate, seen_cav);
+}

@@ -21,7 +21,7 @@
 //!   `ṗ_h = (Q_in − Q_r − Q_m)/Ch`, `Q_r = Kr·(p_h − sign(p_h)·p_set)` for |p_h| > p_set,
 //!   `M2 = (p_h − p0)·V2`. Braking drives p_h below p0 (down to −p_set).
 
-use super::smooth_ramp;
+use super::{smooth_ramp, smooth_ramp_slope};
 
 /// Absolute zero as gauge pressure [Pa]: the cavitation limit of the lines (two-line form).
 pub const CAVITATION_PRESSURE: f64 = -1e5;
@@ -35,6 +35,16 @@ fn cavitation_factor(p: f64, rate: f64) -> f64 {
     }
     let s = ((p - CAVITATION_PRESSURE) / 1e5).clamp(0.0, 1.0);
     s * s * (3.0 - 2.0 * s)
+}
+
+/// ∂/∂p of [`cavitation_factor`] (the switch at zero rate is not differentiated).
+#[inline]
+fn cavitation_factor_slope(p: f64, rate: f64) -> f64 {
+    if rate >= 0.0 {
+        return 0.0;
+    }
+    let s = (p - CAVITATION_PRESSURE) / 1e5;
+    if s <= 0.0 || s >= 1.0 { 0.0 } else { 6.0 * s * (1.0 - s) / 1e5 }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -127,6 +137,51 @@ impl HydrostaticLoop {
             LoopForm::Literal => {
                 let r = self.relief_coefficient * (smooth_ramp(pa - self.relief_pressure, w) - smooth_ramp(-pa - self.relief_pressure, w));
                 LoopFlows { pump: q_in, motor: q_m, relief: r, boost: 0.0, dpa: (q_in - r - q_m) / self.capacity, dpb: 0.0 }
+            }
+        }
+    }
+
+    /// Partial derivatives of the pressure rates of [`flows`](Self::flows):
+    /// `[[∂ṗ_A/∂p_A, ∂ṗ_A/∂p_B, ∂ṗ_A/∂xs], [∂ṗ_B/∂p_A, ∂ṗ_B/∂p_B, ∂ṗ_B/∂xs]]` (∂/∂n2 = −V2/Ch
+    /// on ṗ_A and +V2/Ch on ṗ_B before the cavitation factor; not needed by the drive).
+    pub fn rate_slopes(&self, pa: f64, pb: f64, xs: f64, n2: f64) -> [[f64; 3]; 2] {
+        let k_in = self.pump_speed * self.pump_displacement / self.max_stroke / self.capacity;
+        let w = 1e3;
+        let kr = self.relief_coefficient / self.capacity;
+        match self.form {
+            LoopForm::TwoLine => {
+                let q_in = self.pump_flow(xs);
+                let q_m = n2 * self.motor_displacement;
+                let r_ab = self.relief_coefficient * smooth_ramp(pa - self.relief_pressure, w);
+                let r_ba = self.relief_coefficient * smooth_ramp(pb - self.relief_pressure, w);
+                let th = ((pa - pb) / 1e5).tanh();
+                let s = 0.5 + 0.5 * th;
+                let sd = 0.5 * (1.0 - th * th) / 1e5; // ∂s/∂p_A = −∂s/∂p_B
+                let gb = self.boost_conductance / self.capacity;
+                let (p0, cap) = (self.low_pressure, self.capacity);
+                let b_a = self.boost_conductance * (p0 - pa) * (1.0 - s);
+                let b_b = self.boost_conductance * (p0 - pb) * s;
+                let ra = (q_in - q_m - r_ab + r_ba + b_a) / cap;
+                let rb = (-q_in + q_m + r_ab - r_ba + b_b) / cap;
+                let dab = kr * smooth_ramp_slope(pa - self.relief_pressure, w);
+                let dba = kr * smooth_ramp_slope(pb - self.relief_pressure, w);
+                // ∂b_a/∂p_A, ∂b_a/∂p_B, ∂b_b/∂p_A, ∂b_b/∂p_B (over Ch)
+                let ba_a = -gb * (1.0 - s) - gb * (p0 - pa) * sd;
+                let ba_b = gb * (p0 - pa) * sd;
+                let bb_a = gb * (p0 - pb) * sd;
+                let bb_b = -gb * s - gb * (p0 - pb) * sd;
+                let a_row = [-dab + ba_a, dba + ba_b, k_in];
+                let b_row = [dab + bb_a, -dba + bb_b, -k_in];
+                let (ca, cb) = (cavitation_factor(pa, ra), cavitation_factor(pb, rb));
+                let (sa, sb) = (cavitation_factor_slope(pa, ra), cavitation_factor_slope(pb, rb));
+                [
+                    [ca * a_row[0] + sa * ra, ca * a_row[1], ca * a_row[2]],
+                    [cb * b_row[0], cb * b_row[1] + sb * rb, cb * b_row[2]],
+                ]
+            }
+            LoopForm::Literal => {
+                let dr = kr * (smooth_ramp_slope(pa - self.relief_pressure, w) + smooth_ramp_slope(-pa - self.relief_pressure, w));
+                [[-dr, 0.0, k_in], [0.0, 0.0, 0.0]]
             }
         }
     }

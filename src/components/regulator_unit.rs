@@ -15,7 +15,7 @@
 //!   swash-plate limit x1max, off in the seed).
 
 use super::end_stop::EndStop;
-use super::smooth_ramp;
+use super::{smooth_ramp, smooth_ramp_slope};
 use super::hydrostatic_loop::CAVITATION_PRESSURE;
 use super::volume::Volume;
 
@@ -57,6 +57,14 @@ pub struct RegulatorFlows {
 fn signed_sqrt(dp: f64) -> f64 {
     const P_LAM: f64 = 1e4;
     dp / (dp * dp + P_LAM * P_LAM).sqrt().sqrt()
+}
+
+/// d/d(dp) of [`signed_sqrt`]: u^(−1/4)·(1 − dp²/(2u)), u = dp² + P_lam².
+#[inline]
+fn signed_sqrt_slope(dp: f64) -> f64 {
+    const P_LAM: f64 = 1e4;
+    let u = dp * dp + P_LAM * P_LAM;
+    (1.0 - dp * dp / (2.0 * u)) / u.sqrt().sqrt()
 }
 
 impl RegulatorUnit {
@@ -102,5 +110,54 @@ impl RegulatorUnit {
     /// Neutral chamber pressure (both chambers) with the spool centred: ps/2 for equal openings.
     pub fn neutral_pressure(&self) -> f64 {
         0.5 * self.supply_pressure
+    }
+
+    /// Jacobian of [`rates`](Self::rates): `j[r][c] = ∂rate_r/∂state_c` over the state
+    /// `[xs, ẋs, pa, pb, xv, ẋv]`, and `∂rate/∂f_r` (only the spool row: 1/mv).
+    pub fn rates_jacobian(&self, s: &RegulatorState) -> ([[f64; 6]; 6], [f64; 6]) {
+        let [xs, vs, pa, pb, xv, _] = *s;
+        let q = self.flows(s);
+        let (bv, ps, a) = (self.flow_coefficient, self.supply_pressure, self.piston_area);
+        let open_p = smooth_ramp(self.lap + xv, 1e-6);
+        let open_n = smooth_ramp(self.lap - xv, 1e-6);
+        let dop = smooth_ramp_slope(self.lap + xv, 1e-6); // ∂open_p/∂xv
+        let don = -smooth_ramp_slope(self.lap - xv, 1e-6); // ∂open_n/∂xv
+        // ∂q/∂xv and ∂q/∂p of the four valve flows
+        let q1_x = bv * dop * signed_sqrt(ps - pa);
+        let q2_x = bv * don * signed_sqrt(pa);
+        let q3_x = bv * dop * signed_sqrt(pb);
+        let q4_x = bv * don * signed_sqrt(ps - pb);
+        let q1_pa = -bv * open_p * signed_sqrt_slope(ps - pa);
+        let q2_pa = bv * open_n * signed_sqrt_slope(pa);
+        let q3_pb = bv * open_p * signed_sqrt_slope(pb);
+        let q4_pb = -bv * open_n * signed_sqrt_slope(ps - pb);
+        let (stop_x, stop_v) = match self.stop {
+            Some((lim, es)) => {
+                let (k1, c1) = es.force_slopes(xs - lim, vs);
+                let (k2, c2) = es.force_slopes(-xs - lim, -vs);
+                (k1 + k2, c1 + c2)
+            }
+            None => (0.0, 0.0),
+        };
+        let th = (xs / 1e-4).tanh();
+        let spring_x = self.spring_stiffness + self.spring_preload * (1.0 - th * th) / 1e-4;
+        let va = self.chamber_volume + a * xs;
+        let vb = self.chamber_volume - a * xs;
+        let oil = Volume { bulk_modulus: self.bulk_modulus, cavitation_pressure: CAVITATION_PRESSURE };
+        let ra = oil.pressure_rate(pa, va, q.q1 - q.q2, a * vs);
+        let rb = oil.pressure_rate(pb, vb, q.q4 - q.q3, -a * vs);
+        let (ga, ga_p) = oil.pressure_rate_slopes(pa, va, q.q1 - q.q2, a * vs);
+        let (gb, gb_p) = oil.pressure_rate_slopes(pb, vb, q.q4 - q.q3, -a * vs);
+        let (mk, mv) = (self.piston_mass, self.spool_mass);
+        let j = [
+            [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [-(spring_x + stop_x) / mk, -(self.piston_damping + stop_v) / mk, a / mk, -a / mk, 0.0, 0.0],
+            // ṗa = β/va·(q1 − q2 − a ẋs): ∂/∂va = −ṗa/va
+            [-ra / va * a, -ga * a, ga * (q1_pa - q2_pa) + ga_p, 0.0, ga * (q1_x - q2_x), 0.0],
+            [rb / vb * a, gb * a, 0.0, gb * (q4_pb - q3_pb) + gb_p, gb * (q4_x - q3_x), 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 0.0, 0.0, -self.spool_stiffness / mv, -self.spool_damping / mv],
+        ];
+        (j, [0.0, 0.0, 0.0, 0.0, 0.0, 1.0 / mv])
     }
 }

@@ -21,7 +21,7 @@ use crate::components::regulator_unit::{RegulatorFlows, RegulatorUnit};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -284,6 +284,11 @@ impl SlewingDrive {
         self.s
     }
 
+    /// Integrator statistics since creation: (accepted steps, rejected steps, rhs evaluations).
+    pub fn solver_stats(&self) -> (u64, u64, u64) {
+        (self.solver.n_steps, self.solver.n_rejected, self.solver.n_rhs)
+    }
+
     /// Equations at state `s`.
     pub fn evaluate(&self, s: &SVector<f64, 10>, inp: &DriveInputs) -> (SVector<f64, 10>, DriveEval) {
         let omega = inp.motor_speed / self.gear;
@@ -304,6 +309,43 @@ impl SlewingDrive {
         let lf = self.hyd.flows(s[0], s[1], s[2], inp.motor_speed);
         let ds = SVector::<f64, 10>::from([lf.dpa, lf.dpb, rr[0], rr[1], rr[2], rr[3], rr[4], rr[5], xi_dot, z_dot]);
         (ds, DriveEval { loop_flows: lf, reg: self.reg.flows(&rs), force, error, gate })
+    }
+
+    /// Analytic Jacobian ∂f/∂s of [`evaluate`](Self::evaluate) at state `s` (inputs held, so
+    /// f has no explicit time dependence). Replaces the 11 extra evaluations per integrator
+    /// step of the forward-difference Jacobian.
+    pub fn jacobian(&self, s: &SVector<f64, 10>, inp: &DriveInputs) -> SMatrix<f64, 10, 10> {
+        let mut j = SMatrix::<f64, 10, 10>::zeros();
+        let omega = inp.motor_speed / self.gear;
+        // loop rows 0, 1 over p_A, p_B, xs
+        let l = self.hyd.rate_slopes(s[0], s[1], s[2], inp.motor_speed);
+        for r in 0..2 {
+            j[(r, 0)] = l[r][0];
+            j[(r, 1)] = l[r][1];
+            j[(r, 2)] = l[r][2];
+        }
+        // regulator rows 2..8 over states 2..8, spool row through fR(xi, z)
+        let rs = [s[2], s[3], s[4], s[5], s[6], s[7]];
+        let (g, g_f) = self.reg.rates_jacobian(&rs);
+        for r in 0..6 {
+            for c in 0..6 {
+                j[(2 + r, 2 + c)] = g[r][c];
+            }
+        }
+        if self.enabled {
+            let pid = &self.pid;
+            j[(7, 8)] = g_f[5] * pid.kp / pid.tp;
+            j[(7, 9)] = -g_f[5] * pid.kp * pid.tv / pid.filter_time;
+        }
+        // PID: ẋi = xd·gate(xs), ż = (signal − z)/T_f
+        let error = self.pid.error(inp.setpoint, omega);
+        if self.clamp && self.anti_windup && error * s[2] > 0.0 {
+            let x1 = self.hyd.max_stroke;
+            let th = ((s[2].abs() - 0.99 * x1) / (0.005 * x1)).tanh();
+            j[(8, 2)] = error * (-0.5 * (1.0 - th * th) * s[2].signum() / (0.005 * x1));
+        }
+        j[(9, 9)] = -1.0 / self.pid.filter_time;
+        j
     }
 
     fn write_outputs(&self, v: &mut Values, inp: &DriveInputs) {
@@ -348,7 +390,9 @@ impl Model for SlewingDrive {
         let mut solver = self.solver.clone();
         let this = &*self;
         let mut f = |_t: f64, s: &SVector<f64, 10>| this.evaluate(s, &inp).0;
-        let r = solver.integrate(&mut f, time, time + step, &mut s);
+        // analytic Jacobian; ∂f/∂t = 0 (inputs held over the step)
+        let mut jac = |_f: &mut _, _t: f64, s: &SVector<f64, 10>, _f0: &SVector<f64, 10>, _h: f64| (this.jacobian(s, &inp), SVector::<f64, 10>::zeros());
+        let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut s);
         self.solver = solver;
         self.s = s;
         self.write_outputs(v, &inp);
