@@ -245,6 +245,11 @@ impl<const N: usize> Lu<N> {
             for i in k + 1..N {
                 let l = a[(i, k)] / d;
                 a[(i, k)] = l;
+                // structurally sparse Jacobians (block-coupled components): a zero multiplier
+                // leaves the row unchanged, so skipping it gives the same factors
+                if l == 0.0 {
+                    continue;
+                }
                 for j in k + 1..N {
                     a[(i, j)] -= l * a[(k, j)];
                 }
