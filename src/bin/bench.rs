@@ -236,7 +236,7 @@ fn main() {
     let mut scaling = Vec::new();
     for name in ["CraneLuffingMechanics", "SlewingCraneMechanics"] {
         let mut pts = Vec::new();
-        for ne in [4usize, 8, 16, 32] {
+        for ne in [4usize, 8, 16, 32, 64] {
             let c = per_step_with_elements(name, ne, ((if ne >= 32 { 300.0 } else { 1000.0 }) * scale) as usize);
             pts.push((ne as f64, c));
         }
