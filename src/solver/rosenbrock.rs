@@ -108,7 +108,7 @@ impl<const N: usize> Rosenbrock23<N> {
             let (a, b) = jac(f, t, y, f0, h);
             (a, b, 0)
         };
-        self.integrate_core_counted(f, &mut j, t0, t1, y, true)
+        self.integrate_core_counted(f, &mut j, t0, t1, y, true, &mut |_: &DenseStep<N>| false).map(|_| ())
     }
 
     /// ∂f/∂t at `(t, y)` by a forward difference (one evaluation of `f`), `f0 = f(t, y)`.
@@ -125,18 +125,22 @@ impl<const N: usize> Rosenbrock23<N> {
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
         J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>, u64),
     {
-        self.integrate_core_counted(f, jac, t0, t1, y, false)
+        self.integrate_core_counted(f, jac, t0, t1, y, false, &mut |_: &DenseStep<N>| false).map(|_| ())
     }
 
-    fn integrate_core_counted<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, analytic: bool) -> Result<(), (SolveError, f64)>
+    /// The one step loop. After every accepted step `on_step` gets the step with its continuous
+    /// extension; `true` stops the integration after that step (returned as `Ok(Some(step))`).
+    #[allow(clippy::too_many_arguments)]
+    fn integrate_core_counted<F, J, C>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, analytic: bool, on_step: &mut C) -> Result<Option<DenseStep<N>>, (SolveError, f64)>
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
         J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>, u64),
+        C: FnMut(&DenseStep<N>) -> bool,
     {
         let mut t = t0;
         let span = t1 - t0;
         if span <= 0.0 {
-            return Ok(());
+            return Ok(None);
         }
         let mut h = control::first_step(self.h_next, span, self.h_max);
         let mut f0 = f(t, y);
@@ -169,23 +173,29 @@ impl<const N: usize> Rosenbrock23<N> {
                 let f2 = f(t + h_try, &ynew);
                 let k3 = lu.solve(&(f2 - (k2 - f1) * E32 - (k1 - f0) * 2.0 + ft * (h_try * D)))?;
                 let err = (k1 - k2 * 2.0 + k3) * (h_try / 6.0);
-                Some((ynew, f2, err))
+                Some((ynew, f2, err, k1, k2))
             })();
             self.n_rhs += 2;
-            let (ynew, f2, errn) = match ok {
-                Some((ynew, f2, err)) => {
+            let (ynew, f2, errn, k1, k2) = match ok {
+                Some((ynew, f2, err, k1, k2)) => {
                     let e = self.err_norm(&err, y, &ynew);
                     let finite = ynew.iter().all(|x| x.is_finite()) && f2.iter().all(|x| x.is_finite());
-                    (ynew, f2, if finite && e.is_finite() { e } else { f64::INFINITY })
+                    (ynew, f2, if finite && e.is_finite() { e } else { f64::INFINITY }, k1, k2)
                 }
-                None => (*y, f0, f64::INFINITY),
+                None => (*y, f0, f64::INFINITY, f0, f0),
             };
             if errn <= 1.0 {
-                t = if clipped && h_try == remaining { t1 } else { t + h_try };
+                let t_new = if clipped && h_try == remaining { t1 } else { t + h_try };
+                let step = DenseStep { t0: t, t1: t_new, y0: *y, y1: ynew, k1, k2 };
+                t = t_new;
                 *y = ynew;
                 f0 = f2;
                 self.n_steps += 1;
                 h = control::after_accept(h, h_try, errn, clipped, self.h_max);
+                if on_step(&step) {
+                    self.h_next = h;
+                    return Ok(Some(step));
+                }
             } else {
                 self.n_rejected += 1;
                 h = control::after_reject(h_try, errn);
@@ -195,7 +205,7 @@ impl<const N: usize> Rosenbrock23<N> {
             }
         }
         self.h_next = h;
-        Ok(())
+        Ok(None)
     }
 }
 
@@ -280,87 +290,18 @@ impl<const N: usize> Rosenbrock23<N> {
     /// returns `true` (e.g. an event lies in the step) integration stops after that step and
     /// `Ok(Some(step))` is returned with `y` at the step's end; otherwise `y` is the state at
     /// `t1` and `Ok(None)` is returned. Same step-size control as `integrate_with_jacobian`
-    /// (which is left unchanged: the FMUs' results do not depend on this method).
+    /// (the same step loop, so the FMUs' results do not depend on this method).
     pub fn integrate_dense_with_jacobian<F, J, C>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, on_step: &mut C) -> Result<Option<DenseStep<N>>, (SolveError, f64)>
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
         J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
         C: FnMut(&DenseStep<N>) -> bool,
     {
-        let mut t = t0;
-        let span = t1 - t0;
-        if span <= 0.0 {
-            return Ok(None);
-        }
-        let mut h = if self.h_next > 0.0 { self.h_next } else { (span * 0.1).min(self.h_max).max(1e-6 * span) };
-        h = h.min(self.h_max);
-        let mut f0 = f(t, y);
-        self.n_rhs += 1;
-        if !f0.iter().all(|x| x.is_finite()) {
-            return Err((SolveError::NonFinite { time: t }, t));
-        }
-        let mut steps = 0usize;
-        while t < t1 {
-            let remaining = t1 - t;
-            let (h_try, clipped) = if h >= remaining * (1.0 - 1e-12) {
-                (remaining, true)
-            } else if h > 0.5 * remaining {
-                (0.5 * remaining, true)
-            } else {
-                (h, false)
-            };
-            steps += 1;
-            if steps > self.max_steps {
-                return Err((SolveError::TooManySteps { time: t, steps: self.max_steps }, t));
-            }
-            let (jm, ft) = jac(f, t, y, &f0, h_try);
-            self.n_jac_analytic += 1;
-            let w = SMatrix::<f64, N, N>::identity() - jm * (h_try * D);
-            let lu = Lu::new(w);
-            let ok = (|| {
-                let k1 = lu.solve(&(f0 + ft * (h_try * D)))?;
-                let f1 = f(t + 0.5 * h_try, &(*y + k1 * (0.5 * h_try)));
-                let k2 = lu.solve(&(f1 - k1))? + k1;
-                let ynew = *y + k2 * h_try;
-                let f2 = f(t + h_try, &ynew);
-                let k3 = lu.solve(&(f2 - (k2 - f1) * E32 - (k1 - f0) * 2.0 + ft * (h_try * D)))?;
-                let err = (k1 - k2 * 2.0 + k3) * (h_try / 6.0);
-                Some((ynew, f2, err, k1, k2))
-            })();
-            self.n_rhs += 2;
-            let (ynew, f2, errn, k1, k2) = match ok {
-                Some((ynew, f2, err, k1, k2)) => {
-                    let e = self.err_norm(&err, y, &ynew);
-                    let finite = ynew.iter().all(|x| x.is_finite()) && f2.iter().all(|x| x.is_finite());
-                    (ynew, f2, if finite && e.is_finite() { e } else { f64::INFINITY }, k1, k2)
-                }
-                None => (*y, f0, f64::INFINITY, f0, f0),
-            };
-            if errn <= 1.0 {
-                let t_new = if clipped && h_try == remaining { t1 } else { t + h_try };
-                let step = DenseStep { t0: t, t1: t_new, y0: *y, y1: ynew, k1, k2 };
-                t = t_new;
-                *y = ynew;
-                f0 = f2;
-                self.n_steps += 1;
-                let fac: f64 = if errn > 0.0 { (0.8 * errn.powf(-1.0 / 3.0)).clamp(0.2, 5.0) } else { 5.0 };
-                let h_prop = (h_try * fac).min(self.h_max);
-                h = if clipped { h.max(h_prop) } else { h_prop };
-                if on_step(&step) {
-                    self.h_next = h;
-                    return Ok(Some(step));
-                }
-            } else {
-                self.n_rejected += 1;
-                let fac: f64 = if errn.is_finite() { (0.8_f64 * errn.powf(-1.0 / 3.0)).clamp(0.1, 0.5) } else { 0.1 };
-                h = h_try * fac;
-                if h < self.h_min {
-                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
-                }
-            }
-        }
-        self.h_next = h;
-        Ok(None)
+        let mut j = |f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64| {
+            let (a, b) = jac(f, t, y, f0, h);
+            (a, b, 0)
+        };
+        self.integrate_core_counted(f, &mut j, t0, t1, y, true, on_step)
     }
 }
 
