@@ -558,10 +558,7 @@ impl Model for AugerDrive {
         };
         let inp_end = DriveInputs { velocity: inp.velocity + dv * (t_end - time), ..inp };
         self.write_outputs(t_end, v, &inp_end, wave + dwave * (t_end - time));
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn evaluate_outputs(&self, time: f64, v: &mut Values) -> Result<(), String> {

@@ -357,10 +357,7 @@ impl Model for AugerMechanics {
             Err((_, t)) => *t,
         };
         self.write_outputs(v, force + dforce * (t_end - time), wave + dwave * (t_end - time));
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn evaluate_outputs(&self, _time: f64, v: &mut Values) -> Result<(), String> {

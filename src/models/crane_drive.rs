@@ -368,10 +368,7 @@ impl Model for CraneDrive {
             Err((_, t)) => *t,
         };
         self.write_outputs(v, &inp, inp.position + inp.velocity * (t_end - time));
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {

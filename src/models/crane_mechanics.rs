@@ -705,25 +705,15 @@ impl Model for CraneMechanics {
         self.jw = Some(jw);
         self.y = y;
         self.write_outputs(v, force);
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {
-        out.extend_from_slice(self.y.as_slice());
-        out.push(self.solver.h_next);
+        self.solver.save_state(&self.y, out);
     }
 
     fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
-        let n = self.y.len();
-        if d.len() != n + 1 {
-            return Err(format!("mechanics state has {} numbers, expected {}", d.len(), n + 1));
-        }
-        self.y.copy_from_slice(&d[..n]);
-        self.solver.h_next = d[n];
-        Ok(())
+        self.solver.restore_state(&mut self.y, d)
     }
 }
 
@@ -871,7 +861,6 @@ mod tests {
             let force = a.initial_force() * 1.02; // the boom starts to rise and vibrate
             let mut va = Values::from_table(VARIABLES);
             va.set_real(vr::FORCE, force);
-            let mut vb = va.clone();
             let (mut t, h) = (0.0, 1e-3);
             for _ in 0..1500 {
                 assert_eq!(a.do_step(t, h, &mut va), StepOutcome::Ok);

@@ -456,10 +456,7 @@ impl Model for PileDrive {
         };
         let (x, vel) = motion(t_end - time);
         self.write_outputs(t_end, v, &DriveInputs { velocity: vel, ..inp }, x);
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn evaluate_outputs(&self, time: f64, v: &mut Values) -> Result<(), String> {

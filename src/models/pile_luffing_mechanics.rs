@@ -378,10 +378,7 @@ impl Model for PileMechanics {
             Err((_, t)) => *t,
         };
         self.write_outputs(v, &(f + df * (t_end - time)));
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn evaluate_outputs(&self, _time: f64, v: &mut Values) -> Result<(), String> {

@@ -396,10 +396,7 @@ impl Model for SlewingDrive {
         self.solver = solver;
         self.s = s;
         self.write_outputs(v, &inp);
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {

@@ -915,25 +915,15 @@ impl Model for SlewingMechanics {
             Err((_, t)) => *t,
         };
         self.write_outputs(t_end, v);
-        match r {
-            Ok(()) => StepOutcome::Ok,
-            Err((e, t)) => StepOutcome::Discard { message: e.to_string(), last_successful_time: t },
-        }
+        r.into()
     }
 
     fn save_state(&self, out: &mut Vec<f64>) {
-        out.extend_from_slice(self.y.as_slice());
-        out.push(self.solver.h_next);
+        self.solver.save_state(&self.y, out);
     }
 
     fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
-        let n = self.y.len();
-        if d.len() != n + 1 {
-            return Err(format!("mechanics state has {} numbers, expected {}", d.len(), n + 1));
-        }
-        self.y.copy_from_slice(&d[..n]);
-        self.solver.h_next = d[n];
-        Ok(())
+        self.solver.restore_state(&mut self.y, d)
     }
 }
 

@@ -18,3 +18,14 @@ pub use rosenbrock_dyn::{Rosenbrock23Dyn, StructuredJacobian};
 
 /// Band and bordered-band (arrow) solves for flexible-body models.
 pub mod bordered_band;
+
+/// A failed integration over a communication step is an `fmi2Discard` at the last time the
+/// integrator reached (the model's state is the one at that time).
+impl From<Result<(), (SolveError, f64)>> for crate::fmi::model::StepOutcome {
+    fn from(r: Result<(), (SolveError, f64)>) -> Self {
+        match r {
+            Ok(()) => Self::Ok,
+            Err((e, t)) => Self::Discard { message: e.to_string(), last_successful_time: t },
+        }
+    }
+}

@@ -219,6 +219,23 @@ impl Rosenbrock23Dyn {
         self
     }
 
+    /// FMU state of a model whose whole state is `y` and this integrator: `[y, h_next]`.
+    pub fn save_state(&self, y: &DVector<f64>, out: &mut Vec<f64>) {
+        out.extend_from_slice(y.as_slice());
+        out.push(self.h_next);
+    }
+
+    /// Inverse of [`save_state`](Self::save_state); refuses a buffer of the wrong length.
+    pub fn restore_state(&mut self, y: &mut DVector<f64>, d: &[f64]) -> Result<(), String> {
+        let n = y.len();
+        if d.len() != n + 1 {
+            return Err(format!("mechanics state has {} numbers, expected {}", d.len(), n + 1));
+        }
+        y.copy_from_slice(&d[..n]);
+        self.h_next = d[n];
+        Ok(())
+    }
+
     pub fn dim(&self) -> usize {
         self.abs.len()
     }
