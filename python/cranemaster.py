@@ -196,26 +196,14 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     con = connections(mech, drive)
     m2d = [n for (s, d, n) in con if s is mech]
     d2m = [n for (s, d, n) in con if s is drive]
-    for s, params in ((mech, mech_params), (drive, drive_params)):
-        s.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
-        if params:
-            s.set_by_name(params)
-    if drive_inputs:
-        drive.set_by_name(drive_inputs)
-    if drive_input_fn is not None:
-        drive.set_by_name(drive_input_fn(0.0))
-    mech.fmu.enterInitializationMode()
-    drive.fmu.enterInitializationMode()
-    for src, dst, n in initial_value_connections(mech, drive):
-        dst.set_by_name(src.get([n]))
-    # Initial exchange (a few sweeps: the drive force depends on the piston velocity).
-    for _ in range(3):
+
+    def exchange():
         mech.set_by_name(drive.get(d2m))
         drive.set_by_name(mech.get(m2d))
-    mech.fmu.exitInitializationMode()
-    drive.fmu.exitInitializationMode()
-    mech.set_by_name(drive.get(d2m))
-    drive.set_by_name(mech.get(m2d))
+
+    # Initial exchange: a few sweeps in initialisation (the drive force depends on the piston
+    # velocity), one more after it.
+    _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
 
     rec_names_m = [n for n in mech.outputs if record_names is None or n in record_names]
     rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real" and (record_names is None or n in record_names)]
