@@ -21,7 +21,7 @@ if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get 
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind >/dev/null
 fi
 
-if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest, pythonfmu, libcosimpy" >/dev/null 2>&1; then
+if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest, pythonfmu, libcosimpy, dask.distributed, pyarrow, SALib, tqdm" >/dev/null 2>&1; then
     echo "== installing Python packages (requirements.txt)"
     if ! python3 -m pip install -q -r requirements.txt; then
         # libcosimpy ships a prebuilt libcosim for a few platforms only: without it, its tests
@@ -30,4 +30,11 @@ if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest, pythonfmu, libco
         grep -v '^libcosimpy' requirements.txt > /tmp/crane_fmu_requirements.txt
         python3 -m pip install -q -r /tmp/crane_fmu_requirements.txt
     fi
+fi
+
+# The project's own Python package (python/cranefmu: masters, studies on Dask, reports; command
+# `cranefmu`), installed editable so that it runs from this checkout's sources.
+if ! python3 -c "import cranefmu, sys; sys.exit(0 if cranefmu.__file__.startswith('$ROOT/') else 1)" >/dev/null 2>&1; then
+    echo "== installing the cranefmu Python package (pip install -e python/)"
+    python3 -m pip install -q --no-deps -e python/
 fi
