@@ -269,7 +269,7 @@
       <Real unit="m" displayUnit="mm" min="0.0" start="0.125"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="cylinder.stroke" valueReference="50" description="Usable stroke (assumption; same as in the mechanics FMU)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.stroke" valueReference="50" description="Usable stroke: set it to the mechanics FMU&apos;s calculated cylinder.stroke (the masters and the SSP parameter sets copy it by name; 2.25 m with seed 003&apos;s Table 1)" causality="parameter" variability="fixed">
       <Real unit="m" min="0.0" start="2.25"/>
     </ScalarVariable>
     <!-- index 52 -->

@@ -260,6 +260,10 @@ impl Seed003System {
 pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time: f64, rtol: f64, output_dt: f64) -> ReferenceResult {
     assert!(stop_time > 0.0 && output_dt > 0.0 && rtol > 0.0);
     let mut mech = AugerMechanics::new(mech_values).expect("mechanics parameters");
+    // The drive's stroke is the mechanics' calculated one, as a master copies it by name.
+    let mut drive_values = drive_values.clone();
+    drive_values.set_real(auger_drive::vr::STROKE, mech.stroke());
+    let drive_values = &drive_values;
     let mut drive = AugerDrive::new(drive_values).expect("drive parameters");
     let close_angle = drive_values.real(auger_drive::vr::CLOSE_ANGLE);
     let close_time = drive_values.real(auger_drive::vr::CLOSE_TIME);

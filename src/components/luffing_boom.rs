@@ -50,6 +50,11 @@ impl LuffingGeometry {
         let lever_arm = p.x * axis.y - p.y * axis.x;
         CylinderKinematics { length, axis, lever_arm, eye: p, sin_cos: (s, c) }
     }
+    /// Piston stroke from the horizontal boom (θ = 0) to the vertical one (θ = 90°) [m]:
+    /// l(90°) − l(0) (2.210 m with seed 003's Table 1).
+    pub fn stroke_to_vertical(&self) -> f64 {
+        self.cylinder(std::f64::consts::FRAC_PI_2).length - self.cylinder(0.0).length
+    }
     /// dh/dθ = d²l/dθ² with `k = self.cylinder(θ)`: for d = P − C,
     /// l·h = d·P′ and P″ = −P give h′ = (r3² − d·P − h²)/l.
     #[inline]

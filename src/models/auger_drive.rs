@@ -144,7 +144,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::V_ROD, "cylinder.rod_dead_volume", 0.5e-3, "m3", "Rod-side dead volume incl. pipe 4 at full stroke (assumption)").display("L").positive(),
     Var::param(vr::D_PIS, "cylinder.piston_diameter", 0.18, "m", "Piston diameter (seed 003, Table 1)").display("mm").positive(),
     Var::param(vr::D_ROD, "cylinder.rod_diameter", 0.125, "m", "Rod diameter (seed 003, Table 1)").display("mm").positive(),
-    Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke (assumption; same as in the mechanics FMU)").positive(),
+    Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke: set it to the mechanics FMU's calculated cylinder.stroke (the masters and the SSP parameter sets copy it by name; 2.25 m with seed 003's Table 1)").positive(),
     Var::param(vr::FRICTION, "cylinder.friction", 1.5e5, "N.s/m", "Viscous piston friction r_f (seed 003, eq. 19; assumption: calibrated to the measured 30 s settling after closure)").min(0.0),
     Var::param(vr::P_INIT, "initial_pressure", 0.0, "Pa", "Initial gauge pressure of all pipes and chambers").display("MPa").range(-1e5, 1e8),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),

@@ -54,6 +54,7 @@ pub mod vr {
     pub const WAVE_IN: u32 = 35;
     pub const WAVE_OUT: u32 = 36;
     pub const INTERFACE_FORCE: u32 = 37;
+    pub const STROKE_MARGIN: u32 = 38;
 }
 
 const F: &[u32] = &[vr::FORCE, vr::WAVE_IN];
@@ -84,7 +85,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::CG_X, "boom.cg_x", 5.8, "m", "Centre of gravity along A-P (assumption: calibrated to the 12.3 MPa peak cap pressure)").positive(),
     Var::param(vr::CG_Y, "boom.cg_y", 0.175, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing)"),
     Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
-    Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke from the horizontal boom to the end stop (assumption)").positive(),
+    Var::calculated(vr::STROKE, "cylinder.stroke", "m", "Usable stroke from the horizontal boom to the end stop: the stroke to the vertical boom from r1, r3, r4 plus cylinder.stroke_margin (2.25 m with Table 1); the drive's cylinder.stroke takes this value"),
     Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stop at full stroke").positive(),
     Var::param(vr::STOP_D, "cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stop").min(0.0),
     Var::param(vr::REST_K, "rest.stiffness", 1e10, "N.m/rad", "Angular stiffness of the transport rest under the horizontal boom").positive(),
@@ -97,7 +98,11 @@ pub static VARIABLES: &[Var] = &[
     Var::input(vr::WAVE_IN, "tlm.wave_to_mechanics", 0.0, "N", "TLM wave c_m = F_d + Zc*v_d sent by the drive, delayed by the master (used in interface.mode = 1)").display("kN"),
     Var::output(vr::WAVE_OUT, "tlm.wave_to_drive", "N", "TLM wave b = F_m - Zc*v_m sent towards the drive (F_m: interface.force)").display("kN").depends(F),
     Var::output(vr::INTERFACE_FORCE, "interface.force", "N", "Cylinder force the boom is actually driven with: cylinder.force (mode 0) or tlm.wave_to_mechanics - Zc*cylinder.velocity (mode 1)").display("kN").depends(F),
+    Var::param(vr::STROKE_MARGIN, "cylinder.stroke_margin", STROKE_MARGIN_TABLE1, "m", "Stroke beyond the vertical boom before the end stop (assumption: 2.25 m usable stroke with Table 1, whose stroke to vertical is 2.210 m)").display("mm").range(0.0, 0.5),
 ];
+
+/// Margin that gives the 2.25 m stroke with the Table 1 geometry: 2.25 m − (l(90°) − l(0)).
+const STROKE_MARGIN_TABLE1: f64 = 0.040_115_426_816_207_39;
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "AugerLuffingMechanics",
@@ -148,11 +153,14 @@ impl AugerMechanics {
         let geo = LuffingGeometry { r1: v.real(vr::R1), r3: v.real(vr::R3), r4: v.real(vr::R4) };
         let boom = RigidBoom { mass: v.real(vr::MASS), inertia_cg: v.real(vr::INERTIA), cg: Vector2::new(v.real(vr::CG_X), v.real(vr::CG_Y)), gravity: v.real(vr::GRAVITY) };
         let l_min = geo.cylinder(0.0).length;
-        let l_max = l_min + v.real(vr::STROKE);
+        // Each geometry gets its own stroke: to the vertical boom plus the same margin (issue 14:
+        // the +10 % variants of r1 and r4 need 2.325 m and 2.279 m to reach vertical).
+        let stroke = geo.stroke_to_vertical() + v.real(vr::STROKE_MARGIN);
+        let l_max = l_min + stroke;
         // The end of stroke must be reachable: l_max below the largest possible length |AC| + r3.
         let ac = (geo.r1 * geo.r1 + geo.r4 * geo.r4).sqrt();
         if l_max >= ac + geo.r3 {
-            return Err(format!("cylinder.stroke = {} m is longer than the geometry allows (max {:.3} m)", v.real(vr::STROKE), ac + geo.r3 - l_min));
+            return Err(format!("cylinder.stroke_margin = {} m gives a stroke of {} m, longer than the geometry allows (max {:.3} m)", v.real(vr::STROKE_MARGIN), stroke, ac + geo.r3 - l_min));
         }
         let rtol = v.real(vr::RTOL);
         let theta0 = v.real(vr::ANGLE0);
@@ -183,6 +191,10 @@ impl AugerMechanics {
     }
     pub fn retracted_length(&self) -> f64 {
         self.l_min
+    }
+    /// Usable stroke [m] (the calculated parameter `cylinder.stroke`).
+    pub fn stroke(&self) -> f64 {
+        self.l_max - self.l_min
     }
 
     /// Equations at state (θ, ω) under cylinder force `force` (seed 003, eq. 6 and 11).
@@ -334,6 +346,7 @@ impl AugerMechanics {
         v.set_real(vr::GRAVITY_MOMENT, s.gravity_moment);
         v.set_real(vr::STOP_MOMENT, s.stop_moment);
         v.set_real(vr::R2, self.l_min);
+        v.set_real(vr::STROKE, self.l_max - self.l_min);
     }
 }
 
