@@ -24,10 +24,13 @@ from .paths import DIST, ROOT, fmu_path  # noqa: F401  (re-exported: cranemaster
 class Slave:
     """One FMU instance with name-based access."""
 
-    def __init__(self, path: str, instance_name: str | None = None, logger=None):
+    def __init__(self, path: str, instance_name: str | None = None, logger=None, unzipdir: str | None = None):
+        """``unzipdir``: an already unpacked copy of the FMU (kept on free; e.g. one per study
+        worker); by default the FMU is unpacked into a temporary folder that free() deletes."""
         self.path = path
         self.md = read_model_description(path)
-        self.unzipdir = extract(path)
+        self._own_unzipdir = unzipdir is None
+        self.unzipdir = extract(path) if unzipdir is None else unzipdir
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
         kwargs = {}
@@ -109,7 +112,8 @@ class Slave:
         except Exception:
             pass
         self.fmu.freeInstance()
-        shutil.rmtree(self.unzipdir, ignore_errors=True)
+        if self._own_unzipdir:
+            shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
 @dataclass
