@@ -82,6 +82,7 @@ SEED003_FIGS = {"geometry.r4": "Fig. 15", "geometry.r3": "Fig. 16", "geometry.r1
 SEED003_CHANNELS = {"angle": "boom.angle", "angular_velocity": "boom.angular_velocity",
                     "cap_pressure": "cylinder.cap_pressure", "joint_a_force": "jointA.force"}
 AUTO_SCATTER_TYPES = {"lhs", "sobol", "grid"}
+TRANSPOSE_MAX_CASES = 12    # results table with one column per case up to this many cases
 
 # SI unit -> (display unit, factor)
 DISPLAY = {"Pa": ("MPa", 1e-6), "N": ("kN", 1e-3), "N.m": ("kN.m", 1e-3), "rad": ("deg", 180.0 / math.pi),
@@ -96,7 +97,8 @@ th{background:#eef}td.l,th.l{text-align:left}
 .pct{color:#555;font-size:.9em;white-space:nowrap}.fail{background:#fdd}.note{background:#ffd;border:1px solid #cc9;padding:.4em}
 .agree{color:#070}.disagree{color:#b00;font-weight:bold}
 figure{margin:1em 0}img{max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}
-code{background:#f4f4f4;padding:0 .2em}
+code{background:#f4f4f4;padding:0 .2em}.scroll{overflow-x:auto}
+.row{display:flex;flex-wrap:wrap;gap:1.2em;align-items:flex-start}.row h3{margin:.3em 0 0}
 """
 
 
@@ -171,17 +173,22 @@ def load_results(results_dir: str | Path) -> Results:
         metrics = [c for c in numeric if "." not in c and ":" not in c]
     metrics = [m for m in metrics if m in df.columns]
     params = [c for c in numeric if c not in metrics]
+    if isinstance(prov.get("varied"), list):           # the runner names the varied parameters
+        params = [c for c in prov["varied"] if c in df.columns]
     sobol = pq.read_table(d / "sobol.parquet").to_pandas() if (d / "sobol.parquet").exists() else None
     return Results(d, df, prov, study, params, metrics, sobol)
 
 
 # ----------------------------------------------------------------------------------------------- units
 def metric_unit(name: str, overrides: dict | None = None) -> str:
-    """SI unit of a metric: [report] units, then cranefmu.metrics, then the name."""
+    """SI unit of a metric: ``overrides`` ([report] units, the provenance), then cranefmu.metrics, then the name."""
     if overrides and name in overrides:
         return str(overrides[name])
     try:
         from . import metrics as _m  # the lead's module; optional here
+        reg = getattr(_m, "REGISTRY", None)
+        if isinstance(reg, dict) and name in reg and getattr(reg[name], "unit", None) is not None:
+            return str(reg[name].unit)
         for attr in ("UNITS", "METRIC_UNITS"):
             u = getattr(_m, attr, None)
             if isinstance(u, dict) and name in u:
@@ -295,7 +302,9 @@ class Report:
 
     # -- helpers
     def units(self) -> dict:
-        return self.res.report_cfg.get("units", {}) or {}
+        """[report] units over the units the runner recorded in the provenance ("metrics": {name: unit})."""
+        pm = self.res.provenance.get("metrics")
+        return {**(pm if isinstance(pm, dict) else {}), **(self.res.report_cfg.get("units", {}) or {})}
 
     def munit(self, m: str) -> tuple[str, str, float]:
         si = metric_unit(m, self.units())
@@ -335,7 +344,8 @@ class Report:
             if k in p:
                 rows.append([_esc(k), f"<code>{_esc(p[k])}</code>"])
         for k, v in p.items():
-            if k in ("study", "study_file", "git_commit", "created", "python", "fmu_guids", "master", "versions"):
+            if k in ("study", "study_file", "git_commit", "created", "python", "fmu_guids", "master", "versions",
+                     "metrics"):
                 continue
             rows.append([_esc(k), f"<code>{_esc(json.dumps(v) if isinstance(v, (dict, list)) else v)}</code>"])
         self.parts.append("<h2>Provenance</h2>")
@@ -343,26 +353,42 @@ class Report:
             self.parts.append(f"<p>{_esc(s['description'])}</p>")
         if not p:
             self.note("results.parquet carries no cranefmu provenance metadata")
-        self.parts.append(self.table(["item", "value"], rows, left=2))
+        blocks = ["<div><h3>Study</h3>" + self.table(["item", "value"], rows, left=2) + "</div>"]
         if p.get("fmu_guids"):
             g = p["fmu_guids"]
             items = g.items() if isinstance(g, dict) else enumerate(g)
-            self.parts.append("<h3>FMU GUIDs</h3>" + self.table(
-                ["FMU", "GUID"], [[_esc(k), f"<code>{_esc(v)}</code>"] for k, v in items], left=2))
+            blocks.append("<div><h3>FMU GUIDs</h3>" + self.table(
+                ["FMU", "GUID"], [[_esc(k), f"<code>{_esc(v)}</code>"] for k, v in items], left=2) + "</div>")
         for key, title in (("master", "Master settings"), ("versions", "Versions")):
             if isinstance(p.get(key), dict) and p[key]:
-                self.parts.append(f"<h3>{title}</h3>" + self.table(
+                blocks.append(f"<div><h3>{title}</h3>" + self.table(
                     ["setting", "value"],
                     [[_esc(k), f"<code>{_esc(json.dumps(v) if isinstance(v, (dict, list)) else v)}</code>"]
-                     for k, v in p[key].items()], left=2))
+                     for k, v in p[key].items()], left=2) + "</div>")
+        self.parts.append('<div class="row">' + "".join(blocks) + "</div>")
+
+    def summary(self):
+        p, df = self.res.provenance, self.res.df
+        n_ok = int((df["status"].astype(str) == "ok").sum())
+        m = p.get("master", {}) if isinstance(p.get("master"), dict) else {}
+        bits = [f"{len(df)} cases ({n_ok} ok, {len(df) - n_ok} failed)"]
+        if m:
+            bits.append(f"{_esc(m.get('scheme', ''))}, step {_esc(m.get('step', ''))} s, stop {_esc(m.get('stop_time', ''))} s, "
+                        f"path {_esc(m.get('path', ''))}")
+        if p.get("git_commit"):
+            bits.append(f"commit <code>{_esc(str(p['git_commit'])[:12])}</code>")
+        if p.get("created"):
+            bits.append(f"run {_esc(p['created'])}")
+        self.parts.append(f"<p>{'; '.join(bits)}. Provenance in full at the end of the page.</p>")
 
     def results_table(self):
         res, df = self.res, self.res.df
         nom = nominal_row(res)
-        n_ok = int((df["status"].astype(str) == "ok").sum())
         self.parts.append("<h2>Results</h2>")
         ref = f"nominal case: <code>{_esc(nom['case_name'])}</code>" if nom is not None else "no nominal case"
-        self.parts.append(f"<p>{len(df)} cases, {n_ok} ok, {len(df) - n_ok} failed; % change against the {ref}.</p>")
+        self.parts.append(f"<p>Metrics in display units; below each value its % change against the {ref}. "
+                          f"Failed cases are shaded.</p>" if len(df) > TRANSPOSE_MAX_CASES else
+                          f"<p>Metrics in display units; below each value its % change against the {ref}.</p>")
         header = ["case", "name", *[f"<code>{_esc(p)}</code>" for p in res.params], "status"]
         for m in res.metrics:
             _, du, _ = self.munit(m)
@@ -377,13 +403,34 @@ class Report:
                 _, _, f = self.munit(m)
                 cell = _fmt(r[m] * f if r[m] is not None else None)
                 if nom is not None and int(r["case"]) != int(nom["case"]) and _ok(r) and _ok(nom):
-                    cell += f' <span class="pct">({_fmt_pct(_pct(r[m], nom[m]))})</span>'
+                    cell += f'<br><span class="pct">{_fmt_pct(_pct(r[m], nom[m]))}</span>'
                 row.append(cell)
             if "wall_time" in df.columns:
                 row.append(_fmt(r["wall_time"], 3))
             rows.append(row)
             cls.append("" if str(r["status"]) == "ok" else "fail")
-        self.parts.append(self.table(header, rows, left=2, cls_rows=cls))
+        if len(df) <= TRANSPOSE_MAX_CASES:
+            # few cases: one column per case, one row per parameter, status and metric
+            tr = [[header[0], *[r[0] for r in rows]]]
+            tr += [[header[k], *[r[k] for r in rows]] for k in range(1, len(header))]
+            table = self.table(tr[0], tr[1:], left=1)
+        else:
+            table = self.table(header, rows, left=2, cls_rows=cls)
+        self.parts.append('<div class="scroll">' + table + "</div>")
+
+    def metric_legend(self):
+        """Name, unit and definition of every metric (cranefmu.metrics)."""
+        try:
+            from .metrics import REGISTRY
+        except Exception:  # noqa: BLE001 - the page only loses the definitions
+            REGISTRY = {}
+        rows = []
+        for m in self.res.metrics:
+            si, du, _ = self.munit(m)
+            d = getattr(REGISTRY.get(m), "description", "")
+            rows.append([_esc(m), _esc(du), _esc(si), _esc(d)])
+        if rows:
+            self.parts.append("<h3>Metrics</h3>" + self.table(["metric", "shown in", "SI unit", "definition"], rows, left=4))
 
     def failures(self):
         df = self.res.df
@@ -460,6 +507,8 @@ def fig_seed003(rep: Report, cfg: dict, paper: dict):
               ("joint_a_force", "d) The constraint force of joint A", "kN", 1e-3)]
     colors = {"minus": "C0", "nominal": "k", "plus": "C3"}
     comp_rows = []
+    rep.parts.append("<h3>Seed 003, Figs. 15–17: model against the seed</h3>")
+    at_table = len(rep.parts)
     for p in params:
         minus, plus = variants(res, p, nom)
         pp = paper.get(p, {}) or {}
@@ -512,9 +561,7 @@ def fig_seed003(rep: Report, cfg: dict, paper: dict):
             rep.savefig(fig, f"seed003_{p}", f"{fig_label} form: boom angle, angular velocity, cap pressure and "
                                              f"joint-A force versus time for {p} at nominal and ±; seed values marked")
         # comparison rows
-        for m in sorted(set(res.metrics) | {k for k in pp if k != "figure"}, key=lambda x: (x not in pp, x)):
-            if m not in res.df.columns and m not in pp:
-                continue
+        for m in [k for k in pp if k != "figure"]:      # the metrics the seed reports, in its order
             si, du, f = rep.munit(m)
             vals = [float(r[m]) if (r is not None and _ok(r) and m in res.df.columns) else float("nan")
                     for r in (minus, nom, plus)]
@@ -540,11 +587,10 @@ def fig_seed003(rep: Report, cfg: dict, paper: dict):
                 agree = '<span class="disagree">opposite sign</span>'
             comp_rows.append([f"<code>{_esc(p)}</code> ({_esc(fig_label)})", _esc(m) + (f" [{_esc(du)}]" if du else ""),
                               *[_fmt(v * f) for v in vals], _fmt_pct(model_span), *ptxt, agree])
-    rep.parts.append("<h3>Seed 003, Figs. 15–17: model against the seed</h3>"
-                     "<p>Change from −x % to +x % relative to the −x % value, for the model and the seed "
-                     "(the seed gives the values at the two ends of each variation).</p>")
-    rep.parts.append(rep.table(["parameter", "metric", "model −", "model nominal", "model +", "model change",
-                                "seed −", "seed +", "seed change", "trend"], comp_rows, left=2))
+    tables = ["<p>Change from −x % to +x % relative to the −x % value, for the model and the seed "
+              "(the seed gives the values at the two ends of each variation).</p>",
+              rep.table(["parameter", "metric", "model −", "model nominal", "model +", "model change",
+                         "seed −", "seed +", "seed change", "trend"], comp_rows, left=2)]
     # ranges over all variants against the seed's ranges
     rng = []
     for m in res.metrics:
@@ -558,7 +604,8 @@ def fig_seed003(rep: Report, cfg: dict, paper: dict):
                     f"{_fmt(ok.min() * f)} – {_fmt(ok.max() * f)}" if len(ok) else "–",
                     f"{_fmt(min(pvals) * f)} – {_fmt(max(pvals) * f)}"])
     if rng:
-        rep.parts.append("<h3>Ranges over all variants</h3>" + rep.table(["metric", "model", "seed"], rng))
+        tables.append("<h4>Ranges over all variants</h4>" + rep.table(["metric", "model", "seed"], rng))
+    rep.parts[at_table:at_table] = tables
 
 
 # ---- seed 001 strategies / seed 002 rotary cases
@@ -839,10 +886,12 @@ def build_report(results_dir: str | Path, out_dir: str | Path = "docs/studies") 
     rep = Report(res, out)
     if rep.fig_dir.exists():            # figures of an earlier report of the same study
         shutil.rmtree(rep.fig_dir)
-    rep.provenance()
+    rep.summary()
     rep.results_table()
     rep.failures()
     rep.figures_section()
+    rep.metric_legend()
+    rep.provenance()
     page = out / f"{rep.name}.html"
     page.write_text(rep.render(), encoding="utf-8")
     rep.page = page
