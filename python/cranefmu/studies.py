@@ -51,7 +51,7 @@ SCHEMES = ("gauss-seidel", "jacobi")
 PATHS = ("native", "fmpy")
 VARIATION_TYPES = ("cases", "one_at_a_time", "grid", "lhs", "sobol")
 TOP_KEYS = {"study", "system", "master", "variations", "cases", "metrics", "report"}
-MASTER_KEYS = {"scheme", "step", "stop_time", "record_every", "path", "trace", "trace_every"}
+MASTER_KEYS = {"scheme", "step", "stop_time", "record_every", "path", "trace", "trace_every", "limits"}
 SYSTEM_KEYS = {"mechanics", "drive", "ssp", "scenario", "parameters", "inputs", "input_tables"}
 ROLES = ("mechanics", "drive")
 
@@ -245,6 +245,13 @@ def load_study(path: str) -> Study:
     master["record_every"] = float(ms.get("record_every", master["step"]))
     master["trace"] = list(ms.get("trace", []))
     master["trace_every"] = float(ms.get("trace_every", 0.5))
+    # physical limits of recorded outputs: a case that leaves them has diverged (a coupling
+    # step too large gives oscillating pressures far above every valve setting)
+    master["limits"] = {}
+    for c, lim in ms.get("limits", {}).items():
+        if not (isinstance(lim, list) and len(lim) == 2 and all(isinstance(x, (int, float)) for x in lim) and lim[0] < lim[1]):
+            raise StudyError(f"{where(c)}: limits of {c!r} must be [min, max] with min < max")
+        master["limits"][c] = [float(lim[0]), float(lim[1])]
     if master["scheme"] not in SCHEMES:
         raise StudyError(f"{where('scheme')}: scheme {master['scheme']!r} is not one of {', '.join(SCHEMES)}")
     if master["path"] not in PATHS:
@@ -259,7 +266,7 @@ def load_study(path: str) -> Study:
         if n not in M.REGISTRY:
             raise StudyError(f"{where(n)}: unknown metric {n!r} (known: {', '.join(sorted(M.REGISTRY))})")
     outputs = {n for r in ROLES for n, v in vars[r].items() if v.causality == "output"}
-    for c in M.channels(names) + master["trace"]:
+    for c in M.channels(names) + master["trace"] + list(master["limits"]):
         if c not in outputs:
             raise StudyError(f"{where(c)}: {c!r} (needed by a metric or the trace) is not an output of the pair")
 
@@ -298,7 +305,14 @@ def _generate(study: Study, raw: dict, check_value, where):
                              "top-level keys such as metrics must come before the first [table])")
     if kind not in VARIATION_TYPES:
         raise StudyError(f"{where('type')}: variations type {kind!r} is not one of {', '.join(VARIATION_TYPES)}")
+    def known(p):
+        if not _targets(p, study.vars):
+            raise StudyError(f"{where(p)}: unknown parameter {p!r} in [variations]: neither {study.mechanics} nor "
+                             f"{study.drive} has a variable of that name")
+        return p
+
     cases: list[tuple[str, dict]] = []   # (name, {param: value})
+    overrides: dict[str, dict] = {}      # case name -> its own master scheme/step
     if kind == "cases":
         specs = raw.get("cases", [])
         if not specs:
@@ -306,8 +320,16 @@ def _generate(study: Study, raw: dict, check_value, where):
         for i, c in enumerate(specs):
             c = dict(c)
             name = str(c.pop("name", f"case{i}"))
+            mo = c.pop("master", {})
+            bad = set(mo) - {"scheme", "step"}
+            if bad or (mo.get("scheme", "gauss-seidel") not in SCHEMES) or float(mo.get("step", 1.0)) <= 0:
+                raise StudyError(f"{where('master')}: case {name!r}: a case's master table may set scheme "
+                                 f"({', '.join(SCHEMES)}) and step > 0 only")
+            if mo:
+                overrides[name] = mo
             values = {}
             for p, v in c.items():
+                known(p)
                 if isinstance(v, dict):
                     if set(v) != {"factor"}:
                         raise StudyError(f"{where(p)}: {p!r} in case {name!r}: a number or {{factor = x}} expected")
@@ -320,19 +342,19 @@ def _generate(study: Study, raw: dict, check_value, where):
         if var.get("include_nominal", True):
             cases.append(("nominal", {}))
         for p in params:
-            x0 = _base_value(study, p)
+            x0 = _base_value(study, known(p))
             for d in rel:
                 cases.append((f"{_short(p)}_{'plus' if d > 0 else 'minus'}{_pct(d)}", {p: x0 * (1 + d)}))
     elif kind == "grid":
         grid = var.get("parameters", {})
-        keys = list(grid)
+        keys = [known(k) for k in grid]
         for combo in product(*(grid[k] for k in keys)):
             cases.append(("_".join(f"{_short(k)}={v:g}" for k, v in zip(keys, combo)), dict(zip(keys, combo))))
     else:
         specs = var.get("parameters", {})
         if not specs:
             raise StudyError(f"{study.file}: variations type {kind!r} needs [variations.parameters]")
-        keys = list(specs)
+        keys = [known(k) for k in specs]
         n = int(var.get("n", 64))
         seed = int(var.get("seed", 1))
         if kind == "lhs":
@@ -359,7 +381,7 @@ def _generate(study: Study, raw: dict, check_value, where):
         for p, v in values.items():
             check_value(p, v, f"case {name!r}")
     study.varied = varied
-    study.cases = [_case(study, i, name, values) for i, (name, values) in enumerate(cases)]
+    study.cases = [_case(study, i, name, values, overrides.get(name, {})) for i, (name, values) in enumerate(cases)]
     if len({c["name"] for c in study.cases}) != len(study.cases):
         raise StudyError(f"{study.file}: case names are not unique")
 
@@ -399,20 +421,21 @@ def _salib_dist(spec: dict, name: str, where):
     raise StudyError(f"{where(name)}: {name!r}: unknown distribution {d!r} (uniform, normal, triangular, lognormal)")
 
 
-def _case(study: Study, i: int, name: str, values: dict) -> dict:
+def _case(study: Study, i: int, name: str, values: dict, master: dict | None = None) -> dict:
     per_role = {r: dict(study.base[r]) for r in ROLES}
     for p, v in values.items():
         for role, var in _targets(p, study.vars):
             per_role[role][var] = v
     params = {**per_role["drive"], **per_role["mechanics"]}
-    m = study.master
+    m = {**study.master, **(master or {})}
     case = {
         "id": i, "name": name, "varied": values,
         "mechanics_fmu": os.path.join(DIST, study.mechanics + ".fmu"), "drive_fmu": os.path.join(DIST, study.drive + ".fmu"),
         "mechanics": per_role["mechanics"], "drive": per_role["drive"],
         "drive_inputs": study.inputs, "input_tables": study.input_tables,
         "scheme": m["scheme"], "step": m["step"], "stop_time": m["stop_time"], "record_every": m["record_every"],
-        "record": sorted(set(M.channels(study.metrics)) | set(m["trace"])),
+        "record": sorted(set(M.channels(study.metrics)) | set(m["trace"]) | set(m["limits"])),
+        "limits": m["limits"],
         "metrics": study.metrics, "trace": m["trace"], "trace_every": m["trace_every"], "path": m["path"],
         "params": {k: v for k, v in params.items() if isinstance(v, (int, float))},
     }
@@ -423,7 +446,7 @@ def _case(study: Study, i: int, name: str, values: dict) -> dict:
 def case_key(case: dict) -> str:
     """Hash of everything that decides a case's result (resume refuses a changed case)."""
     keep = {k: case[k] for k in ("name", "mechanics", "drive", "drive_inputs", "input_tables", "scheme", "step", "stop_time",
-                                  "record_every", "record", "metrics", "trace", "trace_every", "path")}
+                                  "record_every", "record", "metrics", "trace", "trace_every", "path", "limits")}
     return hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
@@ -495,8 +518,15 @@ def run_case(case: dict) -> dict:
     values = {n: math.nan for n in case["metrics"]}
     if status == "ok" and t.size:
         finite = all(np.all(np.isfinite(np.asarray(data[c]))) for c in case["record"])
+        beyond = [(c, lo, hi) for c, (lo, hi) in case.get("limits", {}).items()
+                  if np.any(np.asarray(data[c]) < lo) or np.any(np.asarray(data[c]) > hi)]
         if not finite:
             status, message = "diverged", "non-finite outputs"
+        elif beyond:
+            c, lo, hi = beyond[0]
+            x = np.asarray(data[c])
+            k = int(np.argmax((x < lo) | (x > hi)))
+            status, message = "diverged", f"{c} = {x[k]:.6g} at t = {t[k]:g} s is outside its physical limits [{lo:g}, {hi:g}]"
         else:
             values = M.evaluate(case["metrics"], t, data, case["params"])
             missing = [n for n in case["metrics"] if M.REGISTRY[n].required and not math.isfinite(values[n])]
@@ -627,7 +657,7 @@ def make_client(scheduler: str | None = None, n_workers: int | None = None):
     if scheduler:
         return Client(scheduler, timeout="30s")
     n = n_workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
     return Client(cluster)
 
 
