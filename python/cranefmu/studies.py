@@ -467,40 +467,14 @@ def _native_worker(case):
     return w
 
 
-def _unzipped(path: str) -> str:
-    """Each worker process unpacks each FMU once (kept until the process ends)."""
-    key = ("unzip", path, os.path.getmtime(path))
-    d = _WORKER_CACHE.get(key)
-    if d is None:
-        from fmpy import extract
-        d = extract(path)
-        _WORKER_CACHE[key] = d
-    return d
-
-
-def run_case_fmpy(case: dict) -> dict:
-    """One case through fmpy (cranefmu.master): the reference path."""
-    from .master import Slave, cosimulate
-    mech = Slave(case["mechanics_fmu"], unzipdir=_unzipped(case["mechanics_fmu"]))
-    drive = Slave(case["drive_fmu"], unzipdir=_unzipped(case["drive_fmu"]))
-    tables = {k: np.asarray(v, dtype=float) for k, v in case.get("input_tables", {}).items()}
-    fn = (lambda t: {k: float(np.interp(t, a[:, 0], a[:, 1])) for k, a in tables.items()}) if tables else None
-    try:
-        res = cosimulate(mech, drive, case["stop_time"], case["step"], scheme=case["scheme"], mech_params=case["mechanics"],
-                         drive_params=case["drive"], drive_inputs=case.get("drive_inputs") or None,
-                         record_every=case["record_every"], drive_input_fn=fn, record_names=set(case["record"]))
-        return {"status": "ok", "message": "", "time": res.time, "data": {n: res[n] for n in case["record"]}}
-    except Exception as e:  # fmpy raises FMICallException on fmi2Discard/fmi2Error; the FMU's message is in its log
-        msgs = [m for s, m in mech.messages + drive.messages if s >= 2]
-        code = getattr(e, "status", None)
-        status = {2: "discard", 3: "error", 4: "fatal"}.get(code, "error")
-        return {"status": status, "message": (msgs[-1] if msgs else f"{type(e).__name__}: {e}"), "time": np.array([]), "data": {}}
-    finally:
-        for s in (mech, drive):
-            try:
-                s.free()
-            except Exception:
-                pass
+def _fmpy_runner(case):
+    """One FmpyRunner per worker process: each FMU unpacked once, fresh instances per case."""
+    from .fmpy_path import FmpyRunner
+    key = ("fmpy", case["mechanics_fmu"], case["drive_fmu"], os.path.getmtime(case["mechanics_fmu"]), os.path.getmtime(case["drive_fmu"]))
+    r = _WORKER_CACHE.get(key)
+    if r is None:
+        r = _WORKER_CACHE[key] = FmpyRunner(case["mechanics_fmu"], case["drive_fmu"])
+    return r
 
 
 def run_case(case: dict) -> dict:
@@ -510,7 +484,7 @@ def run_case(case: dict) -> dict:
         if case["path"] == "native":
             r = _native_worker(case).run(case)
         else:
-            r = run_case_fmpy(case)
+            r = _fmpy_runner(case).run(case)
     except Exception as e:  # a broken run path is one failed case, not a lost study
         r = {"status": "error", "message": f"{type(e).__name__}: {e}", "time": np.array([]), "data": {}}
     status, message = r["status"], r.get("message", "")
