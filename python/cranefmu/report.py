@@ -299,6 +299,7 @@ class Report:
         self.parts: list[str] = []
         self.notes: list[str] = []
         self.figures: list[Path] = []
+        self.tail: list[str] = []       # sections placed after the provenance (long tables)
 
     # -- helpers
     def units(self) -> dict:
@@ -385,10 +386,13 @@ class Report:
         res, df = self.res, self.res.df
         nom = nominal_row(res)
         self.parts.append("<h2>Results</h2>")
-        ref = f"nominal case: <code>{_esc(nom['case_name'])}</code>" if nom is not None else "no nominal case"
-        self.parts.append(f"<p>Metrics in display units; below each value its % change against the {ref}. "
-                          f"Failed cases are shaded.</p>" if len(df) > TRANSPOSE_MAX_CASES else
-                          f"<p>Metrics in display units; below each value its % change against the {ref}.</p>")
+        pct = (f"below each value its % change against the nominal case <code>{_esc(nom['case_name'])}</code>"
+               if nom is not None else "no nominal case, so no % change")
+        if len(df) > TRANSPOSE_MAX_CASES:
+            self.parts.append("<p>Statistics of each metric over the ok cases, in display units. The table of every "
+                              f"case is at the end of the page ({pct}; failed cases shaded).</p>")
+        else:
+            self.parts.append(f"<p>Metrics in display units; {pct}.</p>")
         header = ["case", "name", *[f"<code>{_esc(p)}</code>" for p in res.params], "status"]
         for m in res.metrics:
             _, du, _ = self.munit(m)
@@ -409,6 +413,22 @@ class Report:
                 row.append(_fmt(r["wall_time"], 3))
             rows.append(row)
             cls.append("" if str(r["status"]) == "ok" else "fail")
+        if len(df) > TRANSPOSE_MAX_CASES:
+            ok = df[df["status"].astype(str) == "ok"]
+            st_rows = []
+            for m in res.metrics:
+                _, du, f = self.munit(m)
+                v = ok[m].to_numpy(float) * f
+                v = v[np.isfinite(v)]
+                nv = float(nom[m]) * f if (nom is not None and _ok(nom)) else float("nan")
+                st_rows.append([_esc(m) + (f" [{_esc(du)}]" if du else ""), _fmt(nv),
+                                *([_fmt(q) for q in (v.min(), np.percentile(v, 5), np.median(v), np.percentile(v, 95), v.max())]
+                                  if len(v) else ["–"] * 5), str(len(v))])
+            self.parts.append(self.table(["metric", "nominal", "min", "5 %", "median", "95 %", "max", "cases"], st_rows))
+            self.parts.append("<p>Every case is listed at the end of the page.</p>")
+            self.tail.append("<h2>All cases</h2>" + '<div class="scroll">'
+                             + self.table(header, rows, left=2, cls_rows=cls) + "</div>")
+            return
         if len(df) <= TRANSPOSE_MAX_CASES:
             # few cases: one column per case, one row per parameter, status and metric
             tr = [[header[0], *[r[0] for r in rows]]]
@@ -821,6 +841,16 @@ def fig_sobol(rep: Report, cfg: dict, paper: dict):
         raise _Skip("no sobol.parquet in the results directory")
     rep.parts.append("<h3>Sobol indices</h3><p>First-order (S1) and total (ST) indices with their confidence "
                      "half-widths; parameters ranked by ST.</p>")
+    # overview: total index of every parameter for every metric, parameters ranked by their largest ST
+    ms = list(dict.fromkeys(s["metric"].astype(str)))
+    st = {(str(r["metric"]), str(r["parameter"])): (float(r["ST"]), float(r["ST_conf"])) for _, r in s.iterrows()}
+    ps = list(dict.fromkeys(s["parameter"].astype(str)))
+    ps.sort(key=lambda q: -max(st.get((m, q), (0.0, 0.0))[0] for m in ms))
+    rep.parts.append("<h4>Ranking: total index ST (± confidence) per metric</h4>" + rep.table(
+        ["rank", "parameter", *[_esc(m) for m in ms]],
+        [[str(i + 1), f"<code>{_esc(q)}</code>",
+          *[(f"{_fmt(st[(m, q)][0], 3)} ± {_fmt(st[(m, q)][1], 2)}" if (m, q) in st else "–") for m in ms]]
+         for i, q in enumerate(ps)], left=2))
     for m in list(dict.fromkeys(s["metric"].astype(str))):
         d = s[s["metric"].astype(str) == m].sort_values("ST", ascending=False)
         fig, ax = plt.subplots(figsize=(max(5.0, 0.9 * len(d) + 2), 3.6))
@@ -892,6 +922,7 @@ def build_report(results_dir: str | Path, out_dir: str | Path = "docs/studies") 
     rep.figures_section()
     rep.metric_legend()
     rep.provenance()
+    rep.parts.extend(rep.tail)
     page = out / f"{rep.name}.html"
     page.write_text(rep.render(), encoding="utf-8")
     rep.page = page

@@ -317,6 +317,15 @@ def test_sobol_ranking(tmp_path):
             "scatter_time_to_vertical.png", "scatter_cap_pressure_plateau.png"} <= names
     i = page.index("Sobol indices of time_to_vertical")
     assert page.index("boom.cg_x", i) < page.index("valve.inlet_area", i)
+    # overall ranking by the largest ST: boom.cg_x (0.93, 1.0) before valve.inlet_area (0.07, 0.01)
+    j = page.index("Ranking: total index ST")
+    assert page.index("<td class=\"l\">1</td><td class=\"l\"><code>boom.cg_x</code>", j) < page.index("valve.inlet_area", j)
+    assert "0.930 ± 0.040" in page
+    # 32 cases: statistics first (min of time_to_vertical over the fixture), every case at the end
+    d = report.load_results(tmp_path / "res").df
+    assert report._fmt(d["time_to_vertical"].min()) in page and report._fmt(d["time_to_vertical"].max()) in page
+    assert "All cases" in page and page.index("All cases") > page.index("Provenance")
+    assert "no nominal case" in page
 
 
 def test_main_writes_page(tmp_path, capsys):
