@@ -34,11 +34,15 @@ Figure kinds and their keys (SI units everywhere in the study file; the page con
 ``seed001_strategies`` and ``seed002_rotary``   a table of cases (strategies 1-3, rotary cases 1-3): every
     metric of the model beside the seed's value per case, a bar chart per metric with a seed value, and
     trace panels per case. Options: ``cases`` (case_names, default all in table order), ``metrics`` (default:
-    the study's), ``channels`` (trace names, one panel each; defaults seed001: none, seed002:
-    slewing.speed, boom.tip_displacement), ``x`` (trace used as abscissa, default "time"), ``scale`` (display
-    factor per channel, e.g. ``{"boom.tip_displacement" = 1000.0}``), ``labels`` (axis label per channel).
+    the study's), ``channels`` (trace names, one panel each; defaults seed001: hingeA.signed_force,
+    hingeB.force, hingeC.signed_force, hingeD.signed_force against ``x = "mast.angle"`` as in the seed's
+    Fig. 7; seed002: slewing.speed, boom.tip_displacement, motor.torque against time, Figs. 7, 8, 11),
+    ``x`` (trace used as abscissa), ``scale`` (display factor per channel, e.g.
+    ``{"slewing.speed" = 9.549}`` for rpm; default from the unit: rad -> deg, N -> kN, Pa -> MPa),
+    ``labels`` (axis label per channel). A channel missing from the traces is left out with a note.
     Paper: ``[report.paper.seed001_strategies.cases.<case_name>]`` ``metric = value`` (SI) and optional
-    ``label = "strategy 1"``.
+    ``label = "strategy 1"``; ``[report.paper.<kind>.points.<case_name>]`` ``"channel" = [[x, y], ...]`` (SI,
+    x in the unit of ``x``) marks the seed's values on the trace panels as diamonds in the case's colour.
 ``seed002_fig10``      Seed 002, Fig. 10: a metric versus one parameter as a line with its least-squares fit
     (slope, intercept, R^2). Options: ``x`` (parameter column; default the only varied one), ``metric``
     (default the first metric with "tip" in its name), ``x_scale``, ``x_label``, ``y_scale``, ``y_label``
@@ -629,7 +633,19 @@ def fig_seed003(rep: Report, cfg: dict, paper: dict):
 
 
 # ---- seed 001 strategies / seed 002 rotary cases
-def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_channels: list[str], kind: str):
+def _trace_display(name: str, scale: dict, labels: dict, units: dict) -> tuple[float, str]:
+    """Display factor and axis label of a trace channel: [report.<kind>] scale/labels, else from its unit
+    ([report] units or the name: rad -> deg, N -> kN, Pa -> MPa, ...)."""
+    si = str(units.get(name)) if name in units else ("s" if name == "time" else metric_unit(name))
+    if name.endswith((".speed", ".angular_velocity")) and not si:
+        si = "rad/s"
+    du, f = display(si)
+    f = float(scale.get(name, f))
+    return f, str(labels.get(name, f"{name} [{du}]" if du and name not in scale else name))
+
+
+def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_channels: list[str], kind: str,
+                     default_x: str = "time"):
     res, df = rep.res, rep.res.df
     plt = _plt()
     pcases = paper.get("cases", {}) or {}
@@ -684,22 +700,36 @@ def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_ch
         rep.savefig(fig, f"{kind}_bars", f"{title}: model (solid) beside the seed's values (hatched)")
     # trace panels
     channels = list(cfg.get("channels", default_channels))
+    traces = [res.trace(rows_by[n]) if _ok(rows_by[n]) else None for n in names]
+    absent = [c for c in channels if not any(t is not None and c in t.columns for t in traces)]
+    if channels and absent:
+        rep.note(f"{kind}: no case has the trace channels {absent}")
+        channels = [c for c in channels if c not in absent]
     if channels:
-        xname = str(cfg.get("x", "time"))
+        xname = str(cfg.get("x", default_x))
         scale = cfg.get("scale", {}) or {}
         labels = cfg.get("labels", {}) or {}
+        units = rep.res.report_cfg.get("units", {}) or {}
+        xf, xl = _trace_display(xname, scale, labels, units)
         fig, axs = plt.subplots(len(channels), 1, figsize=(10, 2.8 * len(channels)), squeeze=False)
         have = False
         for ax, c in zip(axs[:, 0], channels):
+            cf, cl = _trace_display(c, scale, labels, units)
             for i, n in enumerate(names):
                 t = res.trace(rows_by[n]) if _ok(rows_by[n]) else None
                 if t is None or c not in t.columns or xname not in t.columns:
                     continue
                 have = True
-                xs = float(scale.get(xname, 1.0))
-                ax.plot(t[xname] * xs, t[c] * float(scale.get(c, 1.0)), color=f"C{i}", lw=1.1, label=label[n])
-            ax.set_ylabel(labels.get(c, c), fontsize=8)
-            ax.set_xlabel(labels.get(xname, "time [s]" if xname == "time" else xname))
+                ax.plot(t[xname] * xf, t[c] * cf, color=f"C{i}", lw=1.1, label=label[n])
+            for i, n in enumerate(names):        # the seed's values read at given abscissae
+                pts = ((paper.get("points", {}) or {}).get(n, {}) or {}).get(c)
+                if pts:
+                    P = np.asarray(pts, float).reshape(-1, 2)
+                    ax.plot(P[:, 0] * xf, P[:, 1] * cf, "D", ms=7, color=f"C{i}", mec="k", ls="none",
+                            label=f"seed, {label[n]}")
+                    have = True
+            ax.set_ylabel(cl, fontsize=8)
+            ax.set_xlabel(xl)
             ax.grid(alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
                 ax.legend(fontsize=7)
@@ -712,12 +742,14 @@ def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_ch
 
 
 def fig_seed001(rep: Report, cfg: dict, paper: dict):
-    _case_comparison(rep, cfg, paper, "Seed 001: retraction strategies 1–3", [], "seed001_strategies")
+    _case_comparison(rep, cfg, paper, "Seed 001: retraction strategies 1–3 (hinge forces versus mast angle, Fig. 7)",
+                     ["hingeA.signed_force", "hingeB.force", "hingeC.signed_force", "hingeD.signed_force"],
+                     "seed001_strategies", default_x="mast.angle")
 
 
 def fig_seed002_rotary(rep: Report, cfg: dict, paper: dict):
     _case_comparison(rep, cfg, paper, "Seed 002: rotary cases 1–3 (Figs. 7–8)",
-                     ["slewing.speed", "boom.tip_displacement"], "seed002_rotary")
+                     ["slewing.speed", "boom.tip_displacement", "motor.torque"], "seed002_rotary")
 
 
 # ---- seed 002, Fig. 10

@@ -143,7 +143,9 @@ def make_seed001(d: Path) -> Path:
         rows.append(_row(i, f"strategy{i + 1}", {"drive:strategy": float(i + 1)},
                          {"luffing_time": tl, "hinge_c_max_positive": c}))
         t = np.linspace(0, 160, 161)
-        traces[i] = {"time": t, "mast.angle": np.clip(t / tl, 0, 1) * math.pi / 2, "hingeA.force": 3.6e5 * np.cos(t / tl)}
+        ang = np.clip(t / tl, 0, 1) * math.pi / 2
+        traces[i] = {"time": t, "mast.angle": ang, "hingeA.signed_force": 3.6e5 * np.cos(ang), "hingeB.force": 3.6e5 * np.cos(ang),
+                     "hingeC.signed_force": -2.4e5 * np.cos(ang) + 1e5 * np.sin(2 * ang), "hingeD.signed_force": 3e5 * np.cos(ang)}
     toml = """metrics = ["luffing_time", "hinge_c_max_positive"]
 [study]
 name = "seed001_strategies"
@@ -152,11 +154,6 @@ title = "Seed 001: retraction strategies"
 type = "cases"
 [report]
 figures = ["seed001_strategies"]
-[report.seed001_strategies]
-channels = ["hingeA.force"]
-x = "mast.angle"
-scale = {"mast.angle" = 57.29577951308232, "hingeA.force" = 0.001}
-labels = {"mast.angle" = "mast angle [deg]", "hingeA.force" = "hinge A force [kN]"}
 [report.paper.seed001_strategies.cases.strategy1]
 label = "strategy 1"
 luffing_time = 133.0
@@ -165,6 +162,8 @@ hinge_c_max_positive = 97.4e3
 label = "strategy 2"
 luffing_time = 133.0
 hinge_c_max_positive = 22.3e3
+[report.paper.seed001_strategies.points.strategy1]
+"hingeC.signed_force" = [[0.9076, 97.4e3]]
 [report.paper.seed001_strategies.cases.strategy3]
 label = "strategy 3"
 luffing_time = 82.0
@@ -180,7 +179,7 @@ def make_seed002(d: Path) -> Path:
                          {"tip_displacement_peak": tip, "rise_time_95": t95}))
         t = np.linspace(0, 30, 301)
         traces[i] = {"time": t, "slewing.speed": 0.05 * np.clip(t / t95, 0, 1) * (t < 10),
-                     "boom.tip_displacement": tip * np.sin(t) * np.exp(-0.1 * t)}
+                     "boom.tip_displacement": tip * np.sin(t) * np.exp(-0.1 * t), "motor.torque": 100.0 * np.cos(t)}
     toml = """metrics = ["tip_displacement_peak", "rise_time_95"]
 [study]
 name = "seed002_rotary"
@@ -307,6 +306,22 @@ def test_fig10_fit_and_acc_vs_vel_verdict(tmp_path):
     assert "1 of 1 metrics more sensitive to acceleration" in p0
     # acceleration series max/min of the force: 1620/660
     assert report._fmt(1620.0 / 660.0) in p0
+
+
+def test_case_comparison_traces(tmp_path):
+    rep = report.build_report(make_seed001(tmp_path / "res"), tmp_path / "docs")
+    assert rep.notes == [] and [p.name for p in rep.figures] == ["seed001_strategies_bars.png",
+                                                                 "seed001_strategies_traces.png"]
+    page = rep.page.read_text()
+    # per case: model 138.6 s beside the seed's 133 s, (138.6 - 133)/133 = +4.21 %
+    assert "+4.21 %" in page
+    d = make_seed002(tmp_path / "res2")
+    import pyarrow.parquet as pq
+    for f in (d / "traces").iterdir():          # motor.torque missing from every trace
+        pq.write_table(pq.read_table(f).drop(["motor.torque"]), f)
+    rep2 = report.build_report(d, tmp_path / "docs")
+    assert rep2.notes == ["seed002_rotary: no case has the trace channels ['motor.torque']"]
+    assert len(rep2.figures) == 2
 
 
 def test_sobol_ranking(tmp_path):
