@@ -467,6 +467,16 @@ def _native_worker(case):
     return w
 
 
+def close_worker_cache():
+    """Close this process's cached run paths (the native worker subprocesses, fmpy instances)."""
+    for key, obj in list(_WORKER_CACHE.items()):
+        try:
+            obj.close()
+        except Exception:
+            pass
+        _WORKER_CACHE.pop(key, None)
+
+
 def _fmpy_runner(case):
     """One FmpyRunner per worker process: each FMU unpacked once, fresh instances per case."""
     from .fmpy_path import FmpyRunner
@@ -627,11 +637,14 @@ def _copy_study(study: Study, out_dir: str):
 def make_client(scheduler: str | None = None, n_workers: int | None = None):
     """A Dask client: to ``scheduler`` (tcp://HOST:PORT), or a local cluster of one
     single-threaded worker process per core."""
+    import logging
+
     from dask.distributed import Client, LocalCluster
     if scheduler:
         return Client(scheduler, timeout="30s")
     n = n_workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                           silence_logs=logging.ERROR)
     return Client(cluster)
 
 
@@ -687,9 +700,13 @@ def run_study(study: Study | str, out_dir: str, scheduler: str | None = None, n_
     finally:
         if own and client is not None:
             cluster = getattr(client, "cluster", None)
-            client.close()
+            try:
+                client.run(close_worker_cache)  # end the native worker subprocesses cleanly
+            except Exception:
+                pass
             if cluster is not None:
                 cluster.close()
+            client.close()
         if bar:
             bar.close()
     return write_results(study, out_dir, done)

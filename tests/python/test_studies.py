@@ -142,6 +142,18 @@ def test_seed003_results_table_columns_and_provenance(seed003_study):
     assert {"time", "boom.angle", "cylinder.cap_pressure", "jointA.force"} <= set(tr.column_names)
 
 
+def test_native_and_fmpy_paths_give_the_same_study_table(seed003_study, tmp_path):
+    """The native worker (src/bin/study_worker.rs) and fmpy (cranefmu.master) run the same
+    FMU binaries in the same call sequence: the same metrics within 1e-9 relative."""
+    rows, out = seed003_study
+    fm = {r["case_name"]: r for r in table(S.run_study(str(out / "study.toml"), str(tmp_path / "fmpy"), n_workers=2,
+                                                        progress=False, path="fmpy"))}
+    assert {r["path"] for r in rows.values()} == {"native"} and {r["path"] for r in fm.values()} == {"fmpy"}
+    for name, r in rows.items():
+        for m in TRENDS:
+            assert fm[name][m] == pytest.approx(r[m], rel=1e-9, abs=0), f"{name} {m}: native {r[m]!r}, fmpy {fm[name][m]!r}"
+
+
 # --------------------------------------------------------------------------------------------
 # the runner
 
