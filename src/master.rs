@@ -283,6 +283,10 @@ pub struct CaseSpec {
     pub record_every: Option<f64>,
     /// Output names (of either FMU) to record.
     pub record: Vec<String>,
+    /// Plausibility limits on recorded channels (name as recorded, lower, upper): a recorded
+    /// value outside (or NaN) ends the case with status "diverged" — a co-simulation that blows
+    /// up without any FMU noticing (e.g. seed 003 with Jacobi at 20 ms).
+    pub limits: Vec<(String, f64, f64)>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -291,6 +295,7 @@ pub enum CaseStatus {
     Discard,
     Error,
     Fatal,
+    Diverged,
 }
 
 impl CaseStatus {
@@ -300,6 +305,7 @@ impl CaseStatus {
             CaseStatus::Discard => "discard",
             CaseStatus::Error => "error",
             CaseStatus::Fatal => "fatal",
+            CaseStatus::Diverged => "diverged",
         }
     }
 }
@@ -648,7 +654,15 @@ fn execute(mf: &Arc<Fmu>, df: &Arc<Fmu>, case: &CaseSpec, out: &mut CaseResult) 
     }
     let rec_mv: Vec<u32> = rec_m.iter().map(|v| v.vr).collect();
     let rec_dv: Vec<u32> = rec_d.iter().map(|v| v.vr).collect();
-    out.names = names;
+    let mut limits: Vec<(usize, f64, f64)> = Vec::new();
+    for (n, lo, hi) in &case.limits {
+        let col = names.iter().position(|x| x == n).ok_or_else(|| Fail::plain(format!("limits: '{}' is not a recorded channel", n)))?;
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Err(Fail::plain(format!("limits: '{}' needs lower <= upper", n)));
+        }
+        limits.push((col, *lo, *hi));
+    }
+    out.names = names; // from here on, a failure keeps the channel names (and the rows so far)
     let width = 1 + out.names.len();
     out.rows = Vec::with_capacity(width * (n_steps / every + 2).min(1 << 24));
 
@@ -744,6 +758,16 @@ fn execute(mf: &Arc<Fmu>, df: &Arc<Fmu>, case: &CaseSpec, out: &mut CaseResult) 
         out.rows.extend_from_slice(&buf_m);
         out.rows.extend_from_slice(&buf_d);
         out.n += 1;
+        let row = &out.rows[out.rows.len() - width..];
+        for &(col, lo, hi) in &limits {
+            let x = row[1 + col];
+            if !(lo <= x && x <= hi) {
+                return Err(Fail {
+                    status: CaseStatus::Diverged,
+                    message: format!("{} = {:.6e} outside [{:.6e}, {:.6e}] at t = {:.6} s", out.names[col], x, lo, hi, t),
+                });
+            }
+        }
         Ok(())
     };
     record(&mut m, &mut d, out, 0.0)?;

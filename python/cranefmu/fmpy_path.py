@@ -10,9 +10,15 @@ A case is the plain dict of the study interface::
      "drive_inputs": {"valve.command": 1.0},                                 # constant inputs
      "input_tables": {"controller.desired_angle": [[0, 0.1], [10, 0.5]]},    # piecewise linear
      "scheme": "gauss-seidel" | "jacobi", "step": 0.01, "stop_time": 300.0,
-     "record_every": 0.01, "record": ["boom.angle", "cylinder.cap_pressure"]}
+     "record_every": 0.01, "record": ["boom.angle", "cylinder.cap_pressure"],
+     "limits": {"cylinder.cap_pressure": [None, 4e7]}}   # optional, see below
 
-Both paths return ``{"status": "ok" | "discard" | "error" | "fatal", "message": str,
+``limits`` ({recorded channel: [lower, upper]}, None = unbounded) catches a co-simulation that
+blows up while both FMUs answer fmi2OK (seed 003 with Jacobi at 20 ms reaches 240 MPa): the
+first recorded value outside its limits (or NaN) ends the case with status "diverged", the
+offending row included, message "<name> = <value> outside [<lower>, <upper>] at t = ... s".
+
+Both paths return ``{"status": "ok" | "diverged" | "discard" | "error" | "fatal", "message": str,
 "time": ndarray, "data": {name: ndarray}}``; on a failure, the rows recorded before the failing
 call, and the message "<role>: <fmi function> returned <status> [at t = ... s]: <FMU messages>".
 A case that names an unknown variable, a value of the wrong kind or a bad table is refused
@@ -120,10 +126,41 @@ def check_case(case: dict, mech: Slave, drive: Slave):
         ts = [float(p[0]) for p in tab]
         if not tab or not all(math.isfinite(float(c)) for p in tab for c in p) or any(b <= a for a, b in zip(ts, ts[1:])):
             return f"input_tables: '{n}' needs at least one [t, value] pair, finite, t strictly increasing"
+    lim = case.get("limits") or {}
+    if not isinstance(lim, dict):
+        return "\"limits\" must be an object {name: [lower, upper]}"
+    for n, b in lim.items():
+        if not (isinstance(b, (list, tuple)) and len(b) == 2 and all(x is None or (_is_value(x) and not isinstance(x, bool)) for x in b)):
+            return f"limits: '{n}' must be [lower, upper] (numbers or null)"
     for n in rec or ():
         if not any(n in s.vars and s.vars[n].causality == "output" and s.vars[n].type == "Real" for s in (mech, drive)):
             return f"record: '{n}' is not a Real output of {mech.md.modelName} or {drive.md.modelName}"
+    names = _recorded_names(mech, drive, rec or ())
+    for n, (lo, hi) in lim.items():
+        if n not in names:
+            return f"limits: '{n}' is not a recorded channel"
+        lo, hi = _bounds(lo, hi)
+        if math.isnan(lo) or math.isnan(hi) or lo > hi:
+            return f"limits: '{n}' needs lower <= upper"
     return None
+
+
+def _recorded_names(mech: Slave, drive: Slave, record) -> list[str]:
+    """Channel names as cranefmu.master's recorder names them (drive "drive.NAME" on a clash)."""
+    m = [n for n in mech.outputs if n in record]
+    return m + [("drive." + n if n in m else n) for n in drive.outputs if n in record and drive.vars[n].type == "Real"]
+
+
+def _bounds(lo, hi):
+    return (-math.inf if lo is None else float(lo)), (math.inf if hi is None else float(hi))
+
+
+def _e(x: float) -> str:
+    """Rust's ``{:.6e}`` (the worker's number format): 2.386780e8, 1.000000e-5."""
+    if not math.isfinite(x):
+        return {math.inf: "inf", -math.inf: "-inf"}.get(x, "NaN")
+    m, e = f"{x:.6e}".split("e")
+    return f"{m}e{int(e)}"
 
 
 def _fresh(slave: Slave):
@@ -210,25 +247,53 @@ def _run(case: dict, mech: Slave, drive: Slave) -> dict:
                 return e.status
         slave.fmu.doStep = checked
 
+    names = _recorded_names(mech, drive, case.get("record") or ())
     guard(mech, "mechanics")
     guard(drive, "drive")
+    limits = [(n, *_bounds(lo, hi)) for n, (lo, hi) in (case.get("limits") or {}).items()]
+    beyond: dict = {}
+
+    def stop_when(row):
+        if failed:
+            return True
+        for n, lo, hi in limits:
+            if not (lo <= row[n] <= hi):
+                beyond.update(name=n, value=row[n], lo=lo, hi=hi)
+                return True
+        return False
+
     try:
         res = cosimulate(mech, drive, float(case["stop_time"]), float(case["step"]),
                          scheme=case.get("scheme", "gauss-seidel"),
                          mech_params=case.get("mechanics") or None, drive_params=case.get("drive") or None,
                          drive_inputs=case.get("drive_inputs") or None, drive_input_fn=drive_input_fn,
                          record_every=case.get("record_every"), record_names=list(case.get("record") or []),
-                         stop_when=lambda _row: bool(failed))
+                         stop_when=stop_when)
     except FMICallException as e:  # before the stepping: setup, parameters, initialisation
         who = [(r, s) for r, s in (("mechanics", mech), ("drive", drive)) if any(st >= 2 for st, _ in s.messages)]
         role, slave = who[0] if who else ("mechanics", mech)
         status = STATUS.get(e.status, "error")
-        return _failure(status, f"{role}: {e.function} returned {status}: {_fmu_messages(slave)}")
+        return _failure(status, f"{role}: {e.function} returned {status}: {_fmu_messages(slave)}", names)
     except Exception as e:  # check_interface and friends
-        return _failure("error", str(e))
+        return _failure("error", str(e), names)
     finally:
         del mech.fmu.doStep, drive.fmu.doStep   # back to the class's method
     time, data = res.time, res.data
+    if limits and data:
+        # the worker checks the row at t = 0 as soon as it is recorded; stop_when first sees
+        # rows[-1] after the first step, which is another row when every step is recorded
+        for n, lo, hi in limits:
+            x = data[n][0]
+            if not (lo <= x <= hi):
+                failed.clear()
+                beyond.clear()
+                beyond.update(name=n, value=x, lo=lo, hi=hi)
+                time, data = time[:1], {k: v[:1] for k, v in data.items()}
+                break
+    if beyond:
+        b = beyond
+        return {"status": "diverged", "time": time, "data": data,
+                "message": f"{b['name']} = {_e(b['value'])} outside [{_e(b['lo'])}, {_e(b['hi'])}] at t = {time[-1]:.6f} s"}
     if not failed:
         return {"status": "ok", "message": "", "time": time, "data": data}
     keep = time <= failed["t"]  # the row at the end of the failed step is not a result

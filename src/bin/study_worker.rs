@@ -26,9 +26,11 @@ A case (python/cranefmu/native.py documents it too):
    \"drive_inputs\": {\"valve.command\": 1.0},                                    constant drive inputs
    \"input_tables\": {\"controller.desired_angle\": [[0, 0.1], [10, 0.5]]},       piecewise linear drive inputs
    \"scheme\": \"gauss-seidel\" | \"jacobi\", \"step\": 0.01, \"stop_time\": 300.0,
-   \"record_every\": 0.01, \"record\": [\"boom.angle\", \"cylinder.cap_pressure\"]}
+   \"record_every\": 0.01, \"record\": [\"boom.angle\", \"cylinder.cap_pressure\"],
+   \"limits\": {\"cylinder.cap_pressure\": [null, 4e7]}}                         optional: a recorded value
+                                                    outside ends the case as \"diverged\"
 For every input line, stdout gets one JSON line
-  {\"id\": <the case's id>, \"status\": \"ok\"|\"discard\"|\"error\"|\"fatal\", \"message\": \"...\",
+  {\"id\": <the case's id>, \"status\": \"ok\"|\"diverged\"|\"discard\"|\"error\"|\"fatal\", \"message\": \"...\",
    \"n\": rows, \"names\": [recorded channels]}
 followed by n*(1+len(names)) little-endian float64: time and the channels, row by row (on a
 failure, the rows recorded before it). Blank lines are skipped; end of input ends the worker.
@@ -104,7 +106,26 @@ fn parse(case: &Map<String, Json>) -> Result<CaseSpec, String> {
         stop_time: number(case, "stop_time")?.ok_or("\"stop_time\" is missing")?,
         record_every: number(case, "record_every")?,
         record,
+        limits: limits(case)?,
     })
+}
+
+fn limits(case: &Map<String, Json>) -> Result<Vec<(String, f64, f64)>, String> {
+    let m = match case.get("limits") {
+        None | Some(Json::Null) => return Ok(vec![]),
+        Some(Json::Object(m)) => m,
+        Some(_) => return Err("\"limits\" must be an object {name: [lower, upper]}".into()),
+    };
+    let bound = |v: &Json, inf: f64| if v.is_null() { Some(inf) } else { v.as_f64() };
+    m.iter()
+        .map(|(n, v)| match v.as_array().map(|a| a.as_slice()) {
+            Some([lo, hi]) => match (bound(lo, f64::NEG_INFINITY), bound(hi, f64::INFINITY)) {
+                (Some(lo), Some(hi)) => Ok((n.clone(), lo, hi)),
+                _ => Err(format!("limits: '{}' must be [lower, upper] (numbers or null)", n)),
+            },
+            _ => Err(format!("limits: '{}' must be [lower, upper] (numbers or null)", n)),
+        })
+        .collect()
 }
 
 struct Worker {
