@@ -11,7 +11,10 @@ scenario, the variations, the master settings and the metrics (see ``docs/studie
     [master]     scheme (gauss-seidel | jacobi), step, stop_time, record_every, path (native | fmpy),
                  trace (channels kept per case), trace_every
     [variations] type = cases | one_at_a_time | grid | lhs | sobol, and its settings
-    [[cases]]    explicit cases: name and parameter values (a number, or {factor = x})
+    [[cases]]    explicit cases: name and parameter values (a number, or {factor = x}); a case's
+                 own inputs = {...}, input_tables = {...} and stop_time replace the study's for that case
+    An input table is [[t, value], ...] or {trapezoid = {from, to, rate, ramp, start, dt}}: a move
+    with a trapezoidal rate profile, sampled into a table (:func:`trapezoid_table`).
     metrics = [...]   names from cranefmu.metrics
     [report]     figures and the paper's values (cranefmu.report)
 
@@ -105,7 +108,7 @@ def ssv_values(ssp: str, scenario: str) -> dict[str, dict[str, object]]:
             raise StudyError(f"{ssp}.ssp has no scenario {scenario!r} (it has {', '.join(have)})")
         root = ET.fromstring(z.read(name))
     out: dict[str, dict[str, object]] = {r: {} for r in ROLES}
-    for p in root.iter("{*}Parameter"):
+    for p in root.findall(".//{*}Parameter"):  # (Element.iter takes no {*} wildcard: it found none)
         role, _, var = p.get("name").partition(".")
         el = next(iter(p))
         tag = el.tag.split("}")[-1]
@@ -231,7 +234,7 @@ def load_study(path: str) -> Study:
             raise StudyError(f"{where(name)}: {name!r} is not an input of {sysd['drive']}")
     tables = {}
     for name, tab in sysd.get("input_tables", {}).items():
-        arr = np.asarray(tab, dtype=float)
+        arr = np.asarray(expand_table(tab, where(name)), dtype=float)
         if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1 or np.any(np.diff(arr[:, 0]) < 0):
             raise StudyError(f"{where(name)}: input table {name!r} must be [[t, value], ...] with increasing t")
         tables[name] = arr.tolist()
@@ -299,6 +302,7 @@ def _generate(study: Study, raw: dict, check_value, where):
     if kind not in VARIATION_TYPES:
         raise StudyError(f"{where('type')}: variations type {kind!r} is not one of {', '.join(VARIATION_TYPES)}")
     cases: list[tuple[str, dict]] = []   # (name, {param: value})
+    case_inputs: dict[str, tuple[dict, dict]] = {}   # explicit cases' own drive inputs and tables
     if kind == "cases":
         specs = raw.get("cases", [])
         if not specs:
@@ -306,6 +310,12 @@ def _generate(study: Study, raw: dict, check_value, where):
         for i, c in enumerate(specs):
             c = dict(c)
             name = str(c.pop("name", f"case{i}"))
+            case_inputs[name] = _case_drive_inputs(study, name, c.pop("inputs", {}), c.pop("input_tables", {}), where)
+            if "stop_time" in c:  # a case's own stop time (e.g. a fixed settling time after its move)
+                stop = c.pop("stop_time")
+                if isinstance(stop, bool) or not isinstance(stop, (int, float)) or not stop >= study.master["step"]:
+                    raise StudyError(f"{where('stop_time')}: stop_time in case {name!r} must be a number >= the step")
+                case_inputs[name] += (float(stop),)
             values = {}
             for p, v in c.items():
                 if isinstance(v, dict):
@@ -360,6 +370,7 @@ def _generate(study: Study, raw: dict, check_value, where):
             check_value(p, v, f"case {name!r}")
     study.varied = varied
     study.cases = [_case(study, i, name, values) for i, (name, values) in enumerate(cases)]
+    _with_drive_inputs(study.cases, case_inputs)
     if len({c["name"] for c in study.cases}) != len(study.cases):
         raise StudyError(f"{study.file}: case names are not unique")
 
@@ -418,6 +429,80 @@ def _case(study: Study, i: int, name: str, values: dict) -> dict:
     }
     case["key"] = case_key(case)
     return case
+
+
+def trapezoid_table(spec: dict, where: str = "") -> list[list[float]]:
+    """[[t, x], ...] of a move from ``from`` to ``to`` with a trapezoidal rate profile (constant
+    acceleration rate/ramp for ``ramp`` seconds, constant ``rate``, symmetric braking; triangular
+    when the peak rate is not reached), starting at ``start``; the quadratic parts sampled every
+    ``dt`` (default 0.01 s; the linear interpolation is then within acc*dt^2/8 of the parabola)."""
+    try:
+        x0, x1, rate, ta = (float(spec[k]) for k in ("from", "to", "rate", "ramp"))
+    except KeyError as e:
+        raise StudyError(f"{where}: trapezoid needs {e.args[0]!r} (from, to, rate, ramp; start, dt optional)") from None
+    t0, dt = float(spec.get("start", 0.0)), float(spec.get("dt", 0.01))
+    if not (rate > 0 and ta > 0 and dt > 0 and t0 >= 0) or set(spec) - {"from", "to", "rate", "ramp", "start", "dt"}:
+        raise StudyError(f"{where}: trapezoid needs rate > 0, ramp > 0, dt > 0, start >= 0 and no other keys")
+    d = x1 - x0
+    sgn = math.copysign(1.0, d)
+    if abs(d) < rate * ta:  # triangular
+        rate = math.sqrt(abs(d) * rate / ta)
+        ta = abs(d) / rate
+    acc, total = rate / ta, abs(d) / rate + ta
+    n = max(1, int(math.ceil(ta / dt)))
+    s = np.linspace(0.0, ta, n + 1)
+    rows = [[0.0, x0]] if t0 > 0 else []
+    rows += [[t0 + si, x0 + sgn * 0.5 * acc * si * si] for si in s]
+    rows += [[t0 + total - ta + si, x1 - sgn * 0.5 * acc * (ta - si) ** 2] for si in s]
+    return [r for k, r in enumerate(rows) if k == 0 or r[0] > rows[k - 1][0]]
+
+
+def expand_table(tab, where: str = ""):
+    """An input table as written: [[t, v], ...], or {trapezoid = {...}} (:func:`trapezoid_table`)."""
+    if isinstance(tab, dict):
+        if set(tab) != {"trapezoid"} or not isinstance(tab["trapezoid"], dict):
+            raise StudyError(f"{where}: an input table is [[t, value], ...] or {{trapezoid = {{from, to, rate, ramp, start}}}}")
+        return trapezoid_table(tab["trapezoid"], where)
+    return tab
+
+
+def _case_drive_inputs(study: Study, name: str, inputs: dict, tables: dict, where) -> tuple[dict, dict]:
+    """An explicit case's own constant drive inputs and input tables (they replace the study's)."""
+    out_tables = {}
+    for k in list(inputs) + list(tables):
+        vi = study.vars["drive"].get(k)
+        if vi is None or vi.causality != "input":
+            raise StudyError(f"{where(k)}: {k!r} in case {name!r} is not an input of {study.drive}")
+    for k, v in inputs.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise StudyError(f"{where(k)}: input {k!r} in case {name!r}: a finite number expected, got {v!r}")
+    for k, tab in tables.items():
+        arr = np.asarray(expand_table(tab, where(k)), dtype=float)
+        if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1 or np.any(np.diff(arr[:, 0]) < 0) or not np.all(np.isfinite(arr)):
+            raise StudyError(f"{where(k)}: input table {k!r} in case {name!r} must be [[t, value], ...] with increasing t")
+        out_tables[k] = arr.tolist()
+    return dict(inputs), out_tables
+
+
+def _with_drive_inputs(cases: list, case_inputs: dict):
+    """Each case's own drive inputs (and stop time) on top of the study's. The metrics see every drive input's
+    value at t = 0 in ``params`` under its name (e.g. the commanded slewing speed), and for an
+    input table the time its final value starts, under ``NAME:last_change`` (the stop command)."""
+    for c in cases:
+        inputs, tables, *stop = case_inputs.get(c["name"], ({}, {}))
+        if inputs or tables or stop:
+            c["drive_inputs"] = {**c["drive_inputs"], **inputs}
+            c["input_tables"] = {**c["input_tables"], **tables}
+            if stop:
+                c["stop_time"] = stop[0]
+            c["key"] = case_key(c)
+        c["params"].update({k: float(v) for k, v in c["drive_inputs"].items()})
+        for k, a in c["input_tables"].items():
+            arr = np.asarray(a, dtype=float)
+            c["params"][k] = float(np.interp(0.0, arr[:, 0], arr[:, 1]))
+            changed = np.nonzero(arr[:, 1] != arr[-1, 1])[0]
+            if changed.size:  # when the input last changed (e.g. the stop command): its final value holds from here
+                c["params"][k + ":last_change"] = float(arr[changed[-1] + 1, 0])
 
 
 def case_key(case: dict) -> str:
