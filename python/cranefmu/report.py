@@ -12,8 +12,8 @@ cases with their messages. The figures come from the study file's ``[report]`` t
 
     [report]
     figures = ["seed003_fig15_17", "sobol"]   # figure kinds, drawn in this order
-    nominal = "nominal"                        # case_name of the reference case (default "nominal";
-                                               # otherwise the case with every parameter at its median)
+    nominal = "nominal"                        # case_name of the reference case of the % changes
+                                               # (default "nominal"; none: no % changes)
     units = {time_to_vertical = "s"}           # units of metrics (default: cranefmu.metrics, then the name)
     [report.<kind>]                            # options of one figure kind (all optional)
     [report.paper.<kind>]                      # the seed's reported values for that kind, SI units
@@ -39,18 +39,25 @@ Figure kinds and their keys (SI units everywhere in the study file; the page con
     Fig. 7; seed002: slewing.speed, boom.tip_displacement, motor.torque against time, Figs. 7, 8, 11),
     ``x`` (trace used as abscissa), ``scale`` (display factor per channel, e.g.
     ``{"slewing.speed" = 9.549}`` for rpm; default from the unit: rad -> deg, N -> kN, Pa -> MPa),
-    ``labels`` (axis label per channel). A channel missing from the traces is left out with a note.
+    ``labels`` (axis label per channel), ``panels = "case"`` (one panel per case with a line per channel, as
+    the seed-001 Fig. 7 (a)-(c); the seed001 default) or ``"channel"`` (one panel per channel with a line per
+    case; the seed002 default). A channel missing from the traces is left out with a note.
     Paper: ``[report.paper.seed001_strategies.cases.<case_name>]`` ``metric = value`` (SI) and optional
     ``label = "strategy 1"``; ``[report.paper.<kind>.points.<case_name>]`` ``"channel" = [[x, y], ...]`` (SI,
     x in the unit of ``x``) marks the seed's values on the trace panels as diamonds in the case's colour.
 ``seed002_fig10``      Seed 002, Fig. 10: a metric versus one parameter as a line with its least-squares fit
     (slope, intercept, R^2). Options: ``x`` (parameter column; default the only varied one), ``metric``
-    (default the first metric with "tip" in its name), ``x_scale``, ``x_label``, ``y_scale``, ``y_label``
+    (default the first metric with "tip" in its name; without a varied parameter, x defaults to
+    ``"input:NAME"``, the commanded plateau of each case's first input table), ``x_scale``, ``x_label``,
+    ``y_scale``, ``y_label``
     (display factors/labels). Paper: ``points = [[x, y], ...]`` (SI, optional), ``statement`` (text shown
     under the figure, e.g. the seed's "approximately linear").
 ``seed000_acc_vs_vel`` Seed 000: the sensitivity to luffing acceleration against the sensitivity to
     luffing velocity. Options: ``acceleration`` and ``velocity`` (columns; ``"a/b"`` divides two columns,
-    e.g. ``"profile.peak_rate/profile.ramp_time"``), ``metrics`` (default the study's). The cases at the
+    e.g. ``"profile.peak_rate/profile.ramp_time"``, or ``"input:NAME.field"`` read from each case's input
+    table in [[cases]]: for a ``{trapezoid = {rate, ramp}}`` table the fields ``rate``, ``ramp`` and
+    ``acceleration`` = rate/ramp; default ``input:<first table>.acceleration`` and ``.rate``), ``metrics``
+    (default the study's). The cases at the
     most common velocity form the acceleration series, those at the most common acceleration the velocity
     series; per metric, metric/metric(reference) is drawn against parameter/parameter(reference) for both,
     and a table gives max/min of each series and its ratio to the parameter's own max/min. Paper:
@@ -60,6 +67,10 @@ Figure kinds and their keys (SI units everywhere in the study file; the page con
     ST, and the ranking table. Added automatically when ``sobol.parquet`` exists.
 ``scatter``            one figure per metric, one scatter per varied parameter (ok cases). Added
     automatically for sampled studies (variations type lhs, sobol, grid).
+
+Aliases (the names the seed-000..002 study files use): ``seed001_strategy_table`` = ``seed001_strategies``,
+``seed002_rotary_cases`` = ``seed002_rotary``, ``seed000_acceleration_velocity`` = ``seed000_acc_vs_vel``; the
+options and seed values are then read from ``[report.<alias>]`` and ``[report.paper.<alias>]``.
 
 A figure that cannot be drawn (missing traces, missing column) is replaced by a visible note naming the
 reason; ``write_report`` also returns nothing else, the notes are collected in ``Report.notes``.
@@ -259,19 +270,11 @@ def _fmt_pct(p: float) -> str:
 
 # ----------------------------------------------------------------------------------------------- cases
 def nominal_row(res: Results):
-    """Row of the reference case: [report] nominal (case_name, default "nominal"), else the case with
-    every varied parameter at its median, else None."""
+    """Row of the reference case: the case named by [report] nominal (default "nominal"), else None."""
     df = res.df
     name = str(res.report_cfg.get("nominal", "nominal"))
     hit = df[df["case_name"].astype(str) == name] if "case_name" in df.columns else df.iloc[0:0]
-    if len(hit):
-        return hit.iloc[0]
-    if res.params:
-        med = df[res.params].median()
-        close = np.all(np.isclose(df[res.params].to_numpy(float), med.to_numpy(float), rtol=1e-12, atol=0), axis=1)
-        if close.any():
-            return df[close].iloc[0]
-    return None
+    return hit.iloc[0] if len(hit) else None
 
 
 def variants(res: Results, param: str, nom) -> tuple[object | None, object | None]:
@@ -504,7 +507,11 @@ class Report:
 
 
 class _Skip(Exception):
-    """A figure that cannot be drawn from these results (named in a note on the page)."""
+    """Aliases (the names the seed-000..002 study files use): ``seed001_strategy_table`` = ``seed001_strategies``,
+``seed002_rotary_cases`` = ``seed002_rotary``, ``seed000_acceleration_velocity`` = ``seed000_acc_vs_vel``; the
+options and seed values are then read from ``[report.<alias>]`` and ``[report.paper.<alias>]``.
+
+A figure that cannot be drawn from these results (named in a note on the page)."""
 
 
 def _plt():
@@ -645,7 +652,7 @@ def _trace_display(name: str, scale: dict, labels: dict, units: dict) -> tuple[f
 
 
 def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_channels: list[str], kind: str,
-                     default_x: str = "time"):
+                     default_x: str = "time", default_panels: str = "channel"):
     res, df = rep.res, rep.res.df
     plt = _plt()
     pcases = paper.get("cases", {}) or {}
@@ -657,9 +664,14 @@ def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_ch
     names = [n for n in names if n in rows_by]
     if not names:
         raise _Skip("no case to compare")
-    metrics = [m for m in cfg.get("metrics", res.metrics) if m in df.columns]
-    pmetrics = [m for c in pcases.values() for m in c if m != "label"]
-    metrics += [m for m in dict.fromkeys(pmetrics) if m not in metrics]
+    # the metrics with a seed value (all of the study's when the seed gives none), in the study's order
+    pmetrics = list(dict.fromkeys(m for c in pcases.values() for m in c if m != "label"))
+    if "metrics" in cfg:
+        metrics = [str(m) for m in cfg["metrics"]]
+    elif pmetrics:
+        metrics = [m for m in res.metrics if m in pmetrics] + [m for m in pmetrics if m not in res.metrics]
+    else:
+        metrics = list(res.metrics)
     label = {n: str((pcases.get(n, {}) or {}).get("label", n)) for n in names}
     header = ["metric"]
     for n in names:
@@ -711,24 +723,32 @@ def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_ch
         labels = cfg.get("labels", {}) or {}
         units = rep.res.report_cfg.get("units", {}) or {}
         xf, xl = _trace_display(xname, scale, labels, units)
-        fig, axs = plt.subplots(len(channels), 1, figsize=(10, 2.8 * len(channels)), squeeze=False)
+        by_case = str(cfg.get("panels", default_panels)) == "case"
+        outer = names if by_case else channels
+        fig, axs = plt.subplots(len(outer), 1, figsize=(10, (3.4 if by_case else 2.8) * len(outer)), squeeze=False)
         have = False
-        for ax, c in zip(axs[:, 0], channels):
-            cf, cl = _trace_display(c, scale, labels, units)
-            for i, n in enumerate(names):
+        pts_all = paper.get("points", {}) or {}
+        for ax, o in zip(axs[:, 0], outer):
+            # one panel per channel with a line per case, or (the seed-001 Fig. 7 form) one per case
+            pairs = ([(o, c, f"C{k}", cl_) for k, c in enumerate(channels) for cl_ in [c]] if by_case else
+                     [(n, o, f"C{k}", label[n]) for k, n in enumerate(names)])
+            for n, c, colour, lab in pairs:
+                cf, _ = _trace_display(c, scale, labels, units)
                 t = res.trace(rows_by[n]) if _ok(rows_by[n]) else None
-                if t is None or c not in t.columns or xname not in t.columns:
-                    continue
-                have = True
-                ax.plot(t[xname] * xf, t[c] * cf, color=f"C{i}", lw=1.1, label=label[n])
-            for i, n in enumerate(names):        # the seed's values read at given abscissae
-                pts = ((paper.get("points", {}) or {}).get(n, {}) or {}).get(c)
+                if t is not None and c in t.columns and xname in t.columns:
+                    have = True
+                    ax.plot(t[xname] * xf, t[c] * cf, color=colour, lw=1.1, label=lab)
+                pts = (pts_all.get(n, {}) or {}).get(c)      # the seed's values read at given abscissae
                 if pts:
                     P = np.asarray(pts, float).reshape(-1, 2)
-                    ax.plot(P[:, 0] * xf, P[:, 1] * cf, "D", ms=7, color=f"C{i}", mec="k", ls="none",
-                            label=f"seed, {label[n]}")
-                    have = True
-            ax.set_ylabel(cl, fontsize=8)
+                    ax.plot(P[:, 0] * xf, P[:, 1] * cf, "D", ms=7, color=colour, mec="k", ls="none",
+                            label=f"seed: {lab}")
+            if by_case:
+                du = {display(metric_unit(c))[0] for c in channels}
+                ax.set_title(label[o], fontsize=10)
+                ax.set_ylabel(f"[{du.pop()}]" if len(du) == 1 else "value", fontsize=8)
+            else:
+                ax.set_ylabel(_trace_display(o, scale, labels, units)[1], fontsize=8)
             ax.set_xlabel(xl)
             ax.grid(alpha=0.3)
             if ax.get_legend_handles_labels()[0]:
@@ -744,7 +764,7 @@ def _case_comparison(rep: Report, cfg: dict, paper: dict, title: str, default_ch
 def fig_seed001(rep: Report, cfg: dict, paper: dict):
     _case_comparison(rep, cfg, paper, "Seed 001: retraction strategies 1–3 (hinge forces versus mast angle, Fig. 7)",
                      ["hingeA.signed_force", "hingeB.force", "hingeC.signed_force", "hingeD.signed_force"],
-                     "seed001_strategies", default_x="mast.angle")
+                     "seed001_strategies", default_x="mast.angle", default_panels="case")
 
 
 def fig_seed002_rotary(rep: Report, cfg: dict, paper: dict):
@@ -757,14 +777,18 @@ def fig_seed002_fig10(rep: Report, cfg: dict, paper: dict):
     res, df = rep.res, rep.res.df
     plt = _plt()
     x = cfg.get("x") or (res.params[0] if len(res.params) == 1 else None)
-    if x is None or x not in df.columns:
-        raise _Skip(f"x column {x!r} not found (set [report.seed002_fig10] x)")
+    if x is None and _first_input(res):
+        x = f"input:{_first_input(res)}"            # the commanded value of each case's input table
+    if x is None:
+        raise _Skip("no x (set [report.seed002_fig10] x)")
     metric = cfg.get("metric") or next((m for m in res.metrics if "tip" in m), None)
     if metric is None or metric not in df.columns:
         raise _Skip(f"metric {metric!r} not found (set [report.seed002_fig10] metric)")
     xs, ys = float(cfg.get("x_scale", 1.0)), float(cfg.get("y_scale", 1.0))
-    ok = df[df["status"].astype(str) == "ok"].sort_values(x)
-    X, Y = ok[x].to_numpy(float), ok[metric].to_numpy(float)
+    ok = df[df["status"].astype(str) == "ok"]
+    X, Y = _column(ok, x, res), ok[metric].to_numpy(float)
+    o = np.argsort(X)
+    X, Y = X[o], Y[o]
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.plot(X * xs, Y * ys, "o-", color="C0", label="model")
     txt = ""
@@ -792,9 +816,49 @@ def fig_seed002_fig10(rep: Report, cfg: dict, paper: dict):
 
 
 # ---- seed 000, acceleration versus velocity
-def _column(df, expr: str):
+def _input_value(spec, field: str | None) -> float:
+    """A number from one case's input-table definition: a [[t, v], ...] table -> its largest |v| (the
+    plateau of a step command); a {trapezoid = {rate, ramp, ...}} -> rate, ramp, or rate/ramp for
+    "acceleration"."""
+    if isinstance(spec, dict) and "trapezoid" in spec:
+        tz = spec["trapezoid"]
+        if field in (None, "rate"):
+            return float(tz["rate"])
+        if field == "acceleration":
+            return float(tz["rate"]) / float(tz["ramp"])
+        return float(tz[field])
+    if isinstance(spec, list) and field is None:
+        return float(np.max(np.abs(np.asarray(spec, float)[:, 1])))
+    raise _Skip(f"cannot read {field!r} from the input table {spec!r}")
+
+
+def _first_input(res: Results) -> str | None:
+    for c in res.study.get("cases", []) or []:
+        for k in (c.get("input_tables") or {}):
+            return str(k)
+    return None
+
+
+def _column(df, expr: str, res: Results | None = None):
+    """Values of ``expr`` for the rows of ``df``: a results column, ``"a/b"`` (two columns divided), or
+    ``"input:NAME[.field]"``, read from each case's input table NAME in the study file's [[cases]]."""
     if expr in df.columns:
         return df[expr].to_numpy(float)
+    if expr.startswith("input:") and res is not None:
+        name, field = expr[6:], None
+        cases = {str(c.get("name")): c for c in res.study.get("cases", []) or []}
+        out = []
+        for cn in df["case_name"].astype(str):
+            tables = (cases.get(cn, {}) or {}).get("input_tables") or {}
+            key = name if name in tables else None
+            if key is None and "." in name:
+                base, fld = name.rsplit(".", 1)
+                if base in tables:
+                    key, field = base, fld
+            if key is None:
+                raise _Skip(f"case {cn!r} has no input table {name!r}")
+            out.append(_input_value(tables[key], field))
+        return np.asarray(out, float)
     if "/" in expr:
         a, b = expr.split("/", 1)
         if a in df.columns and b in df.columns:
@@ -811,10 +875,13 @@ def _mode(v: np.ndarray) -> float:
 def fig_seed000(rep: Report, cfg: dict, paper: dict):
     res, df = rep.res, rep.res.df
     plt = _plt()
-    if "acceleration" not in cfg or "velocity" not in cfg:
-        raise _Skip("set [report.seed000_acc_vs_vel] acceleration and velocity (columns or \"a/b\")")
+    first = _first_input(res)
+    a_expr = cfg.get("acceleration") or (f"input:{first}.acceleration" if first else None)
+    v_expr = cfg.get("velocity") or (f"input:{first}.rate" if first else None)
+    if not a_expr or not v_expr:
+        raise _Skip("set [report.seed000_acc_vs_vel] acceleration and velocity (columns, \"a/b\" or \"input:NAME.field\")")
     ok = df[df["status"].astype(str) == "ok"]
-    acc, vel = _column(ok, cfg["acceleration"]), _column(ok, cfg["velocity"])
+    acc, vel = _column(ok, a_expr, res), _column(ok, v_expr, res)
     a_ref, v_ref = _mode(acc), _mode(vel)
     s_acc = np.isclose(vel, v_ref, rtol=1e-9)          # equal speed: the acceleration varies
     s_vel = np.isclose(acc, a_ref, rtol=1e-9)          # equal acceleration: the speed varies
@@ -936,6 +1003,10 @@ FIGURES = {
     "seed002_fig10": fig_seed002_fig10,
     "seed000_acc_vs_vel": fig_seed000,
     "sobol": fig_sobol,
+    # names used by the study files of seeds 000-002
+    "seed001_strategy_table": fig_seed001,
+    "seed002_rotary_cases": fig_seed002_rotary,
+    "seed000_acceleration_velocity": fig_seed000,
     "scatter": fig_scatter,
 }
 

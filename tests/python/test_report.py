@@ -244,8 +244,55 @@ more_sensitive_to = "acceleration"
     return _write(d, "seed000_acc_vs_vel", toml, rows)
 
 
+def make_seed000_inputs(d: Path) -> Path:
+    """As make_seed000, but the cases differ only by their input tables (as studies/seed000_*.toml), and
+    the figure kind under the study files' alias."""
+    data = [(0.8, 1.0, 1620.0), (0.8, 2.0, 1150.0), (0.8, 4.0, 660.0), (0.4, 1.0, 810.0), (0.6, 1.5, 820.0)]
+    rows = [_row(i, f"c{i}", {}, {"rope_force_dynamic_peak": f}) for i, (v, ta, f) in enumerate(data)]
+    cases = "".join(f"""
+[[cases]]
+name = "c{i}"
+input_tables = {{"boom.desired_angle" = {{trapezoid = {{from = 0.17, to = 0.52, rate = {math.radians(v)!r}, ramp = {ta!r}, start = 1.0}}}}}}
+""" for i, (v, ta, f) in enumerate(data))
+    toml = """metrics = ["rope_force_dynamic_peak"]
+[study]
+name = "seed000_inputs"
+[variations]
+type = "cases"
+""" + cases + """
+[report]
+figures = ["seed000_acceleration_velocity"]
+[report.paper.seed000_acceleration_velocity]
+more_sensitive_to = "acceleration"
+"""
+    return _write(d, "seed000_inputs", toml, rows)
+
+
+def make_seed002_fig10_inputs(d: Path) -> Path:
+    rpm = [0.1, 0.2, 0.3, 0.4, 0.5]
+    tips = [297, 588, 867, 1123, 1334]
+    rows = [_row(i, f"w{i}", {}, {"tip_displacement_peak": y * 1e-3}) for i, y in enumerate(tips)]
+    cases = "".join(f"""
+[[cases]]
+name = "w{i}"
+input_tables = {{"controller.setpoint" = [[0.0, {w * math.pi / 30!r}], [10.0, {w * math.pi / 30!r}], [10.001, 0.0]]}}
+""" for i, w in enumerate(rpm))
+    toml = """metrics = ["tip_displacement_peak"]
+[study]
+name = "seed002_fig10_inputs"
+[variations]
+type = "cases"
+""" + cases + """
+[report]
+figures = ["seed002_fig10"]
+[report.seed002_fig10]
+x_scale = 9.549296585513721
+"""
+    return _write(d, "seed002_fig10_inputs", toml, rows)
+
+
 MAKERS = {"seed003": make_seed003, "sobol": make_sobol, "seed001": make_seed001, "seed002": make_seed002,
-          "seed002_fig10": make_seed002_fig10, "seed000": make_seed000}
+          "seed002_fig10": make_seed002_fig10, "seed000": make_seed000, "seed000_inputs": make_seed000_inputs}
 
 
 def png_width(path: Path) -> int:
@@ -322,6 +369,18 @@ def test_case_comparison_traces(tmp_path):
     rep2 = report.build_report(d, tmp_path / "docs")
     assert rep2.notes == ["seed002_rotary: no case has the trace channels ['motor.torque']"]
     assert len(rep2.figures) == 2
+
+
+def test_values_from_input_tables(tmp_path):
+    p0 = report.write_report(make_seed000_inputs(tmp_path / "a"), tmp_path / "docs").read_text()
+    assert "1 of 1 metrics more sensitive to acceleration" in p0
+    assert report._fmt(1620.0 / 660.0) in p0
+    rep = report.build_report(make_seed002_fig10_inputs(tmp_path / "b"), tmp_path / "docs")
+    assert rep.notes == []
+    s = np.array([0.1, 0.2, 0.3, 0.4, 0.5])
+    y = np.array([297, 588, 867, 1123, 1334]) * 1e-3
+    k = np.polyfit(s * math.pi / 30, y, 1)[0]        # slope in m per rad/s
+    assert f"slope {k:.6g} (SI)" in rep.page.read_text()
 
 
 def test_sobol_ranking(tmp_path):
