@@ -920,8 +920,11 @@ def fig_seed000(rep: Report, cfg: dict, paper: dict):
     rep.parts.append("<h3>Seed 000: acceleration versus velocity</h3>")
     rep.savefig(fig, "seed000_acc_vs_vel", "each metric relative to the reference case, against the varied "
                                            "parameter relative to its reference value")
-    rep.parts.append(rep.table(["metric", "acc. series: metric max/min", "acc. max/min", "log ratio",
-                                "vel. series: metric max/min", "vel. max/min", "log ratio", "more sensitive to"], rows))
+    rep.parts.append("<p>Sensitivity = ln(max/min of the metric) / ln(max/min of the varied quantity) within "
+                     "each series (1: proportional, 0: no effect).</p>")
+    rep.parts.append(rep.table(["metric", "acc. series: metric max/min", "acceleration max/min", "sensitivity",
+                                "vel. series: metric max/min", "velocity max/min", "sensitivity", "more sensitive to"],
+                               rows))
     exp = paper.get("more_sensitive_to")
     if paper.get("statement") or exp:
         s = f"Seed: “{paper.get('statement', '')}”" if paper.get("statement") else "Seed:"
