@@ -237,7 +237,7 @@ def load_study(path: str) -> Study:
         arr = np.asarray(expand_table(tab, where(name)), dtype=float)
         if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1 or np.any(np.diff(arr[:, 0]) < 0):
             raise StudyError(f"{where(name)}: input table {name!r} must be [[t, value], ...] with increasing t")
-        tables[name] = arr.tolist()
+        tables[name] = _jumps(arr).tolist()
 
     ms = raw.get("master", {})
     for k in ms:
@@ -503,8 +503,24 @@ def _case_drive_inputs(study: Study, name: str, inputs: dict, tables: dict, wher
         arr = np.asarray(expand_table(tab, where(k)), dtype=float)
         if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1 or np.any(np.diff(arr[:, 0]) < 0) or not np.all(np.isfinite(arr)):
             raise StudyError(f"{where(k)}: input table {k!r} in case {name!r} must be [[t, value], ...] with increasing t")
-        out_tables[k] = arr.tolist()
+        out_tables[k] = _jumps(arr).tolist()
     return dict(inputs), out_tables
+
+
+JUMP = 1e-9  # s
+
+
+def _jumps(arr: np.ndarray) -> np.ndarray:
+    """A repeated time in an input table is a jump: from that time on the later value holds. Both
+    run paths interpolate linearly between strictly increasing times, so the earlier point of a
+    jump moves JUMP seconds back (no communication point falls between the two)."""
+    arr = np.array(arr, dtype=float)
+    for i in range(arr.shape[0] - 1, 0, -1):
+        if arr[i, 0] == arr[i - 1, 0]:
+            arr[i - 1, 0] = arr[i, 0] - JUMP
+            if i >= 2 and arr[i - 1, 0] <= arr[i - 2, 0]:
+                raise StudyError(f"input table: points closer than {JUMP} s around t = {arr[i, 0]} s")
+    return arr
 
 
 def _with_drive_inputs(cases: list, case_inputs: dict):
