@@ -221,7 +221,7 @@
       <Real unit="Pa" displayUnit="MPa" min="0.0" start="3500000.0"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve (assumption)" causality="parameter" variability="fixed">
+    <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve, piloted from pipe 2 (the supply line upstream of the check valve; assumption: the seed gives no pilot line or ratio)" causality="parameter" variability="fixed">
       <Real min="0.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 40 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{f37b459d-652f-4056-bdf9-0738509a8c48}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{d90f1665-9802-6286-6277-8d94bb2ce2d1}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -157,8 +157,8 @@
       <Real unit="m" min="0.0" start="5.8"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="boom.cg_y" valueReference="23" description="Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.175"/>
+    <ScalarVariable name="boom.cg_y" valueReference="23" description="Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing, with the mass-conserving cavitation of the drive)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.196"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="gravity" valueReference="24" description="Gravitational acceleration" causality="parameter" variability="fixed">

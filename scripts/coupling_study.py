@@ -27,7 +27,17 @@ Metrics of one run (all against the reference sampled at the same communication 
   for the mechanics, whose force input is held over the step), W_drive = sum v_held *
   integral F_drive dt (trapezoidal in the drive's chamber force between communication points,
   friction with the held velocity), W_ref = integral F v dt of the reference;
+* pointwise and RMS errors of the cap pressure p3, the rod pressure p4 and the joint-A force F_A:
+  max over the communication points of |x - x_ref| and sqrt(mean((x - x_ref)^2)), each divided by
+  the reference's peak |x_ref| in the window (a peak can agree while the curve is shifted in time);
 * CPU time per simulated second (cost), from separate runs without per-step recording (0-2 s).
+
+A run counts as "within 1 %" when the angle error (1 % of the angle range), the peak cap pressure
+and peak joint-A force, the energy residual and the pointwise errors of p3, p4 and F_A are all
+within 1 %.
+
+The report goes to results/coupling/ unless --write-docs is given (then docs/coupling_study.md
+and docs/coupling_study.png are rewritten).
 """
 
 from __future__ import annotations
@@ -210,7 +220,24 @@ def metrics(res: cranemaster.Result, params: dict, ref: Reference, scheme: str, 
     w_ref = float(np.sum(0.5 * (pr[1:] + pr[:-1]) * np.diff(ref.t[: n_ref + 1])))
     m.update(w_mech=w_mech, w_drive=w_drive, w_ref=w_ref, energy_rel=abs(w_drive - w_mech) / abs(w_ref))
     m["work_rel"] = (w_mech - w_ref) / w_ref
+    # Pointwise (max over time) and RMS errors, relative to the reference's peak in the window.
+    for key, name in POINTWISE.items():
+        x, xr = res[name], ref.at(name, t)
+        scale = float(np.max(np.abs(xr)))
+        m[f"{key}_max_err"] = float(np.max(np.abs(x - xr))) / scale
+        m[f"{key}_rms_err"] = float(np.sqrt(np.mean((x - xr) ** 2))) / scale
+        m[f"{key}_max_err_t"] = float(t[np.argmax(np.abs(x - xr))])
     return m
+
+
+# Signals whose pointwise and RMS errors are measured (metric key prefix -> recorded name).
+POINTWISE = {"p3": "cylinder.cap_pressure", "p4": "cylinder.rod_pressure", "ja": "jointA.force"}
+
+
+def pointwise_worst(m: dict) -> float:
+    """Largest pointwise error of p3, p4, F_A (relative to each reference peak); nan for runs
+    saved before these metrics existed."""
+    return max(m.get(f"{k}_max_err", float("nan")) for k in POINTWISE)
 
 
 def _lin_product(a0, a1, b0, b1, h):
@@ -632,20 +659,36 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
 
 
 def accurate(run: Run, target_angle_deg: float) -> bool:
-    """All four metrics within 1 % (angle: 1 % of the reference angle range of the window)."""
+    """All metrics within 1 % (angle: 1 % of the reference angle range of the window; pointwise
+    errors of p3, p4, F_A: 1 % of each reference peak)."""
     if run.diverged:
         return False
     m = run.metrics
     return (m["angle_err_deg"] <= target_angle_deg and abs(m["p3_peak_rel"]) <= 0.01
-            and abs(m["ja_peak_rel"]) <= 0.01 and m["energy_rel"] <= 0.01)
+            and abs(m["ja_peak_rel"]) <= 0.01 and m["energy_rel"] <= 0.01 and pointwise_worst(m) <= 0.01)
 
 
 def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
     steps = sorted({r.step for r in runs if r.metrics.get("window") == "window"})
-    lines = ["## Coupling error at a glance (0–20 s window, all steps)", "",
-             "Worst of the four metrics as a fraction of its 1 % target (max |Δθ| / 1 % of the angle range, "
-             "|peak p3 error|, |peak F_A error|, energy residual, each / 1 %): below 1 means within 1 % on all four; "
-             "'div' = unstable.", "",
+    lines = ["## Pointwise and RMS errors of p3, p4, F_A", "",
+             "max over the communication points of |x − x_ref| and the RMS of x − x_ref, each relative to the "
+             "reference's peak |x_ref| in that window (p3 cap pressure, p4 rod pressure, F_A joint-A force); "
+             "in brackets the time of the largest error. A peak can agree while the curve is off pointwise.", "",
+             "| window | step [ms] | scheme | p3 max | p3 RMS | p4 max | p4 RMS | F_A max | F_A RMS |",
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|"]
+    for r in sorted(runs, key=lambda r: (r.metrics.get("window", ""), r.scheme, r.step)):
+        m = r.metrics
+        if r.diverged or "p3_max_err" not in m or r.step < 1e-3:
+            continue
+        cells = []
+        for k in POINTWISE:
+            cells += [f"{100 * m[k + '_max_err']:.3g} % ({m[k + '_max_err_t']:.3g} s)", f"{100 * m[k + '_rms_err']:.2g} %"]
+        lines.append(f"| {m['window']} | {r.step * 1e3:g} | {r.scheme} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines += ["## Coupling error at a glance (0–20 s window, all steps)", "",
+             "Worst of the metrics as a fraction of its 1 % target (max |Δθ| / 1 % of the angle range, "
+             "|peak p3 error|, |peak F_A error|, energy residual, pointwise errors of p3, p4, F_A, each / 1 %): "
+             "below 1 means within 1 % on all of them; 'div' = unstable.", "",
              "| step [ms] | " + " | ".join(SCHEMES) + " |", "|---:|" + "---:|" * len(SCHEMES)]
     rw = [r for r in runs if r.metrics.get("window") == "window" and not r.diverged]
     tgt_w = 0.01 * max(r.metrics["angle_ref_max_deg"] for r in rw) if rw else float("nan")
@@ -654,7 +697,8 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
 
     def worst(r, tgt):
         m = r.metrics
-        return max(m["angle_err_deg"] / tgt, abs(m["p3_peak_rel"]) / 0.01, abs(m["ja_peak_rel"]) / 0.01, m["energy_rel"] / 0.01)
+        return max(m["angle_err_deg"] / tgt, abs(m["p3_peak_rel"]) / 0.01, abs(m["ja_peak_rel"]) / 0.01, m["energy_rel"] / 0.01,
+                   pointwise_worst(m) / 0.01)
 
     by = {(r.metrics.get("window"), r.step, r.scheme): r for r in runs}
     for h in steps:
@@ -730,7 +774,7 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
     lines += ["**By what the master can do** (largest step within 1 % on all four metrics over 0–300 s and "
               "0–20 s; accuracy and CPU cost at 10 ms):", ""]
     for label, schemes in classes:
-        cand = [sc for sc in schemes if math.isfinite(best[sc][0])]
+        cand = [sc for sc in schemes if sc in best and math.isfinite(best[sc][0])]
         if not cand:
             lines.append(f"* {label}: none of {', '.join(schemes)} is within 1 % at 1 ms or above.")
             continue
@@ -853,11 +897,16 @@ def source_revision() -> str:
 
 
 def main(argv=None):
+    global SCHEMES
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--fmu-dir", default=str(ROOT / "dist"))
     ap.add_argument("--build", action="store_true", help="(re)package the FMUs first (cargo run --release --bin package)")
-    ap.add_argument("--out-md", default=str(ROOT / "docs" / "coupling_study.md"))
-    ap.add_argument("--out-png", default=str(ROOT / "docs" / "coupling_study.png"))
+    ap.add_argument("--write-docs", action="store_true",
+                    help="write the report to docs/coupling_study.md and docs/coupling_study.png (default: results/coupling/)")
+    ap.add_argument("--out-md", default=None, help="report path (overrides --write-docs)")
+    ap.add_argument("--out-png", default=None, help="plot path (overrides --write-docs)")
+    ap.add_argument("--schemes", default=",".join(SCHEMES),
+                    help="comma-separated subset of the schemes to run (default: all)")
     ap.add_argument("--results", default=str(ROOT / "results" / "coupling"), help="directory for the reference CSVs")
     ap.add_argument("--jobs", type=int, default=3, help="parallel worker processes (niced) for the co-simulations")
     ap.add_argument("--from-partial", action="store_true",
@@ -870,6 +919,14 @@ def main(argv=None):
     a = ap.parse_args(argv)
     t_start = time.perf_counter()
     res_dir = Path(a.results)
+    out_dir = ROOT / "docs" if a.write_docs else res_dir
+    a.out_md = a.out_md or str(out_dir / "coupling_study.md")
+    a.out_png = a.out_png or str(out_dir / "coupling_study.png")
+    chosen = tuple(x for x in a.schemes.split(",") if x)
+    unknown = [x for x in chosen if x not in SCHEMES]
+    if unknown:
+        ap.error(f"unknown scheme(s) {', '.join(unknown)}; known: {', '.join(SCHEMES)}")
+    SCHEMES = chosen
     if a.zc_sweep:
         zc_sweep(Path(a.fmu_dir), res_dir)
         return

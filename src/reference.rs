@@ -3,7 +3,8 @@
 //! The co-simulation couples the mechanics FMU ([`AugerMechanics`]) and the drive FMU
 //! ([`AugerDrive`]) through the cylinder force and the piston motion, held constant over each
 //! communication step. This module assembles the *same* component equations into one ODE
-//! with the 8 states `y = [θ, ω, p1..p6]` and integrates it with [`Rosenbrock23`] at a tight
+//! with the 8 states `y = [θ, ω, ψ1..ψ6]` (ψ: the drive's oil states, the pipe pressures while
+//! no volume cavitates) and integrates it with [`Rosenbrock23`] at a tight
 //! tolerance, so the difference between a co-simulation and this reference is the coupling
 //! error (plus the FMUs' own integration error at their tolerance).
 //!
@@ -150,6 +151,7 @@ pub struct Coupled {
 }
 
 impl Seed003System {
+    /// The drive's oil states ψ1..ψ6 in `y` (pressures while liquid; `AugerDrive::pressures_of`).
     fn pressures(y: &State) -> SVector<f64, 6> {
         SVector::<f64, 6>::from_column_slice(&y.as_slice()[2..8])
     }
@@ -210,8 +212,9 @@ impl Seed003System {
         j[(0, 1)] = 1.0;
         j[(1, 0)] = jm[(1, 0)] + a_f * f_th;
         j[(1, 1)] = jm[(1, 1)] + a_f * f_om;
-        j[(1, 4)] = a_f * cyl.cap_area();
-        j[(1, 5)] = -a_f * cyl.annulus_area();
+        let sp = self.drive.pressure_slopes(&Self::pressures(y));
+        j[(1, 4)] = a_f * cyl.cap_area() * sp[2];
+        j[(1, 5)] = -a_f * cyl.annulus_area() * sp[3];
         for i in 0..6 {
             j[(2 + i, 0)] = jd.dv[i] * dh * omega + jd.dx[i] * h;
             j[(2 + i, 1)] = jd.dv[i] * h;
@@ -270,7 +273,7 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
     // initial pressures and zero velocity settles the boom on its rest (mechanics
     // `initialize`), then the drive is initialised with the resulting piston motion and angle
     // (start of its valve ramps, latch check at t = 0).
-    let f0 = drive.force(&drive.pressures(), 0.0);
+    let f0 = drive.force(&drive.oil_states(), 0.0);
     let mut mv = mech_values.clone();
     mv.set_real(auger_mechanics::vr::FORCE, f0);
     mech.initialize(0.0, &mut mv).expect("mechanics initialisation");
@@ -280,7 +283,7 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
     dv.set_real(auger_drive::vr::POSITION, mv.real(auger_mechanics::vr::POSITION));
     dv.set_real(auger_drive::vr::ANGLE, y_mech[0]);
     drive.initialize(0.0, &mut dv).expect("drive initialisation");
-    let p0 = drive.pressures();
+    let p0 = drive.oil_states();
     let mut y = State::zeros();
     y[0] = y_mech[0];
     y[1] = y_mech[1];
@@ -307,8 +310,9 @@ pub fn seed003_reference(mech_values: &Values, drive_values: &Values, stop_time:
         res.force.push(c.force);
         res.velocity.push(c.velocity);
         res.position.push(c.position);
+        let p = sys.drive.pressures_of(&Seed003System::pressures(y));
         for i in 0..6 {
-            res.pressures[i].push(y[2 + i]);
+            res.pressures[i].push(p[i]);
         }
         res.joint_a.push(c.joint_a.norm());
     };

@@ -150,3 +150,114 @@ fn parameters_are_taken_from_the_values() {
     let open = seed003_reference(&Values::from_table(auger_mechanics::VARIABLES), &drive, 20.0, 1e-7, 0.05);
     assert!(open.latch_time.is_none());
 }
+
+#[path = "common/doc_table.rs"]
+mod doc_table;
+
+/// Figures of one reference run in the units of `docs/seed003.md`.
+struct Figures {
+    t_vertical: f64,
+    p_cap_peak_luffing: f64,
+    p_rod_hold: f64,
+    p_cap_hold: f64,
+    p_rod_peak_closed: f64,
+    joint_a_liftoff: f64,
+}
+
+fn figures(r: &ReferenceResult, close_time: f64) -> Figures {
+    let tl = r.latch_time.expect("the boom must reach valve.close_angle");
+    let t_closed = tl + close_time;
+    let t_end = *r.time.last().unwrap();
+    let (mut pk, mut rod_peak, mut rod_sum, mut cap_sum, mut n) = (0.0f64, 0.0f64, 0.0, 0.0, 0);
+    for (k, &t) in r.time.iter().enumerate() {
+        if t > 2.0 && t < tl {
+            pk = pk.max(r.pressures[2][k]);
+        }
+        if t >= t_closed {
+            rod_peak = rod_peak.max(r.pressures[3][k]);
+        }
+        if t >= t_end - 20.0 {
+            rod_sum += r.pressures[3][k];
+            cap_sum += r.pressures[2][k];
+            n += 1;
+        }
+    }
+    // Lift-off: the first sample with the boom off its rest.
+    let k0 = r.angle.iter().position(|&a| a > 0.0).expect("the boom must lift off");
+    Figures {
+        t_vertical: tl,
+        p_cap_peak_luffing: pk / 1e6,
+        p_rod_hold: rod_sum / n as f64 / 1e6,
+        p_cap_hold: cap_sum / n as f64 / 1e6,
+        p_rod_peak_closed: rod_peak / 1e6,
+        joint_a_liftoff: r.joint_a[k0] / 1e3,
+    }
+}
+
+/// The reference with one geometry parameter scaled by `factor` (the seed's ±10 % studies).
+fn variant(id: u32, factor: f64) -> Figures {
+    let mut mech = Values::from_table(auger_mechanics::VARIABLES);
+    mech.set_real(id, mech.real(id) * factor);
+    let mut drive = Values::from_table(auger_drive::VARIABLES);
+    // The stroke follows the geometry as in the default (stroke to vertical + 40 mm):
+    // l(θ) = |P(θ) − C|, C = (r1, −r4), P = r3 (cos θ, sin θ).
+    let (r1, r3, r4) = (mech.real(auger_mechanics::vr::R1), mech.real(auger_mechanics::vr::R3), mech.real(auger_mechanics::vr::R4));
+    let l = |th: f64| (r3 * th.cos() - r1).hypot(r3 * th.sin() + r4);
+    let stroke = l(FRAC_PI_2) - l(0.0) + 0.04;
+    mech.set_real(auger_mechanics::vr::STROKE, stroke);
+    drive.set_real(auger_drive::vr::STROKE, stroke);
+    figures(&seed003_reference(&mech, &drive, 300.0, 1e-8, 0.01), drive.real(auger_drive::vr::CLOSE_TIME))
+}
+
+#[test]
+fn calibrated_versus_predicted_table_matches_the_reference() {
+    // Every row of docs/seed003.md is recomputed from the monolithic reference (the FMUs'
+    // equations in one integrator), to the resolution printed there.
+    let close_time = Values::from_table(auger_drive::VARIABLES).real(auger_drive::vr::CLOSE_TIME);
+    let nom = figures(nominal(), close_time);
+    let mut cache: Vec<(String, Figures)> = Vec::new();
+    let mut wrong = Vec::new();
+    for row in doc_table::rows("seed003.md") {
+        let mut get = |key: &str| -> f64 {
+            let (param, factor, what) = match key.split('.').collect::<Vec<_>>()[..] {
+                [what] => return pick(&nom, what, &row.id),
+                [p, f, what] => (p, f, what),
+                _ => panic!("docs/seed003.md: row id `{}` not understood", row.id),
+            };
+            let tag = format!("{param}.{factor}");
+            if !cache.iter().any(|(t, _)| *t == tag) {
+                let id = match param {
+                    "r1" => auger_mechanics::vr::R1,
+                    "r3" => auger_mechanics::vr::R3,
+                    "r4" => auger_mechanics::vr::R4,
+                    _ => panic!("docs/seed003.md: parameter `{param}` of `{}`", row.id),
+                };
+                let f = match factor {
+                    "minus10" => 0.9,
+                    "plus10" => 1.1,
+                    _ => panic!("docs/seed003.md: factor `{factor}` of `{}`", row.id),
+                };
+                cache.push((tag.clone(), variant(id, f)));
+            }
+            pick(&cache.iter().find(|(t, _)| *t == tag).unwrap().1, what, &row.id)
+        };
+        let model = get(&row.id);
+        println!("{} ({}): doc {} model {:.4}", row.id, row.kind, row.model, model);
+        if (model - row.model).abs() > row.resolution + 1e-9 {
+            wrong.push(format!("`{}` ({}): the table says {}, the monolithic reference gives {:.4}", row.id, row.kind, row.model, model));
+        }
+    }
+    assert!(wrong.is_empty(), "docs/seed003.md disagrees with the monolithic reference:\n{}", wrong.join("\n"));
+}
+
+fn pick(f: &Figures, what: &str, id: &str) -> f64 {
+    match what {
+        "t_vertical" => f.t_vertical,
+        "p_cap_peak_luffing" => f.p_cap_peak_luffing,
+        "p_rod_hold" => f.p_rod_hold,
+        "p_cap_hold" => f.p_cap_hold,
+        "p_rod_peak_closed" => f.p_rod_peak_closed,
+        "joint_a_liftoff" => f.joint_a_liftoff,
+        _ => panic!("docs/seed003.md: row id `{id}` not understood"),
+    }
+}

@@ -150,3 +150,31 @@ fn integrator_failure_is_a_discard_with_the_last_successful_time_never_ok_with_g
     assert_eq!(d.do_step(t_last, 0.5), Status::Error);
     assert_eq!(d.deserialize("t", &saved), Status::Ok);
 }
+
+#[test]
+fn cavitation_conserves_the_oil_a_cavity_refills_before_the_pressure_rises() {
+    // Conservation law: a sealed 1 L volume expanded by 10 mL and compressed back by the same
+    // 10 mL holds the same oil, so it must end at its initial pressure. On the way out the
+    // first V·(p0 − p_cav)/β = 0.143 mL of expansion lowers the pressure to the cavitation
+    // limit, the remaining 9.86 mL is a cavity, and on the way back the cavity refills at the
+    // limit before the pressure rises. (The former law, the bulk modulus fading below 0 bar
+    // and returning with the inflow, ended at +6.9 MPa here.)
+    use crane_fmu::components::volume::Volume;
+    let oil = Volume { bulk_modulus: 7e8, cavitation_pressure: -1e5 };
+    let (v0, rate, n) = (1e-3, 1e-5, 100_000);
+    let h = 1.0 / n as f64;
+    let (mut psi, mut v, mut min_p, mut max_cavity) = (0.0f64, v0, f64::INFINITY, 0.0f64);
+    for k in 0..2 * n {
+        let dv = if k < n { rate } else { -rate };
+        // explicit midpoint rule on the oil state; the volume follows exactly
+        let mid = psi + 0.5 * h * oil.state_rate(psi, v, 0.0, dv);
+        psi += h * oil.state_rate(mid, v + 0.5 * h * dv, 0.0, dv);
+        v += h * dv;
+        min_p = min_p.min(oil.pressure(psi));
+        max_cavity = max_cavity.max(oil.cavity_volume(psi));
+    }
+    let expected_cavity = 1e-5 - v0 * 1e5 / 7e8;
+    assert!((min_p + 1e5).abs() < 1.0, "conservation law: the pressure bottoms out at the cavitation limit, got {min_p} Pa");
+    assert!((max_cavity - expected_cavity).abs() < 1e-3 * expected_cavity, "conservation law: cavity {max_cavity} m3, expected {expected_cavity} m3");
+    assert!(oil.pressure(psi).abs() < 1e3, "conservation law: back at the initial volume the pressure must be the initial 0 Pa, got {} Pa", oil.pressure(psi));
+}

@@ -1,5 +1,6 @@
-//! Counterbalance (over-centre) valve on the rod line (seed 003, R_bv), piloted from the cap
-//! line. Opening `x = clamp((p_load + a·p_pilot − p_crack)/Δp_open, 0, 1)`, flow
+//! Counterbalance (over-centre) valve on the rod line (seed 003, R_bv), piloted from the
+//! line that feeds the opposite chamber (in the seed-003 drive: pipe 2, the directional valve's
+//! A port upstream of the check valve). Opening `x = clamp((p_load + a·p_pilot − p_crack)/Δp_open, 0, 1)`, flow
 //! `Q = x·(p_load − p_out)/R` towards the directional valve, and a built-in check valve for
 //! free flow back into the cylinder.
 

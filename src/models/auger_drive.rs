@@ -2,8 +2,10 @@
 //!
 //! Fixed pump (with leakage) → pipe 1 (unloading valve to tank) → 4/3 DCV P→A (meter-in) →
 //! pipe 2 → check valve → pipe 3 + cap chamber; rod chamber + pipe 4 → counterbalance valve
-//! (piloted from the cap line) → pipe 5 → DCV B→T (meter-out) → pipe 6 → filter → tank.
-//! States: the six pipe pressures p1..p6 [Pa, gauge]. Inputs: piston velocity and position
+//! (piloted from pipe 2, the supply line upstream of the check valve) → pipe 5 → DCV B→T (meter-out) → pipe 6 → filter → tank.
+//! States: the oil states of the six volumes: the pipe pressures p1..p6 [Pa, gauge] while
+//! the oil is liquid; below the cavitation pressure (−1 bar gauge) the state stores the cavity
+//! volume, which refills before the pressure rises again (mass-conserving, `Volume::state_rate`). Inputs: piston velocity and position
 //! from the mechanics FMU (the position is extrapolated with the velocity inside the step),
 //! boom angle (the DCV closes at the target angle) and valve command.
 
@@ -132,7 +134,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::CV_CRACK, "check_valve.cracking_pressure", 1e5, "Pa", "Cracking pressure of the check valve (assumption)").display("MPa").min(0.0),
     Var::param(vr::CV_R, "check_valve.resistance", 3e8, "Pa.s/m3", "Resistance of the open check valve (assumption)").positive(),
     Var::param(vr::CBV_CRACK, "counterbalance_valve.crack_pressure", 3.5e6, "Pa", "Spring setting of the counterbalance valve (assumption: about 1.7 x the 2 MPa holding pressure)").display("MPa").positive(),
-    Var::param(vr::CBV_RATIO, "counterbalance_valve.pilot_ratio", 5.0, "", "Pilot area ratio of the counterbalance valve (assumption)").min(0.0),
+    Var::param(vr::CBV_RATIO, "counterbalance_valve.pilot_ratio", 5.0, "", "Pilot area ratio of the counterbalance valve, piloted from pipe 2 (the supply line upstream of the check valve; assumption: the seed gives no pilot line or ratio)").min(0.0),
     Var::param(vr::CBV_BAND, "counterbalance_valve.opening_band", 1e6, "Pa", "Pressure rise from closed to fully open (assumption)").display("MPa").positive(),
     Var::param(vr::CBV_R, "counterbalance_valve.resistance", 2.4e9, "Pa.s/m3", "Resistance of the open counterbalance valve (assumption: 0.3 MPa at 7.5 L/min)").positive(),
     Var::param(vr::R_FILTER, "filter.resistance", 2e8, "Pa.s/m3", "Return filter resistance (assumption: 0.1 MPa at 30 L/min)").positive(),
@@ -235,6 +237,8 @@ pub struct AugerDrive {
     auto_close: bool,
     /// Time at which the valve started closing (NaN: not yet).
     close_start: f64,
+    /// Oil states ψ of pipes 1, 2, cap, rod, pipes 5, 6 (pressure while liquid, cavity
+    /// volume below the cavitation pressure: `Volume::state_rate`).
     p: SVector<f64, 6>,
     solver: Rosenbrock23<6>,
     /// `Some` in interface.mode 1 (TLM ports), `None` with force/velocity ports.
@@ -293,11 +297,31 @@ impl AugerDrive {
     pub fn cylinder(&self) -> &Cylinder {
         &self.cyl
     }
+    /// Gauge pressures p1..p6 [Pa] of the current state.
     pub fn pressures(&self) -> SVector<f64, 6> {
+        self.pressures_of(&self.p)
+    }
+    /// Oil states ψ1..ψ6 (the integrated states; equal to the pressures while no volume
+    /// cavitates).
+    pub fn oil_states(&self) -> SVector<f64, 6> {
         self.p
     }
-    pub fn set_pressures(&mut self, p: SVector<f64, 6>) {
-        self.p = p;
+    pub fn set_oil_states(&mut self, psi: SVector<f64, 6>) {
+        self.p = psi;
+    }
+    /// Gauge pressures of the oil states `psi`.
+    #[inline]
+    pub fn pressures_of(&self, psi: &SVector<f64, 6>) -> SVector<f64, 6> {
+        psi.map(|x| self.oil.pressure(x))
+    }
+    /// dp/dψ of each volume (1 liquid, 0 cavitating).
+    #[inline]
+    pub fn pressure_slopes(&self, psi: &SVector<f64, 6>) -> SVector<f64, 6> {
+        psi.map(|x| self.oil.pressure_slope(x))
+    }
+    /// Cavity volumes [m³] of pipes 1, 2, cap, rod, pipes 5, 6.
+    pub fn cavity_volumes(&self) -> SVector<f64, 6> {
+        self.p.map(|x| self.oil.cavity_volume(x))
     }
 
     /// Closing factor of the directional valve at time `t` (1 open .. 0 closed).
@@ -340,8 +364,9 @@ impl AugerDrive {
         !self.close_start.is_nan() && t >= self.close_start + self.close_time
     }
 
-    /// Flows at time `t`, pressures `p` (seed 003, eq. 16–22).
-    pub fn flows(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs) -> DriveFlows {
+    /// Flows at time `t`, oil states `psi` (seed 003, eq. 16–22).
+    pub fn flows(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs) -> DriveFlows {
+        let p = &self.pressures_of(psi);
         let u = inp.command.clamp(-1.0, 1.0);
         let opening = if u > 0.0 { u * self.close_factor(t) } else { u };
         let dcv = self.valve.flows(opening, p[0], p[1], p[4], p[5]);
@@ -360,31 +385,33 @@ impl AugerDrive {
         }
     }
 
-    /// Pressure rates at time `t`; `x` is the piston position at `t`.
+    /// Oil-state rates at time `t`; `x` is the piston position at `t`.
     pub fn rhs(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> SVector<f64, 6> {
         self.rates(&self.flows(t, p, inp), p, inp.velocity, x)
     }
 
-    /// Pressure rates from the flows `q` at pressures `p`, piston velocity `v` and position `x`.
+    /// Oil-state rates from the flows `q` at oil states `p`, piston velocity `v` and position `x`.
     #[inline]
     fn rates(&self, q: &DriveFlows, p: &SVector<f64, 6>, v: f64, x: f64) -> SVector<f64, 6> {
         let [v1, v2, v5, v6] = self.pipe_volumes;
         let a_cap = self.cyl.cap_area();
         let a_ann = self.cyl.annulus_area();
         SVector::<f64, 6>::from([
-            self.oil.pressure_rate(p[0], v1, q.pump - q.leakage - q.relief - q.inlet - q.p_to_b, 0.0), // eq. 16
-            self.oil.pressure_rate(p[1], v2, q.inlet - q.check - q.a_to_t, 0.0),                       // eq. 17
-            self.oil.pressure_rate(p[2], self.cyl.cap_volume(x), q.check, a_cap * v),                   // eq. 18
-            self.oil.pressure_rate(p[3], self.cyl.rod_volume(x), -q.counterbalance, -a_ann * v),        // eq. 20
-            self.oil.pressure_rate(p[4], v5, q.counterbalance - q.outlet + q.p_to_b, 0.0),              // eq. 21
-            self.oil.pressure_rate(p[5], v6, q.outlet + q.a_to_t - q.filter, 0.0),                      // eq. 22
+            self.oil.state_rate(p[0], v1, q.pump - q.leakage - q.relief - q.inlet - q.p_to_b, 0.0), // eq. 16
+            self.oil.state_rate(p[1], v2, q.inlet - q.check - q.a_to_t, 0.0),                       // eq. 17
+            self.oil.state_rate(p[2], self.cyl.cap_volume(x), q.check, a_cap * v),                   // eq. 18
+            self.oil.state_rate(p[3], self.cyl.rod_volume(x), -q.counterbalance, -a_ann * v),        // eq. 20
+            self.oil.state_rate(p[4], v5, q.counterbalance - q.outlet + q.p_to_b, 0.0),              // eq. 21
+            self.oil.state_rate(p[5], v6, q.outlet + q.a_to_t - q.filter, 0.0),                      // eq. 22
         ])
     }
 
-    /// Analytic partial derivatives of [`rhs`](Self::rhs) at time `t` (eq. 16–22
-    /// differentiated flow by flow; no finite differences).
-    pub fn jacobian(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
-        let q = self.flows(t, p, inp);
+    /// Analytic partial derivatives of [`rhs`](Self::rhs) with respect to the oil states at
+    /// time `t` (eq. 16–22 differentiated flow by flow; no finite differences).
+    pub fn jacobian(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
+        let q = self.flows(t, psi, inp);
+        let p = &self.pressures_of(psi);
+        let sp = self.pressure_slopes(psi);
         let o = q.opening;
         let (up, un) = (o.max(0.0), (-o).max(0.0));
         let orf = &self.valve.orifice;
@@ -459,29 +486,32 @@ impl AugerDrive {
         };
         let inside = x > 0.0 && x < self.cyl.stroke;
         for i in 0..6 {
-            let (a, b) = self.oil.pressure_rate_slopes(p[i], vols[i], net[i], dvdt[i]);
+            let (a, b) = self.oil.state_rate_slopes(psi[i], vols[i], net[i], dvdt[i]);
             dt[i] = a * dnet_dt[i];
             for j in 0..6 {
-                dp[(i, j)] = a * gq[(i, j)];
+                dp[(i, j)] = a * gq[(i, j)] * sp[j];
             }
             dp[(i, i)] += b;
+            // ∂/∂V of β·s/V·(ΣQ − V') (the cavity part does not depend on V)
+            let dvol = -self.oil.bulk_modulus * sp[i] / (vols[i] * vols[i]) * (net[i] - dvdt[i]);
             if i == 2 {
                 dv[i] = -a * a_cap;
                 if inside {
-                    dx[i] = -self.oil.pressure_rate(p[i], vols[i], net[i], dvdt[i]) / vcap * a_cap;
+                    dx[i] = dvol * a_cap;
                 }
             } else if i == 3 {
                 dv[i] = a * a_ann;
                 if inside {
-                    dx[i] = self.oil.pressure_rate(p[i], vols[i], net[i], dvdt[i]) / vrod * a_ann;
+                    dx[i] = -dvol * a_ann;
                 }
             }
         }
         DriveJacobian { dp, dv, dx, dt }
     }
 
-    pub fn force(&self, p: &SVector<f64, 6>, velocity: f64) -> f64 {
-        self.cyl.force(p[2], p[3], velocity) // eq. 19
+    /// Cylinder force at oil states `psi` (eq. 19).
+    pub fn force(&self, psi: &SVector<f64, 6>, velocity: f64) -> f64 {
+        self.cyl.force(self.oil.pressure(psi[2]), self.oil.pressure(psi[3]), velocity) // eq. 19
     }
 
     /// Piston velocity at pressures `p`: the velocity input (mode 0), or the TLM line's
@@ -490,14 +520,15 @@ impl AugerDrive {
     fn piston_velocity(&self, p: &SVector<f64, 6>, velocity_in: f64, wave: f64) -> f64 {
         match &self.tlm {
             None => velocity_in,
-            Some(l) => l.drive_velocity(self.cyl.force(p[2], p[3], 0.0), self.cyl.friction, wave),
+            Some(l) => l.drive_velocity(self.force(p, 0.0), self.cyl.friction, wave),
         }
     }
 
     /// dF/dt with the inputs held (cylinder.force_rate).
     fn force_rate(&self, q: &DriveFlows, inp: &DriveInputs) -> f64 {
-        let dp = self.rates(q, &self.p, inp.velocity, inp.position);
-        let rate = self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3];
+        let dpsi = self.rates(q, &self.p, inp.velocity, inp.position);
+        let sp = self.pressure_slopes(&self.p);
+        let rate = self.cyl.cap_area() * sp[2] * dpsi[2] - self.cyl.annulus_area() * sp[3] * dpsi[3];
         match &self.tlm {
             None => rate,
             Some(l) => l.impedance / (l.impedance + self.cyl.friction) * rate,
@@ -516,8 +547,9 @@ impl AugerDrive {
         v.set_real(vr::FORCE_RATE, self.force_rate(&q, inp));
         v.set_real(vr::INTERFACE_VELOCITY, inp.velocity);
         v.set_real(vr::WAVE_OUT, TlmLine { impedance: v.real(vr::TLM_ZC) }.wave_from_drive(force, inp.velocity));
+        let p = self.pressures();
         for (k, id) in [vr::P1, vr::P2, vr::P3, vr::P4, vr::P5, vr::P6].iter().enumerate() {
-            v.set_real(*id, self.p[k]);
+            v.set_real(*id, p[k]);
         }
         v.set_real(vr::Q_PUMP, q.pump);
         v.set_real(vr::Q_LEAK, q.leakage);
@@ -576,10 +608,11 @@ impl Model for AugerDrive {
                 let inp_t = DriveInputs { velocity: this.piston_velocity(p, 0.0, wave + dwave * tau), ..inp };
                 let j = this.jacobian(t, p, &inp_t, inp.position + v_start * tau);
                 let g = 1.0 / (l.impedance + this.cyl.friction);
+                let sp = this.pressure_slopes(p);
                 let mut dp = j.dp;
                 for i in 0..6 {
-                    dp[(i, 2)] += j.dv[i] * this.cyl.cap_area() * g;
-                    dp[(i, 3)] -= j.dv[i] * this.cyl.annulus_area() * g;
+                    dp[(i, 2)] += j.dv[i] * this.cyl.cap_area() * sp[2] * g;
+                    dp[(i, 3)] -= j.dv[i] * this.cyl.annulus_area() * sp[3] * g;
                 }
                 return (dp, Rosenbrock23::<6>::time_derivative_fd(f, t, p, f0, h));
             }
@@ -611,7 +644,7 @@ impl Model for AugerDrive {
         }
         let inp = Self::inputs(v);
         let inp = DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, v.real(vr::WAVE_IN)), ..inp };
-        let dp = self.rhs(time, &self.p, &inp, inp.position);
+        let dp = self.rhs(time, &self.p, &inp, inp.position).component_mul(&self.pressure_slopes(&self.p));
         let k = match id {
             vr::P1 => 0,
             vr::P2 => 1,
@@ -651,3 +684,4 @@ impl Model for AugerDrive {
         Ok(())
     }
 }
+

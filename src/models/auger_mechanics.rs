@@ -82,7 +82,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::MASS, "boom.mass", 9.5e3, "kg", "Boom mass M_L (seed 003, Table 1)").positive(),
     Var::param(vr::INERTIA, "boom.inertia", 2.74e4, "kg.m2", "Boom moment of inertia J_L about its centre of gravity (seed 003, Table 1)").positive(),
     Var::param(vr::CG_X, "boom.cg_x", 5.8, "m", "Centre of gravity along A-P (assumption: calibrated to the 12.3 MPa peak cap pressure)").positive(),
-    Var::param(vr::CG_Y, "boom.cg_y", 0.175, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing)"),
+    Var::param(vr::CG_Y, "boom.cg_y", 0.196, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing, with the mass-conserving cavitation of the drive)"),
     Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
     Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke from the horizontal boom to the end stop (assumption)").positive(),
     Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stop at full stroke").positive(),
