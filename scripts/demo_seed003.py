@@ -126,18 +126,18 @@ def table(s: dict) -> str:
         return "–" if sp is None else f"{fmt.format(sp[0] * scale)}–{fmt.format(sp[1] * scale)}"
 
     rows = [
-        ("Time to reach vertical [s]", f"{s['t_vertical']:.1f}", f"≈{PAPER['t_vertical'][0]:.0f}", span("t_vertical", 1, "{:.1f}"),
+        ("Time to reach vertical [s] (calibration target: valve.inlet_area)", f"{s['t_vertical']:.1f}", f"≈{PAPER['t_vertical'][0]:.0f}", span("t_vertical", 1, "{:.1f}"),
          _dev(s["t_vertical"], PAPER["t_vertical"][0])),
         ("Peak cap pressure [MPa] (whole run; start-up transient at "
          f"{s['t_p_cap_peak']:.2f} s)", f"{s['p_cap_peak'] / 1e6:.2f}", f"≈{PAPER['p_cap_peak'][0] / 1e6:.1f}",
          span("p_cap_peak", 1e-6, "{:.1f}"), _dev(s["p_cap_peak"], PAPER["p_cap_peak"][0])),
-        ("Peak cap pressure while luffing [MPa] (t > 2 s)", f"{s['p_cap_peak_luffing'] / 1e6:.2f}", f"≈{PAPER['p_cap_peak'][0] / 1e6:.1f}",
+        ("Peak cap pressure while luffing [MPa] (t > 2 s; calibration target: boom.cg_x)", f"{s['p_cap_peak_luffing'] / 1e6:.2f}", f"≈{PAPER['p_cap_peak'][0] / 1e6:.1f}",
          span("p_cap_peak", 1e-6, "{:.1f}"), _dev(s["p_cap_peak_luffing"], PAPER["p_cap_peak"][0])),
-        ("Steady rod pressure after closing [MPa] (last 20 s)", f"{s['p_rod_hold'] / 1e6:.2f}", f"≈{PAPER['p_rod_hold'][0] / 1e6:.0f}",
+        ("Steady rod pressure after closing [MPa] (last 20 s; calibration target: boom.cg_y)", f"{s['p_rod_hold'] / 1e6:.2f}", f"≈{PAPER['p_rod_hold'][0] / 1e6:.0f}",
          "– (test: ≈2)", _dev(s["p_rod_hold"], PAPER["p_rod_hold"][0])),
-        (f"Initial joint-A force [kN] (at lift-off, t = {s['t_lift_off']:.3f} s)", f"{s['f_joint_a0'] / 1e3:.0f}",
+        (f"Initial joint-A force [kN] (at lift-off, t = {s['t_lift_off']:.3f} s; prediction)", f"{s['f_joint_a0'] / 1e3:.0f}",
          f"≈{PAPER['f_joint_a0'][0] / 1e3:.0f}", span("f_joint_a0", 1e-3, "{:.0f}"), _dev(s["f_joint_a0"], PAPER["f_joint_a0"][0])),
-        ("Joint-A force, start-up peak [kN] (t ≤ 2 s)", f"{s['f_joint_a_startup_peak'] / 1e3:.0f}",
+        ("Joint-A force, start-up peak [kN] (t ≤ 2 s; prediction)", f"{s['f_joint_a_startup_peak'] / 1e3:.0f}",
          f"≈{PAPER['f_joint_a0'][0] / 1e3:.0f}", span("f_joint_a0", 1e-3, "{:.0f}"), _dev(s["f_joint_a_startup_peak"], PAPER["f_joint_a0"][0])),
     ]
     out = ["| Quantity | This model | Paper (nominal) | Paper ±10 % studies | Model vs paper |", "|---|---|---|---|---|"]
@@ -152,14 +152,16 @@ def markdown(s: dict, wall: float | None = None, step: float = 1e-3, stop: float
         f"`scripts/demo_seed003.py`: AugerLuffingMechanics.fmu + AugerLuffingDrive.fmu, Gauss-Seidel, "
         f"{step * 1e3:g} ms communication step, {stop:g} s" + (f" ({wall:.0f} s wall time)." if wall else "."),
         "Paper values: seed 003, Sec. 5-6 and Figs. 13-17 (nominal read from the figures; the ±10 % column is the range of "
-        "the r1, r3, r4 variation studies).",
+        "the r1, r3, r4 variation studies). Which figures are calibration targets and which are predictions, "
+        "and the ±10 % studies recomputed: [seed003.md](seed003.md).",
         "",
         table(s),
         "",
         "Other results:",
         "",
         f"* Valve fully closed at t = {s['t_closed']:.2f} s; final boom angle {s['final_angle_deg']:.3f}°.",
-        f"* After closing: cap pressure {s['p_cap_hold'] / 1e6:.2f} MPa (trapped behind the check valve; paper: ≈0), "
+        f"* After closing: cap pressure {s['p_cap_hold'] / 1e6:.2f} MPa (trapped behind the check valve and cavitating: "
+        "the cavitation limit, −1 bar gauge; paper: ≈0), "
         f"rod-pressure ripple over the last 20 s {s['p_rod_hold_ripple'] / 1e3:.1f} kPa, "
         f"rod-pressure peak at closing {s['p_rod_peak_closing'] / 1e6:.2f} MPa.",
         f"* Static hand value of the joint-A force on the rest (θ = 0): {s['f_joint_a0_static'] / 1e3:.1f} kN; "
@@ -176,12 +178,14 @@ def markdown(s: dict, wall: float | None = None, step: float = 1e-3, stop: float
         "back-pressure of the counterbalance and directional valves.",
         "* The joint-A force at lift-off is the static value: the model's joints are ideal and its centre of gravity "
         "was calibrated to the cap pressure; the paper's 425–598 kN are not reached with M = 9.5 t at that CG (the "
-        "seed notes' static estimate is 282 kN, /work/shared/seed-models.md section 4). The paper's values must include "
+        "static estimate by hand is 282 kN). The paper's values must include "
         "start-up dynamics of its compliant joints, or a mass and CG that its Table 1 does not give.",
-        "* After closing, the over-centre boom hangs on the rod side, held by the counterbalance valve; with the valve "
-        "closing over valve.close_time (0.5 s, assumed: the seed notes the real valve's operation delay) the cap side "
-        "ends near 0 as measured. The CG offset boom.cg_y was calibrated so that the rod pressure settles at the "
-        "measured ≈2 MPa; time to vertical and the luffing pressures are not tuned beyond the meter-in area.",
+        "* After closing, the over-centre boom hangs on the rod side, held by the counterbalance valve (piloted from "
+        "pipe 2); the cap chamber, trapped behind the check valve, expands into a cavity (mass-conserving cavitation) "
+        "and sits at the cavitation limit. The headline figures are calibration targets, not results: the meter-in "
+        "area was set for the ≈232 s time to vertical, boom.cg_x for the cap pressure, boom.cg_y for the ≈2 MPa rod "
+        "pressure, valve.open_time against a start-up spike and cylinder.friction for the 30 s settling. The "
+        "predictions (joint-A force, the ±10 % geometry studies) are in [seed003.md](seed003.md).",
         "",
         "![seed-003 luffing](seed003_luffing.png)",
         "",

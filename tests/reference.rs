@@ -164,7 +164,7 @@ struct Figures {
     joint_a_liftoff: f64,
 }
 
-fn figures(r: &ReferenceResult, close_time: f64) -> Figures {
+fn figures(r: &ReferenceResult, close_time: f64, mech: &AugerMechanics) -> Figures {
     let tl = r.latch_time.expect("the boom must reach valve.close_angle");
     let t_closed = tl + close_time;
     let t_end = *r.time.last().unwrap();
@@ -182,8 +182,11 @@ fn figures(r: &ReferenceResult, close_time: f64) -> Figures {
             n += 1;
         }
     }
-    // Lift-off: the first sample with the boom off its rest.
-    let k0 = r.angle.iter().position(|&a| a > 0.0).expect("the boom must lift off");
+    // Lift-off (as scripts/demo_seed003.py): the first sample at which the transport rest, having
+    // carried the boom, carries nothing any more.
+    let rest = |k: usize| mech.evaluate(r.angle[k], r.angular_velocity[k], r.force[k]).stop_moment;
+    let loaded = (0..r.len()).position(|k| rest(k) > 0.0).expect("the boom starts on its rest");
+    let k0 = (loaded..r.len()).position(|k| rest(k) == 0.0).expect("the boom must lift off") + loaded;
     Figures {
         t_vertical: tl,
         p_cap_peak_luffing: pk / 1e6,
@@ -206,7 +209,7 @@ fn variant(id: u32, factor: f64) -> Figures {
     let stroke = l(FRAC_PI_2) - l(0.0) + 0.04;
     mech.set_real(auger_mechanics::vr::STROKE, stroke);
     drive.set_real(auger_drive::vr::STROKE, stroke);
-    figures(&seed003_reference(&mech, &drive, 300.0, 1e-8, 0.01), drive.real(auger_drive::vr::CLOSE_TIME))
+    figures(&seed003_reference(&mech, &drive, 300.0, 1e-8, 0.01), drive.real(auger_drive::vr::CLOSE_TIME), &AugerMechanics::new(&mech).unwrap())
 }
 
 #[test]
@@ -214,7 +217,7 @@ fn calibrated_versus_predicted_table_matches_the_reference() {
     // Every row of docs/seed003.md is recomputed from the monolithic reference (the FMUs'
     // equations in one integrator), to the resolution printed there.
     let close_time = Values::from_table(auger_drive::VARIABLES).real(auger_drive::vr::CLOSE_TIME);
-    let nom = figures(nominal(), close_time);
+    let nom = figures(nominal(), close_time, &AugerMechanics::new(&Values::from_table(auger_mechanics::VARIABLES)).unwrap());
     let mut cache: Vec<(String, Figures)> = Vec::new();
     let mut wrong = Vec::new();
     for row in doc_table::rows("seed003.md") {
