@@ -41,19 +41,26 @@ SEED = {
 }
 
 
+END_DELAY = 5.0  # s: the seed's end forces "5 s after luffing"
+
+
 def run_strategy(strategy: int, step: float = 5e-3, stop_time: float = 160.0, record_every: float = 0.1,
                  drive_params: dict | None = None, scheme: str = "gauss-seidel"):
     mech = cranemaster.Slave(cranemaster.fmu_path(MECH))
     drive = cranemaster.Slave(cranemaster.fmu_path(DRIVE))
     dp = {"strategy": strategy}
     dp.update(drive_params or {})
-    state = {"n": 0}
+    state = {"rows": 0, "last": None}
 
     def stop_when(r):
-        # keep recording 5 s after luffing completed (settling on the locked oil)
-        if r["luffing.finish_time"] > 0:
-            state["n"] += 1
-        return state["n"] * record_every > 5.0
+        # Keep recording until 5 s after luffing completed (settling on the locked oil). The
+        # master calls this after every communication step with the last *recorded* row, so
+        # count rows (one per record_every from t = 0), not calls.
+        if r is not state["last"]:
+            state["last"] = r
+            state["rows"] += 1
+        fin = r["luffing.finish_time"]
+        return fin > 0 and (state["rows"] - 1) * record_every >= fin + END_DELAY + record_every - 1e-9
 
     try:
         res = cranemaster.cosimulate(mech, drive, stop_time, step, scheme=scheme, drive_params=dp,
@@ -98,7 +105,8 @@ def summary(res, strategy):
     for h, name in (("A", "hingeA.signed_force"), ("B", "hingeB.force"), ("C", "hingeC.signed_force"), ("D", "hingeD.signed_force")):
         f = res[name] / 1e3
         s["start_" + h] = float(f[0])
-        s["end_" + h] = float(whole[name][-1] / 1e3)
+        # at exactly 5 s after the finish (linear between the 0.1 s records)
+        s["end_" + h] = float(np.interp(fin + END_DELAY, whole.time, whole[name]) / 1e3)
         k = int(np.argmax(np.abs(f)))
         s["peak_" + h] = (float(f[k]), float(deg[k]))
         kp = int(np.argmax(f))

@@ -246,8 +246,8 @@ fn cosim(strategy: i32, stop: f64, h: f64) -> Run {
         if run.finish == 0.0 && getb(&mut d, "luffing.done") {
             run.finish = get(&mut d, "luffing.finish_time");
         }
-        if run.finish > 0.0 && t > run.finish + 5.0 {
-            break; // 5 s at rest after luffing: the end values
+        if run.finish > 0.0 && run.t.last().is_some_and(|&tr| tr >= run.finish + 5.0) {
+            break; // recorded past 5 s at rest after luffing: the end values
         }
     }
     run
@@ -300,8 +300,11 @@ fn static_c_sign_change(m: &Mechanism, strategy: i32) -> Option<f64> {
 }
 
 #[test]
-fn fitted_geometry_reproduces_the_seeds_start_forces_and_hinge_c_sign_changes() {
-    // scripts/fit_seed001_geometry.py: the fitted Table-1 substitute against the seed (5.3).
+fn calibration_check_fitted_geometry_reproduces_its_fit_targets() {
+    // CALIBRATION CHECK, not validation: scripts/fit_seed001_geometry.py fitted the lost
+    // Table 1 to exactly these start forces, switch angles and sign changes (docs/seed001.md,
+    // "Calibrated versus predicted"); this test only guards the fit against regressions. The
+    // predictions are checked in calibrated_versus_predicted_table_matches_the_cosimulation.
     let m = mechanism();
     let (a0, b0) = m.angles(d_max()[0], d_max()[1]).unwrap();
     let p = m.posture(a0, b0);
@@ -312,7 +315,7 @@ fn fitted_geometry_reproduces_the_seeds_start_forces_and_hinge_c_sign_changes() 
     let (fa, fb, fc, fd) = (-h.a.dot(&u1) / 1e3, h.b.norm() / 1e3, -h.c.dot(&(p.e.v / p.e.v.norm())) / 1e3, -h.d.dot(&u2) / 1e3);
     eprintln!("start: A {:.1} B {:.1} C {:.1} D {:.1} kN (seed 363.8 360.7 -239.4 301.6)", fa, fb, fc, fd);
     for (x, seed) in [(fa, 363.8), (fb, 360.7), (fc, -239.4), (fd, 301.6)] {
-        assert!((x - seed).abs() < 0.05 * seed.abs(), "start force {} vs seed {}", x, seed);
+        assert!((x - seed).abs() < 0.05 * seed.abs(), "calibration check (fit target): start force {} vs seed {}", x, seed);
     }
     // Section 2, condition 2: driving angle of the front cylinder at the start >= 10°.
     let (mast, cyl) = (p.a.v - m.geo.b, p.e.v - p.a.v);
@@ -436,7 +439,8 @@ fn mechanics_fmu_holds_the_start_and_end_postures_under_its_holding_forces() {
         assert!((fd + hold[1]).abs() < 0.05 * hold[1].abs() + 15e3, "{}: D {} vs F2 {}", label, fd, hold[1]);
         if label == "end" {
             // Near vertical the mast weight goes almost straight into B (seed: B 75.6 kN, A 7.5 kN).
-            assert!((fb - 75.6e3).abs() < 5e3 && fb > par("mast.mass") * 9.81, "end B {}", fb);
+            // Calibration check: the end forces were fit targets (docs/seed001.md).
+            assert!((fb - 75.6e3).abs() < 5e3 && fb > par("mast.mass") * 9.81, "calibration check (fit target): end B {}", fb);
             assert!(fa.abs() < 30e3, "end A {}", fa);
         }
     }
@@ -568,4 +572,53 @@ fn the_valve_start_latches_at_the_communication_point_whatever_the_masters_time_
     }
     // what remains is the clocks' own 5.5e-14 s difference, 0.5 ms into the ramp: 2e-10 relative
     assert!((got[0] - got[1]).abs() < 1e-9 * expected);
+}
+
+#[path = "common/doc_table.rs"]
+mod doc_table;
+
+/// Value of `name` at time `t` (linear between the 0.1 s records of [`cosim`]).
+fn at(run: &Run, name: &str, t: f64) -> f64 {
+    let y = run.col(name);
+    let k = run.t.iter().position(|&x| x >= t).expect("recorded until then");
+    if k == 0 {
+        return y[0];
+    }
+    let w = (t - run.t[k - 1]) / (run.t[k] - run.t[k - 1]);
+    y[k - 1] + w * (y[k] - y[k - 1])
+}
+
+#[test]
+fn calibrated_versus_predicted_table_matches_the_cosimulation() {
+    // Every row of docs/seed001.md's calibrated-versus-predicted table, recomputed from the
+    // Gauss–Seidel co-simulation at 5 ms (the step of docs/seed001_results.md), to the printed
+    // resolution plus 0.1 % (the 0.1 s record grid of this master against the demo's).
+    let runs: Vec<Run> = (1..=3).map(|s| cosim(s, 160.0, 5e-3)).collect();
+    let mut wrong = Vec::new();
+    for row in doc_table::rows("seed001.md") {
+        let (s, what) = row.id.split_once('.').unwrap_or_else(|| panic!("row id `{}`", row.id));
+        let r = &runs[s.trim_start_matches('s').parse::<usize>().expect("strategy") - 1];
+        let deg: Vec<f64> = r.col("mast.angle").iter().map(|a| a.to_degrees()).collect();
+        let luff: Vec<usize> = (0..r.t.len()).filter(|&k| r.t[k] <= r.finish).collect();
+        let max_of = |name: &str| luff.iter().map(|&k| r.col(name)[k]).fold(f64::NEG_INFINITY, f64::max);
+        let model = match what {
+            "time" => r.finish,
+            "end_A" => at(r, "hingeA.signed_force", r.finish + 5.0) / 1e3,
+            "end_B" => at(r, "hingeB.force", r.finish + 5.0) / 1e3,
+            "end_C" => at(r, "hingeC.signed_force", r.finish + 5.0) / 1e3,
+            "end_D" => at(r, "hingeD.signed_force", r.finish + 5.0) / 1e3,
+            "peak_A" => max_of("hingeA.signed_force") / 1e3,
+            "peak_D" => max_of("hingeD.signed_force") / 1e3,
+            "max_C86" => luff.iter().filter(|&&k| deg[k] < 86.0).map(|&k| r.col("hingeC.signed_force")[k]).fold(f64::NEG_INFINITY, f64::max) / 1e3,
+            "c_sign" => sign_changes(&r.col("mast.angle"), &r.col("hingeC.signed_force"))[0],
+            "front_rod_peak" => max_of("front.rod_pressure") / 1e6,
+            "supply_peak" => max_of("supply.flow") * 60e3,
+            _ => panic!("docs/seed001.md: row id `{}` not understood", row.id),
+        };
+        println!("{} ({}): doc {} model {:.4}", row.id, row.kind, row.model, model);
+        if (model - row.model).abs() > row.resolution + 1e-3 * row.model.abs() {
+            wrong.push(format!("`{}` ({}): the table says {}, the co-simulation gives {:.4}", row.id, row.kind, row.model, model));
+        }
+    }
+    assert!(wrong.is_empty(), "docs/seed001.md disagrees with the co-simulation:\n{}", wrong.join("\n"));
 }

@@ -42,10 +42,17 @@ def test_quasi_static_hinge_forces_balance_gravity_and_match_the_seeds_end_state
         assert abs(q["check.ground_force_y"] - WEIGHT) < 1e-6 * WEIGHT
         assert abs(q["check.mast_moment_residual"]) < 1e-3 and abs(q["check.frame_moment_residual"]) < 1e-3
     assert abs(math.degrees(start["mast.angle"])) < 0.01 and abs(math.degrees(end["mast.angle"]) - 90) < 1.0
-    # The seed's end state: D -30.1, B 75.6, A 7.5 kN (A = F1, D = F2 at rest)
-    assert abs(end["hingeD.signed_force"] / 1e3 + 30.1) < 5
-    assert abs(end["hingeB.force"] / 1e3 - 75.6) < 5
-    assert abs(end["hingeA.signed_force"] / 1e3 - 7.5) < 5
+    # Oracle: the independent numpy statics of scripts/fit_seed001_geometry.py (cosine-theorem
+    # kinematics, J^T F = grad V, hinge forces at rest) at the FMU's default geometry FIT_NO_S3,
+    # to 0.1 kN (the rounding of the stored geometry). (The seed's end state D -30.1, B 75.6,
+    # A 7.54 kN was a fit target: a calibration check, not a validation, docs/seed001.md.)
+    import fit_seed001_geometry as fit
+    oracle = fit.evaluate(fit.FIT_NO_S3)
+    for pose, q in (("start_forces", start), ("end_forces", end)):
+        for h, name in (("A", "hingeA.signed_force"), ("B", "hingeB.force"), ("C", "hingeC.signed_force"),
+                        ("D", "hingeD.signed_force")):
+            assert abs(q[name] / 1e3 - oracle[pose][h]) < 0.1, \
+                f"independent statics (fit_seed001_geometry.py): {pose} {h} {q[name] / 1e3:.3f} vs {oracle[pose][h]:.3f} kN"
     # the start: both pairs in tension, the frame in compression
     assert start["hingeA.signed_force"] > 0 and start["hingeD.signed_force"] > 0 and start["hingeC.signed_force"] < 0
 
