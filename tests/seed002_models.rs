@@ -525,3 +525,81 @@ fn drive_at_default_tolerance_matches_a_tight_solution_without_resolving_the_spo
     // the ringing is not resolved to 1e-12 m any more (the old norm took 34 steps per doStep here, at deviations 3-5x smaller)
     assert!(steps < 8.0, "{} integrator steps per 1 ms doStep", steps);
 }
+
+#[test]
+fn tangential_swing_on_the_compliant_boom_matches_the_pendulum_in_series_with_the_tip() {
+    // Hand model (docs/seed002.md): the load (m = 60.5 t) on the pendulum spring m g / l in
+    // series with the boom tip's lateral stiffness k_b = 3 E I / L^3 (2.44e4 N/m), the boom as
+    // its cantilever tip mass 33/140 mu L; superstructure held (counterweight made immovable,
+    // as the hydraulic drive holds it). 2-DOF eigenproblem: T1 = 19.88 s, f2 = 0.259 Hz. The
+    // bare pendulum 2 pi sqrt(l/g) = 17.08 s (the doc's former figure) is 14 % off.
+    let mut m = init(&slewing_mechanics::INFO, P { reals: &[("load.initial_offset_tangential", 0.5), ("counterweight.mass", 1e12)], ..Default::default() });
+    let l = get(&mut m, "load.pendulum_length");
+    let (e, i, len, mu, mass, g) = (1.08e11, 0.0665, 96.0, 550.0, 55e3 + 5526.0, 9.81);
+    let (kb, mt, kp) = (3.0 * e * i / (len * len * len), 33.0 / 140.0 * mu * len, mass * g / l);
+    // det(K − w² M) = 0 for M = diag(mt, m), K = [[kb + kp, −kp], [−kp, kp]]
+    let (a, b, c) = (mt * mass, -((kb + kp) * mass + kp * mt), kb * kp);
+    let w1 = ((-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a)).sqrt();
+    let hand = 2.0 * PI / w1;
+    let (t, x) = free_run(&mut m, "load.swing_tangential", 120.0, 0.02);
+    let tp = period(&t, &x);
+    eprintln!("tangential swing period {tp:.3} s, hand (pendulum in series with the tip) {hand:.3} s, bare pendulum {:.3} s", 2.0 * PI * (l / g).sqrt());
+    assert!((tp / hand - 1.0).abs() < 0.01, "hand model (pendulum in series with the boom tip): period {tp} s vs {hand} s");
+}
+
+#[path = "common/doc_table.rs"]
+mod doc_table;
+
+#[test]
+fn calibrated_versus_predicted_table_matches_the_cosimulation() {
+    // Every row of docs/seed002.md's calibrated-versus-predicted table, recomputed from the
+    // Gauss-Seidel co-simulation at 2 ms (the step of docs/seed002_results.md), to the printed
+    // resolution plus one communication step (times) or 0.1 %.
+    let w = 0.5 * RPM;
+    let rotary = |k: usize, speed: f64| -> Run {
+        let p: &'static [(&'static str, f64)] = match k {
+            1 => &[],
+            2 => &[("controller.kp", 10.0), ("controller.tp", 0.12)],
+            _ => &[("controller.kp", 25.0), ("controller.tp", 0.128)],
+        };
+        cosim(speed, P { reals: p, ..Default::default() }, 25.0)
+    };
+    let peak_tip = |r: &Run| r.tip.iter().map(|x| x.abs()).fold(0.0, f64::max) * 1e3;
+    let runs: Vec<Run> = (1..=3).map(|k| rotary(k, w)).collect();
+    // Fig. 10: rotary-1 gains, 0.1 ... 0.5 rpm; least-squares line and its R².
+    let speeds = [0.1, 0.2, 0.3, 0.4];
+    let mut tips: Vec<f64> = speeds.iter().map(|s| peak_tip(&rotary(1, s * RPM))).collect();
+    tips.push(peak_tip(&runs[0]));
+    let xs = [0.1, 0.2, 0.3, 0.4, 0.5];
+    let (mx, my) = (xs.iter().sum::<f64>() / 5.0, tips.iter().sum::<f64>() / 5.0);
+    let sxy: f64 = xs.iter().zip(&tips).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    let slope = sxy / sxx;
+    let ss_res: f64 = xs.iter().zip(&tips).map(|(x, y)| (y - my - slope * (x - mx)).powi(2)).sum();
+    let ss_tot: f64 = tips.iter().map(|y| (y - my).powi(2)).sum();
+    let r2 = 1.0 - ss_res / ss_tot;
+    let mut wrong = Vec::new();
+    for row in doc_table::rows("seed002.md") {
+        let (run, what) = row.id.split_once('.').unwrap_or_else(|| panic!("row id `{}`", row.id));
+        let (model, tol) = if run == "fig10" {
+            match what {
+                "r2" => (r2, 0.0),
+                "slope" => (slope, 1e-3 * slope),
+                s => (tips[s.trim_start_matches("tip").parse::<usize>().expect("fig10.tipN") - 1], 1e-3 * tips[4]),
+            }
+        } else {
+            let r = &runs[run.trim_start_matches("rotary").parse::<usize>().expect("rotaryN") - 1];
+            match what {
+                "rise" => (r.t.iter().zip(&r.speed).find(|(_, s)| **s >= 0.95 * w).map_or(f64::NAN, |x| *x.0), 2e-3),
+                "stop" => (r.t.iter().zip(&r.speed).find(|(t, s)| **t > 10.0 && **s <= 0.05 * w).map_or(f64::NAN, |x| *x.0), 2e-3),
+                "peak_tip" => (peak_tip(r), 1e-3 * peak_tip(r)),
+                _ => panic!("docs/seed002.md: row id `{}` not understood", row.id),
+            }
+        };
+        println!("{} ({}): doc {} model {:.4}", row.id, row.kind, row.model, model);
+        if !((model - row.model).abs() <= row.resolution + tol) {
+            wrong.push(format!("`{}` ({}): the table says {}, the co-simulation gives {:.4}", row.id, row.kind, row.model, model));
+        }
+    }
+    assert!(wrong.is_empty(), "docs/seed002.md disagrees with the co-simulation:\n{}", wrong.join("\n"));
+}
