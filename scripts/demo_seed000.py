@@ -57,7 +57,73 @@ def metrics(r, qs_angles, qs_tip):
     }
 
 
+# The acceleration-versus-velocity cases (peak rate [deg/s], ramp time [s]) of 10 -> 30 deg:
+# equal commanded speed 0.8 deg/s with 1, 2, 4 s ramps, and equal commanded acceleration
+# 0.4 deg/s2 at 0.4, 0.6, 0.8 deg/s (the 0.8/2.0 case is in both).
+STUDY_CASES = ((0.8, 1.0), (0.8, 2.0), (0.8, 4.0), (0.4, 1.0), (0.6, 1.5))
+STUDY_RESPONSES = ("peak_rope_dyn_kN", "peak_tip_dyn_mm", "peak_swing_deg")
+DEFAULT_GAIN = 0.15
+
+
+def acc_vel_study(gain: float, cases=STUDY_CASES, qs=None, record_every: float = 0.02) -> dict:
+    """The acceleration-versus-velocity study on the *realised* motion: each commanded trapezoid
+    is run at controller gain `gain`, and every response y (dynamic rope force, dynamic tip
+    deflection, swing) is fitted by least squares as y = C * a^ea * v^ev with a the realised peak
+    boom acceleration and v the realised top speed (not the commanded ones, which the PI loop
+    does not follow exactly). ea > ev means the response grows faster with acceleration than
+    with speed: the paper's "acceleration matters more than velocity"."""
+    qs_angles, qs_tip = qs if qs is not None else (np.arange(8.0, 33.0, 2.5), None)
+    if qs_tip is None:
+        qs_tip = quasi_static_tip(qs_angles)
+    rows, curves = [], {}
+    for rate, ta in cases:
+        wc = trapezoid(10 * DEG, 30 * DEG, rate * DEG, ta, 1.0)
+        r = run(wc.end_time + 8.0, desired=wc, drive_params={"controller.gain": gain}, record_every=record_every)
+        m = metrics(r, qs_angles, qs_tip)
+        curves[(rate, ta)] = r
+        rows.append({"rate": rate, "ta": ta, "acc_cmd": rate / ta, **m})
+    a = np.log([r["peak_acc_deg_s2"] for r in rows])
+    v = np.log([r["top_speed_deg_s"] for r in rows])
+    x = np.column_stack([np.ones_like(a), a, v])
+    fits = {}
+    for key in STUDY_RESPONSES:
+        coef, *_ = np.linalg.lstsq(x, np.log([r[key] for r in rows]), rcond=None)
+        fits[key] = (float(coef[1]), float(coef[2]))
+    same = [r["peak_acc_deg_s2"] for r in rows if math.isclose(r["rate"] / r["ta"], 0.4)]
+    acc_spread = max(same) / min(same)
+    return {"gain": gain, "rows": rows, "fits": fits, "equal_acc_spread": acc_spread, "curves": curves}
+
+
+def study_markdown(studies: list[dict]) -> list[str]:
+    md = ["## Acceleration versus velocity (10 -> 30 deg), on the realised motion", "",
+          "Desired angle with a trapezoidal rate profile, followed by the PI loop at the FMU's default gain "
+          f"(Kp = {DEFAULT_GAIN} m/rad) and at the study gain 0.25 m/rad. The PI loop does not realise the commanded "
+          "ramps, so the study uses the realised motion: a = peak boom acceleration (0.5 s moving average of the "
+          "angular velocity, bending vibration filtered out), v = top speed. Dynamic rope force = max |T - m g|; "
+          "dynamic tip deflection = max |w(L) - w_static(theta)|.", "",
+          "| Kp | commanded rate [deg/s] | ramp [s] | commanded acc. [deg/s2] | realised top speed [deg/s] | realised peak acc. [deg/s2] | dyn. rope force [kN] | dyn. tip deflection [mm] | swing [deg] |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for st in studies:
+        for r in st["rows"]:
+            md.append(f"| {st['gain']:.2f} | {r['rate']:.1f} | {r['ta']:.1f} | {r['acc_cmd']:.2f} | {r['top_speed_deg_s']:.3f} | "
+                      f"{r['peak_acc_deg_s2']:.3f} | {r['peak_rope_dyn_kN']:.2f} | {r['peak_tip_dyn_mm']:.1f} | {r['peak_swing_deg']:.3f} |")
+    md += ["", "Least-squares exponents of y = C a^ea v^ev over the five runs of each gain (ea > ev: acceleration "
+           "matters more than velocity), and the spread of the realised acceleration within the "
+           "'equal-acceleration' (0.4 deg/s2 commanded) series:", "",
+           "| Kp | rope force ea / ev | tip deflection ea / ev | swing ea / ev | realised acc. spread of the 0.4 deg/s2 series |",
+           "|---|---|---|---|---|"]
+    for st in studies:
+        f = st["fits"]
+        md.append(f"| {st['gain']:.2f} | " + " | ".join(f"{f[k][0]:.2f} / {f[k][1]:.2f}" for k in STUDY_RESPONSES)
+                  + f" | {st['equal_acc_spread']:.2f}x |")
+    md.append("")
+    return md
+
+
 def main():
+    if "--study-only" in sys.argv:
+        print("\n".join(study_markdown([acc_vel_study(DEFAULT_GAIN), acc_vel_study(0.25)])))
+        return
     quick = "--quick" in sys.argv
     os.makedirs(os.path.join(ROOT, "results"), exist_ok=True)
     os.makedirs(os.path.join(ROOT, "docs"), exist_ok=True)

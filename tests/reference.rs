@@ -44,8 +44,8 @@ fn output_grid_and_columns() {
 fn reference_reaches_vertical_and_settles() {
     let r = nominal();
     let tl = r.latch_time.expect("the boom must reach valve.close_angle");
-    // Paper: ~232 s of luffing.
-    assert!((200.0..260.0).contains(&tl), "latch time {tl}");
+    // (its value is checked against a hand calculation in
+    // time_to_vertical_matches_the_quasi_static_hand_calculation)
     let max = r.angle.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     assert!(max >= FRAC_PI_2, "max angle {} deg", max.to_degrees());
     // Before the latch the angle is below 90 deg, after it it stays within 0.5 deg of vertical.
@@ -60,9 +60,12 @@ fn reference_reaches_vertical_and_settles() {
     // Settled at the end: no motion, no creep.
     let n = r.len();
     assert!(r.angular_velocity[n - 1].abs() < 1e-6);
-    // Peak cap pressure at lift-off, below the unloading valve setting.
+    // Peak cap pressure (the lift-off transient) above the luffing peak (hand-checked in
+    // time_to_vertical_matches_the_quasi_static_hand_calculation) and
+    // within the overshoot of a valve opening over 2 s (< 5 %, an instant opening gives ≈14 MPa).
     let pk = r.peak_cap_pressure();
-    assert!(pk > 10e6 && pk < 25e6, "peak cap pressure {pk}");
+    let (_, p3_hand, _) = hand_time_to_vertical(&Values::from_table(auger_mechanics::VARIABLES), &Values::from_table(auger_drive::VARIABLES));
+    assert!(pk >= p3_hand && pk < 1.05 * p3_hand, "hand calculation: peak cap pressure {pk} Pa vs the static {p3_hand} Pa");
 }
 
 #[test]
@@ -263,4 +266,98 @@ fn pick(f: &Figures, what: &str, id: &str) -> f64 {
         "joint_a_liftoff" => f.joint_a_liftoff,
         _ => panic!("docs/seed003.md: row id `{id}` not understood"),
     }
+}
+
+/// Hand calculation of the time to vertical (quasi-static lift, independent of the crate's
+/// components): at each angle the boom's weight moment fixes the cylinder force, the rod-side
+/// flow A_ann·v sets the back-pressure (counterbalance valve open, meter-out orifice, filter),
+/// the cap pressure follows, and the turbulent meter-in orifice between the pump (sitting on the
+/// unloading valve) and the cap line sets the flow. Continuity on the cap side with the oil's
+/// compressibility: Q_in = A_cap·v + (V_cap + V_2)/β·dp3/dt (p3 falls by 12 MPa over the lift,
+/// which releases ≈1 % of the stroke volume), dp3/dt = dp3/dθ·v/h; t = ∫ h(θ)/v(θ) dθ, plus
+/// half the valve's opening ramp (the flow grows linearly over it).
+fn hand_time_to_vertical(mech: &Values, drive: &Values) -> (f64, f64, Vec<(f64, f64)>) {
+    use auger_drive::vr as d;
+    use auger_mechanics::vr as m;
+    let (r1, r3, r4) = (mech.real(m::R1), mech.real(m::R3), mech.real(m::R4));
+    let (mass, g, cx, cy) = (mech.real(m::MASS), mech.real(m::GRAVITY), mech.real(m::CG_X), mech.real(m::CG_Y));
+    let pi4 = std::f64::consts::PI / 4.0;
+    let a_cap = pi4 * drive.real(d::D_PIS).powi(2);
+    let a_ann = a_cap - pi4 * drive.real(d::D_ROD).powi(2);
+    let (cd, rho) = (drive.real(d::CD), drive.real(d::RHO));
+    let orifice_dp = |q: f64, area: f64| 0.5 * rho * (q / (cd * area)).powi(2);
+    let q_pump = drive.real(d::PUMP_DISP) * drive.real(d::PUMP_SPEED);
+    let (p_set, r_rl, r_lk) = (drive.real(d::PSET), drive.real(d::RRL), drive.real(d::PUMP_RLK));
+    let (cv_crack, r_cv) = (drive.real(d::CV_CRACK), drive.real(d::CV_R));
+    let (r_cbv, r_fil, r_f) = (drive.real(d::CBV_R), drive.real(d::R_FILTER), drive.real(d::FRICTION));
+    let (cbv_ratio, cbv_crack, cbv_band) = (drive.real(d::CBV_RATIO), drive.real(d::CBV_CRACK), drive.real(d::CBV_BAND));
+    let (a_in, a_out) = (drive.real(d::A_IN), drive.real(d::A_OUT));
+    // l(θ) = |P − C|, C = (r1, −r4), P = r3 (cos θ, sin θ); h = dl/dθ
+    let h_of = |th: f64| {
+        let (px, py) = (r3 * th.cos(), r3 * th.sin());
+        let (dx, dy) = (px - r1, py + r4);
+        (dx * (-py) + dy * px) / dx.hypot(dy)
+    };
+    let (beta, v_cap0, v2) = (drive.real(d::BETA), drive.real(d::V_CAP), drive.real(d::V2));
+    let l_of = |th: f64| (r3 * th.cos() - r1).hypot(r3 * th.sin() + r4);
+    // static cap pressure (no flow terms) for its slope along the path
+    let p3_static = |th: f64| mass * g * (cx * th.cos() - cy * th.sin()) / h_of(th) / a_cap;
+    let n = 20_000;
+    let dth = FRAC_PI_2 / n as f64;
+    let mut t = 0.5 * drive.real(d::OPEN_TIME);
+    let mut p3_max = 0.0f64;
+    let mut path = Vec::new();
+    for k in 0..n {
+        let th = (k as f64 + 0.5) * dth;
+        let h = h_of(th);
+        let force = mass * g * (cx * th.cos() - cy * th.sin()) / h; // F h = weight moment
+        let dp3_dth = (p3_static(th + 0.5 * dth) - p3_static(th - 0.5 * dth)) / dth;
+        let v_oil = v_cap0 + a_cap * (l_of(th) - l_of(0.0)) + v2;
+        let (mut v, mut p2_prev) = (0.01, 2e7);
+        for _ in 0..40 {
+            let q_out = a_ann * v;
+            // counterbalance valve opening from its load and pilot (pipe 2) pressures
+            let p5 = q_out * r_fil + orifice_dp(q_out, a_out);
+            let mut p4 = p5 + q_out * r_cbv;
+            for _ in 0..20 {
+                let x = ((p4 + cbv_ratio * p2_prev - cbv_crack) / cbv_band).clamp(1e-3, 1.0);
+                p4 = p5 + q_out * r_cbv / x;
+            }
+            let p3 = (force + r_f * v + p4 * a_ann) / a_cap;
+            let q_in = cd * a_in * (2.0 * (p_set - p3) / rho).sqrt(); // first guess of p1 − p2
+            let p2 = p3 + cv_crack + q_in * r_cv;
+            p2_prev = p2;
+            let p1 = p_set + (q_pump - q_in - p_set / r_lk) * r_rl / (1.0 + r_rl / r_lk);
+            let q_in = cd * a_in * (2.0 * (p1 - p2) / rho).sqrt();
+            v = q_in / (a_cap + v_oil / beta * dp3_dth / h);
+            p3_max = p3_max.max(p3);
+            if k % 500 == 0 {
+                path.push((th, p3));
+            }
+        }
+        t += h * dth / v;
+    }
+    path.dedup_by(|a, b| a.0 == b.0);
+    (t, p3_max, path)
+}
+
+/// Tolerance of the hand time to vertical: the lift-off delay (the cap is pressurised to
+/// 12 MPa before the boom moves: lift-off at 0.66 s) and the over-centre metering past 88.3°
+/// are not in the hand model; together below 0.5 s.
+const HAND_T90_TOL: f64 = 0.5;
+
+#[test]
+fn time_to_vertical_matches_the_quasi_static_hand_calculation() {
+    let (mech, drive) = (Values::from_table(auger_mechanics::VARIABLES), Values::from_table(auger_drive::VARIABLES));
+    let (hand, _, _) = hand_time_to_vertical(&mech, &drive);
+    let r = nominal();
+    let tl = r.latch_time.expect("the boom must reach valve.close_angle");
+    eprintln!("time to vertical: reference {tl:.3} s, hand {hand:.3} s");
+    assert!((tl - hand).abs() < HAND_T90_TOL, "hand calculation (quasi-static meter-in flow): reference {tl:.3} s vs {hand:.3} s");
+    // The check can fail: a 2 % larger meter-in area (the calibrated parameter) moves the
+    // reference's time to vertical by ≈4.5 s, nine times the tolerance.
+    let mut d2 = drive.clone();
+    d2.set_real(auger_drive::vr::A_IN, 1.02 * drive.real(auger_drive::vr::A_IN));
+    let t2 = seed003_reference(&mech, &d2, 300.0, 1e-7, 0.05).latch_time.unwrap();
+    assert!((t2 - hand).abs() > 4.0 * HAND_T90_TOL, "a 2 % meter-in change must be caught: {t2:.3} s vs {hand:.3} s");
 }

@@ -64,7 +64,12 @@ def test_libcosim_seed003_physics_and_agreement_with_fmpy(seed003_libcosim, nomi
     assert np.ptp(np.degrees(th[last])) < 0.05
     assert 1.5e6 < p4[-1] < 2.5e6
     t90 = _t90(t, th)
-    assert 200.0 < t90 < 260.0
+    # Oracle: the monolithic reference's latch time (docs/seed003.md, checked against
+    # src/reference.rs), within the coupling error of Jacobi at 1 ms on the time to vertical
+    # (docs/coupling_study.md) + the table's 0.005 s resolution: 0.05 s. (A 2 % change of the
+    # meter-in area moves it by about 4.6 s.)
+    from test_seed003_scenario import seed003_table
+    assert abs(t90 - seed003_table("t_vertical")) < 0.05, f"monolithic reference: time to vertical {t90:.3f} s"
     # against the fmpy reference (Gauss-Seidel, 1 ms): time to vertical and peak cap pressure
     t90_ref = _t90(nominal.t, nominal["boom.angle"])
     peak_ref = max(nominal["cylinder.cap_pressure"].max(), startup["cylinder.cap_pressure"].max())

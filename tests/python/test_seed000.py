@@ -155,3 +155,48 @@ def test_energy_is_conserved_with_the_valve_closed_and_damping_off():
     # conserved to the co-simulation (zero-order-hold) coupling error, which falls with h
     assert drifts[0] < 5e-4 * swing, drifts
     assert drifts[1] < 0.5 * drifts[0], drifts
+
+
+# The coarse acceleration-versus-velocity study (docs/seed000.md, "Calibrated versus predicted"):
+# four commanded trapezoids, 10 -> 30 deg, at the default gain and at the study gain; the responses
+# are fitted on the *realised* peak acceleration and top speed.
+STUDY_CASES = ((0.8, 1.0), (0.8, 4.0), (0.4, 1.0), (0.6, 1.5))
+
+
+def _seed000_rows():
+    from pathlib import Path
+    rows = {}
+    for line in (Path(__file__).resolve().parents[2] / "docs" / "seed000.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 6 and cells[0].startswith("`") and cells[2] in ("prediction", "calibration"):
+            rows[cells[0].strip("`")] = float(cells[3].replace("−", "-"))
+    return rows
+
+
+def test_acceleration_matters_more_than_velocity_at_the_study_gain_not_for_the_tip_at_the_default():
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
+    import demo_seed000 as demo
+    rows = _seed000_rows()
+    short = {"peak_rope_dyn_kN": "rope", "peak_tip_dyn_mm": "tip", "peak_swing_deg": "swing"}
+    fits = {}
+    for gain in (0.15, 0.25):
+        st = demo.acc_vel_study(gain, cases=STUDY_CASES, record_every=0.05)
+        for key, name in short.items():
+            for k, x in zip(("ea", "ev"), st["fits"][key]):
+                fits[f"kp{gain:.2f}.{name}.{k}"] = x
+        fits[f"kp{gain:.2f}.acc_spread"] = st["equal_acc_spread"]
+    # every row of the doc's table is what the model gives (printed to 0.01)
+    assert set(rows) == set(fits), f"docs/seed000.md rows {sorted(rows)} vs computed {sorted(fits)}"
+    wrong = [f"`{k}`: the table says {rows[k]}, the model gives {x:.4f}" for k, x in fits.items()
+             if abs(rows[k] - x) > 0.005 + 1e-9]
+    assert not wrong, "docs/seed000.md disagrees with the model:\n" + "\n".join(wrong)
+    # The paper's conclusion holds at the study gain for all three responses ...
+    for name in short.values():
+        assert fits[f"kp0.25.{name}.ea"] > fits[f"kp0.25.{name}.ev"] + 0.1, name
+    # ... and at the default gain for the rope force and the swing, but not for the tip
+    # deflection, which grows as much with the speed as with the acceleration.
+    for name in ("rope", "swing"):
+        assert fits[f"kp0.15.{name}.ea"] > fits[f"kp0.15.{name}.ev"] + 0.1, name
+    assert abs(fits["kp0.15.tip.ea"] - fits["kp0.15.tip.ev"]) < 0.2
+    # The commanded 'equal acceleration' is not realised equally: the loop filters the ramps.
+    assert fits["kp0.15.acc_spread"] > 1.2 and fits["kp0.25.acc_spread"] > 1.2

@@ -48,10 +48,26 @@ def test_boom_reaches_vertical_and_stays(nominal):
     assert np.ptp(ang[last]) < 0.01
 
 
+def seed003_table(row_id: str) -> float:
+    """Model value of a row of docs/seed003.md's calibrated-versus-predicted table; the Rust test
+    `cargo test --test reference calibrated_versus_predicted` checks every row against the
+    monolithic reference (src/reference.rs), so these are the reference's values."""
+    from pathlib import Path
+    for line in (Path(__file__).resolve().parents[2] / "docs" / "seed003.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if cells and cells[0] == f"`{row_id}`":
+            return float(cells[3].replace("−", "-"))
+    raise KeyError(row_id)
+
+
 def test_time_to_vertical(nominal):
+    # Oracle: the monolithic reference's latch time (docs/seed003.md, 0.005 s printed resolution).
+    # Tolerance 0.02 s = the 0.01 s record grid of this run + the coupling error of Gauss-Seidel at
+    # 1 ms (< 0.005 s: 0.003 s even at 10 ms, docs/coupling_study.md). A 2 % change of the meter-in
+    # area moves the time by about 4.6 s; 0.02 s is 0.01 % of it.
     t90 = nominal.t[nominal.index_vertical()]
-    # Paper: ~232 s; the +-10 % geometry studies span 222.5-243 s.
-    assert 200.0 <= t90 <= 260.0, f"time to vertical {t90:.1f} s"
+    ref = seed003_table("t_vertical")
+    assert abs(t90 - ref) < 0.02, f"monolithic reference: time to vertical {t90:.3f} s vs {ref:.2f} s"
 
 
 def test_position_and_velocity_are_consistent(nominal):
@@ -203,11 +219,13 @@ def test_pressures_below_unloading_setting_plus_override(nominal):
 
 @pytest.mark.parametrize("name", [n for n in _pressure_names() if n != "cylinder.rod_pressure"])
 def test_pressures_above_minus_0p1_mpa(nominal, name):
-    assert nominal[name].min() > -0.1e6, f"{name} min {nominal[name].min() / 1e6:.4f} MPa"
+    # Physical bound: absolute pressure >= 0, i.e. gauge >= the cavitation pressure -0.1 MPa (the
+    # trapped cap chamber sits there after closing, with a cavity; 1 Pa for the rounding band).
+    assert nominal[name].min() >= -0.1e6 - 1.0, f"absolute pressure >= 0: {name} min {nominal[name].min() / 1e6:.4f} MPa"
 
 
 def test_rod_pressure_above_minus_0p1_mpa(nominal):
-    assert nominal["cylinder.rod_pressure"].min() > -0.1e6
+    assert nominal["cylinder.rod_pressure"].min() >= -0.1e6 - 1.0, "absolute pressure >= 0"
 
 
 def test_rod_pressure_cavitation_floor_holds_approximately(nominal):
@@ -251,5 +269,5 @@ def test_demo_summary_and_outputs(nominal, startup, tmp_path):
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
     assert os.path.getsize(paths["png"]) > 20_000
     md = open(paths["md"]).read()
-    assert "| Time to reach vertical [s] | " + f"{s['t_vertical']:.1f}" in md
+    assert "| Time to reach vertical [s] (calibration target: valve.inlet_area) | " + f"{s['t_vertical']:.1f}" in md
     assert "≈232" in md and "≈465" in md

@@ -186,7 +186,15 @@ def test_seed003_r4_variant_trend(seed003_loads, ssps):
     assert t90["r4_minus10"] < t90["nominal"]
     assert th[k] < math.pi / 2 and th[-1] < math.pi / 2 and t[-1] >= 259.9
     assert peak["r4_minus10"] > peak["nominal"] > peak["r4_plus10"]
-    assert all(200.0 < x < 260.0 for x in t90.values())
+    # Oracle: the monolithic reference (docs/seed003.md rows, checked against src/reference.rs by
+    # `cargo test --test reference calibrated_versus_predicted`), within the coupling error of
+    # Gauss-Seidel at 10 ms on the time to vertical (0.003 s, docs/coupling_study.md) + the table's
+    # 0.005 s resolution + the stroke the table lets follow the geometry (rod-side volume): 0.05 s.
+    # A 2 % change of the meter-in area moves these times by about 4.5 s.
+    from test_seed003_scenario import seed003_table
+    for name, row in (("nominal", "t_vertical"), ("r4_minus10", "r4.minus10.t_vertical")):
+        ref = seed003_table(row)
+        assert abs(t90[name] - ref) < 0.05, f"monolithic reference: {name} time to vertical {t90[name]:.3f} s vs {ref:.2f} s"
     assert t90["nominal"] / t90["r4_minus10"] - 1 > 0.01  # a real difference, not round-off
 
 
