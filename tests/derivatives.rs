@@ -284,3 +284,24 @@ fn interface_mode_other_than_0_or_1_is_refused() {
     i.enter_initialization_mode();
     assert_eq!(i.exit_initialization_mode(), Status::Error);
 }
+
+#[test]
+fn directional_derivatives_of_the_seed001_drive_forces_equal_the_analytic_friction_terms() {
+    // Independent of finite differences: the forces' only direct dependence on the piston
+    // velocity is the viscous term of the force law, so fmi2GetDirectionalDerivative must return
+    // its coefficient (analytic model Jacobian; the seed-003 pair is checked the same way above,
+    // with the hydraulic stiffness and the reduced mass).
+    // seed 001: F_i = 2 c_i (p_cap A_cap - p_rod A_ann - r_f c_i v_i), c = cos(gamma) front, 1 rear
+    let info = ALL.iter().find(|m| m.identifier == "pile_luffing_drive").unwrap();
+    let (mut i, _) = moving(info);
+    let rf = get(&mut i, vr_of(info, "cylinder.friction"));
+    let cg = get(&mut i, vr_of(info, "front.angle_to_plane")).cos();
+    for (f, v, k) in [("front.force", "front.velocity", 2.0 * cg * cg * rf), ("rear.force", "rear.velocity", 2.0 * rf)] {
+        let d = ddir(&mut i, vr_of(info, f), vr_of(info, v));
+        // 1e-6: the FMU's directional derivative is a central difference of its outputs
+        // (src/fmi/instance.rs, increment 1e-6 of the input, 1e-8 m/s here): no truncation error
+        // for this linear term, round-off of F ~ 4e5 N: 2e-16 * 4e5 N / 1e-8 m/s = 8e-3 N s/m,
+        // 2e-7 of the 4e4 N s/m coefficient. The analytic value is exact.
+        assert!((d + k).abs() < 1e-6 * k, "analytic Jacobian: d{f}/d{v} = {d} vs {}", -k);
+    }
+}
