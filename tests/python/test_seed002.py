@@ -214,8 +214,8 @@ def test_static_in_plane_state_is_exposed_and_balances_the_moment_about_the_foot
     assert st["ties.force"] == pytest.approx(hand, rel=1e-9)
     # Oracle: the hand calculation of the in-plane cantilever under the tie and the weights
     # (tests/seed002_models.rs, in_plane_static_deflection_..., agreement 1e-6): 301.82 mm, to the
-    # 0.01 mm it is printed with in docs/seed002_results.md. A 1 % change of the in-plane
-    # stiffness moves it by about 3 mm.
+    # 0.01 mm it is printed with in docs/seed002_results.md. A 1 % change of the tie area moves it
+    # by 1.7 mm, of the load mass by 1.9 mm (the tie's stretch dominates the in-plane deflection).
     assert st["boom.inplane_tip_deflection"] == pytest.approx(0.30182, abs=1e-5), \
         f"hand calculation (in-plane cantilever): {st['boom.inplane_tip_deflection'] * 1e3:.3f} mm vs 301.82 mm"
     assert st["boom.tip_radius_unloaded"] == pytest.approx(1.5 + L * math.cos(b), abs=1e-9)
