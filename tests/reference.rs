@@ -359,5 +359,6 @@ fn time_to_vertical_matches_the_quasi_static_hand_calculation() {
     let mut d2 = drive.clone();
     d2.set_real(auger_drive::vr::A_IN, 1.02 * drive.real(auger_drive::vr::A_IN));
     let t2 = seed003_reference(&mech, &d2, 300.0, 1e-7, 0.05).latch_time.unwrap();
+    eprintln!("meter-in area +2 %: reference {t2:.3} s against the hand {hand:.3} s");
     assert!((t2 - hand).abs() > 4.0 * HAND_T90_TOL, "a 2 % meter-in change must be caught: {t2:.3} s vs {hand:.3} s");
 }
