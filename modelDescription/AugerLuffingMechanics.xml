@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{d90f1665-9802-6286-6277-8d94bb2ce2d1}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{63051992-fbf2-b2ad-1040-e82169580db6}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -165,8 +165,8 @@
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="cylinder.stroke" valueReference="25" description="Usable stroke from the horizontal boom to the end stop (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="2.25"/>
+    <ScalarVariable name="cylinder.stroke" valueReference="25" description="Usable stroke from the horizontal boom to the end stop: the stroke to the vertical boom from r1, r3, r4 plus cylinder.stroke_margin (2.25 m with Table 1); the drive&apos;s cylinder.stroke takes this value" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="cylinder.end_stop_stiffness" valueReference="26" description="Stiffness of the cylinder end stop at full stroke" causality="parameter" variability="fixed">
@@ -216,6 +216,10 @@
     <ScalarVariable name="interface.force" valueReference="37" description="Cylinder force the boom is actually driven with: cylinder.force (mode 0) or tlm.wave_to_mechanics - Zc*cylinder.velocity (mode 1)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN"/>
     </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="cylinder.stroke_margin" valueReference="38" description="Stroke beyond the vertical boom before the end stop (assumption: 2.25 m usable stroke with Table 1, whose stroke to vertical is 2.210 m)" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="mm" min="0.0" max="0.5" start="0.04011542681620739"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -253,6 +257,7 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="20"/>
+      <Unknown index="26"/>
       <Unknown index="33"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
