@@ -67,7 +67,7 @@
     <Category name="logStatusFatal" description="Calls answered fmi2Fatal"/>
     <Category name="logAll" description="Everything, including every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-6" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="80.5" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">

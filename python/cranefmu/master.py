@@ -11,7 +11,9 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import sys
 import tempfile
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,12 +24,21 @@ from .paths import DIST, ROOT, fmu_path  # noqa: F401  (re-exported: cranemaster
 
 
 class Slave:
-    """One FMU instance with name-based access."""
+    """One FMU instance with name-based access.
+
+    Use it as a context manager, ``with Slave(fmu_path("AugerLuffingDrive")) as d: ...``, or call
+    ``free()``: either frees the FMU instance and deletes the folder the FMU was unpacked into
+    (a temporary directory). A Slave that is garbage-collected (or left at interpreter exit)
+    without either is freed the same way.
+    """
 
     def __init__(self, path: str, instance_name: str | None = None, logger=None):
         self.path = path
+        self.fmu = None
         self.md = read_model_description(path)
         self.unzipdir = extract(path)
+        # the unpacked folder goes with the object, whatever happens to the instance
+        self._rmtree = weakref.finalize(self, shutil.rmtree, self.unzipdir, ignore_errors=True)
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
         kwargs = {}
@@ -39,11 +50,12 @@ class Slave:
             **kwargs,
         )
         self.messages: list[tuple[int, str]] = []
+        self._closing = False  # free(): fmi2Terminate of a never-initialised instance is refused quietly
 
         def log(_env, _name, status, _cat, message):
             text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
             self.messages.append((status, text))
-            if status >= 2:  # discard, error, fatal: show them
+            if status >= 2 and not self._closing:  # discard, error, fatal: show them
                 print(f"[{self.md.modelName}] {['OK', 'WARNING', 'DISCARD', 'ERROR', 'FATAL'][min(status, 4)]}: {text}")
 
         # fmpy's native proxy formats the "%s" + message varargs before calling back into Python.
@@ -104,12 +116,33 @@ class Slave:
         return out
 
     def free(self):
+        """fmi2Terminate (if the instance allows it), fmi2FreeInstance, unload the library and
+        delete the unpacked folder. Safe to call more than once."""
+        fmu, self.fmu = self.fmu, None
+        if fmu is not None:
+            self._closing = True
+            try:
+                fmu.terminate()
+            except Exception:
+                pass
+            try:
+                fmu.freeInstance()
+            except Exception:
+                pass
+        self._rmtree()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.free()
+        return False
+
+    def __del__(self):
         try:
-            self.fmu.terminate()
+            self.free()
         except Exception:
             pass
-        self.fmu.freeInstance()
-        shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
 @dataclass
@@ -120,10 +153,64 @@ class Result:
     def __getitem__(self, k):
         return self.data[k]
 
-    def to_csv(self, path):
+    def to_csv(self, path, fmt="%.10g"):
+        """Write time and every recorded variable as CSV; the header names each column with its
+        SI unit, ``name [unit]`` (``time [s]``; ``[1]`` for dimensionless values and where the
+        unit is not known)."""
         names = list(self.data)
         arr = np.column_stack([self.time] + [self.data[n] for n in names])
-        np.savetxt(path, arr, delimiter=",", header=",".join(["time"] + names), comments="")
+        units = getattr(self, "units", {}) or {}
+        header = ["time [s]"] + [f"{n} [{units.get(n) or '1'}]" for n in names]
+        d = os.path.dirname(os.fspath(path))
+        if d:
+            os.makedirs(d, exist_ok=True)
+        np.savetxt(path, arr, delimiter=",", header=",".join(header), comments="", fmt=fmt)
+
+
+# --------------------------------------------------------------------------------------------
+# Progress bar (tqdm) for the masters
+# --------------------------------------------------------------------------------------------
+
+def progress_enabled(progress=None) -> bool:
+    """Whether a master shows its progress bar: `progress` True/False decides; None (the
+    default) means the environment variable CRANEFMU_PROGRESS (1/0) if set, else only when
+    standard error is a terminal (not in pytest logs or pipes)."""
+    if progress is not None:
+        return bool(progress)
+    env = os.environ.get("CRANEFMU_PROGRESS")
+    if env is not None:
+        return env.strip().lower() not in ("", "0", "false", "no", "off")
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _Progress:
+    """A tqdm bar over simulated time, updated when the master records a sample (at most a few
+    times per second). With progress=None it appears only for runs that last longer than 2 s
+    of wall time; progress=True shows it at once, False never."""
+
+    def __init__(self, stop_time: float, progress=None, desc: str = "co-simulation"):
+        self.bar = None
+        self.done = 0.0
+        if not progress_enabled(progress):
+            return
+        from tqdm import tqdm
+        self.bar = tqdm(total=float(stop_time), desc=desc, unit="s sim", unit_scale=False,
+                        delay=0.0 if progress else 2.0, mininterval=0.5, leave=True,
+                        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated "
+                                   "[{elapsed}<{remaining}]")
+
+    def __call__(self, t: float):
+        if self.bar is not None and t > self.done:
+            self.bar.update(t - self.done)
+            self.done = t
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 TLM_PORT_PREFIX = "tlm."  # src/components/tlm_interface.rs, PORT_PREFIX
@@ -159,7 +246,7 @@ def initial_value_connections(a: Slave, b: Slave):
 def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme: str = "gauss-seidel",
                mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
                record_every: float | None = None, stop_when=None, drive_input_fn=None, inputs_at=None,
-               record_names=None):
+               record_names=None, progress=None):
     """Run the pair from 0 to stop_time with communication step `step`.
 
     scheme:
@@ -179,6 +266,8 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     t = 0 and before every drive step with the values at the start of the step
     (`inputs_at` is the same, e.g. the seed-002 speed command that drops to 0 at t = 10 s).
     record_names: optional collection of output names to record (default: all outputs).
+    progress: True/False shows/hides a tqdm bar over simulated time; None (default): shown when
+    standard error is a terminal and the run lasts longer than 2 s (see `progress_enabled`).
     Calculated parameters of one FMU that are parameters of the other (same name) are copied
     during initialisation mode, before the outputs are exchanged.
     """
@@ -187,7 +276,7 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     if scheme in ITERATIVE_SCHEMES or scheme == "tlm":
         kw = dict(mech_params=mech_params, drive_params=drive_params, drive_inputs=drive_inputs,
                   record_every=record_every, stop_when=stop_when, drive_input_fn=drive_input_fn,
-                  record_names=record_names)
+                  record_names=record_names, progress=progress)
         if scheme == "tlm":
             return cosimulate_tlm(mech, drive, stop_time, step, **kw)
         return cosimulate_iterative(mech, drive, stop_time, step, implicit=(scheme == "iterative-implicit"), **kw)
@@ -203,7 +292,8 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
     # velocity), one more after it.
     _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
 
-    times, rows, record = _recorder(mech, drive, record_names)
+    prog = _Progress(stop_time, progress, scheme)
+    times, rows, record = _recorder(mech, drive, record_names, prog)
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))
     record(0.0)
@@ -262,11 +352,11 @@ def cosimulate(mech: Slave, drive: Slave, stop_time: float, step: float, scheme:
             record(t)
         if stop_when is not None and stop_when(rows[-1]):
             break
-    return _result(times, rows)
+    return _result(times, rows, progress=prog, units=_units(mech, drive))
 
 
 def simulate_single(slave: Slave, stop_time: float, step: float, params: dict | None = None,
-                    inputs: dict | None = None, record_every: float | None = None):
+                    inputs: dict | None = None, record_every: float | None = None, progress=None):
     """Run one FMU alone (e.g. the seed-002 mechanics under kinematic forcing)."""
     slave.fmu.setupExperiment(startTime=0.0, stopTime=stop_time * (1 + 1e-9) + step)
     if params:
@@ -279,6 +369,7 @@ def simulate_single(slave: Slave, stop_time: float, step: float, params: dict | 
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))
     times, rows = [0.0], [slave.get(names)]
+    prog = _Progress(stop_time, progress, slave.md.modelName)
     t = 0.0
     for k in range(n_steps):
         slave.fmu.doStep(t, step)
@@ -286,8 +377,12 @@ def simulate_single(slave: Slave, stop_time: float, step: float, params: dict | 
         if (k + 1) % every == 0 or k == n_steps - 1:
             times.append(t)
             rows.append(slave.get(names))
+            prog(t)
+    prog.close()
     data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
-    return Result(np.array(times), data)
+    res = Result(np.array(times), data)
+    res.units = {n: _unit_of(slave.vars[n]) for n in names}
+    return res
 
 
 # --------------------------------------------------------------------------------------------
@@ -317,7 +412,7 @@ def system_connections(slaves: dict):
 def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str = "gauss-seidel",
                       order=None, params: dict | None = None, inputs: dict | None = None,
                       input_fn=None, record_every: float | None = None, stop_when=None,
-                      start: str = "exchange"):
+                      start: str = "exchange", progress=None):
     """Co-simulate a system of FMUs coupled by variable name (see `system_connections`).
 
     slaves: {instance name: Slave}; order: instance names in Gauss-Seidel order (default: the
@@ -331,6 +426,7 @@ def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str =
     the other FMUs and the coupled outputs are exchanged (a few sweeps) in initialisation mode;
     "zero": nothing is exchanged and every connected input starts at 0 (the convention of
     fmpy.ssp.simulate_ssp's fixed-step Jacobi master, to compare with it exactly).
+    progress: as in `cosimulate` (a tqdm bar over simulated time).
     Returns a Result whose data are keyed "instance.variable" (outputs of every FMU), and also
     by the bare variable name where only one FMU has that output.
     """
@@ -399,6 +495,7 @@ def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str =
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))
     times, rows = [], []
+    prog = _Progress(stop_time, progress, scheme)
 
     def record(t):
         row = {}
@@ -409,6 +506,7 @@ def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str =
                     row[v] = x
         times.append(t)
         rows.append(row)
+        prog(t)
 
     record(0.0)
     t = 0.0
@@ -436,9 +534,14 @@ def cosimulate_system(slaves: dict, stop_time: float, step: float, scheme: str =
             record(t)
         if stop_when is not None and stop_when(rows[-1]):
             break
+    prog.close()
     data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
     res = Result(np.array(times), data)
     res.connections = con
+    res.units = {}
+    for n in names:
+        for v in rec[n]:
+            res.units[n + "." + v] = res.units[v] = _unit_of(slaves[n].vars[v])
     return res
 
 
@@ -520,7 +623,25 @@ def _start_pair(mech: Slave, drive: Slave, stop_time, step, mech_params, drive_p
     exchange()
 
 
-def _recorder(mech: Slave, drive: Slave, record_names=None):
+def _units(mech: Slave, drive: Slave) -> dict:
+    """SI unit of every variable a pair master records (keys as in _recorder: a drive output
+    whose name the mechanics also records is "drive.<name>")."""
+    out = {n: _unit_of(v) for n, v in mech.vars.items()}
+    for n, v in drive.vars.items():
+        out.setdefault(n, _unit_of(v))
+        out["drive." + n] = _unit_of(v)
+    return out
+
+
+def _unit_of(v) -> str:
+    """The SI unit of an fmpy ModelVariable (its own unit, else its type's), "" if none."""
+    u = getattr(v, "unit", None)
+    if not u and getattr(v, "declaredType", None) is not None:
+        u = getattr(v.declaredType, "unit", None)
+    return u or ""
+
+
+def _recorder(mech: Slave, drive: Slave, record_names=None, progress=None):
     rec_names_m = [n for n in mech.outputs if record_names is None or n in record_names]
     rec_names_d = [n for n in drive.outputs if drive.vars[n].type == "Real" and (record_names is None or n in record_names)]
     times, rows = [], []
@@ -530,11 +651,15 @@ def _recorder(mech: Slave, drive: Slave, record_names=None):
         row.update({("drive." + n if n in row else n): x for n, x in drive.get(rec_names_d).items()})
         times.append(t)
         rows.append(row)
+        if progress is not None:
+            progress(t)
 
     return times, rows, record
 
 
-def _result(times, rows, **extra):
+def _result(times, rows, progress=None, **extra):
+    if progress is not None:
+        progress.close()
     data = {n: np.array([r[n] for r in rows]) for n in rows[0]}
     res = Result(np.array(times), data)
     for k, v in extra.items():
@@ -546,7 +671,7 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
                          tol: float = 1e-5, max_iter: int = 8, mech_params: dict | None = None,
                          drive_params: dict | None = None, drive_inputs: dict | None = None,
                          record_every: float | None = None, stop_when=None, drive_input_fn=None,
-                         record_names=None):
+                         record_names=None, progress=None):
     """Iterative (repeat-until-converged) master step with rollback (fmi2GetFMUstate /
     fmi2SetFMUstate) for the seed-003 pair.
 
@@ -586,7 +711,8 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
         drive.set_by_name(mech.get(m2d))
 
     _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange)
-    times, rows, record = _recorder(mech, drive, record_names)
+    prog = _Progress(stop_time, progress, "implicit" if implicit else "iterative")
+    times, rows, record = _recorder(mech, drive, record_names, prog)
     record(0.0)
     rb_m, rb_d = _Rollback(mech), _Rollback(drive)
     n_steps = int(round(stop_time / step))
@@ -651,13 +777,14 @@ def cosimulate_iterative(mech: Slave, drive: Slave, stop_time: float, step: floa
     finally:
         rb_m.free()
         rb_d.free()
-    return _result(times, rows, iterations=np.array(iterations), unconverged=unconverged, slope=slope)
+    return _result(times, rows, progress=prog, units=_units(mech, drive), iterations=np.array(iterations),
+                   unconverged=unconverged, slope=slope)
 
 
 def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, impedance: float = 3e6,
                    mech_params: dict | None = None, drive_params: dict | None = None, drive_inputs: dict | None = None,
                    record_every: float | None = None, stop_when=None, drive_input_fn=None,
-                   record_names=None):
+                   record_names=None, progress=None):
     """TLM (bilateral delay line) coupling of the seed-003 pair, Hopsan MechanicInterfaceTLM style
     (equations and signs: src/components/tlm_interface.rs).
 
@@ -683,7 +810,8 @@ def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, imp
         drive.set_by_name(mech.get(motion))
 
     _start_pair(mech, drive, stop_time, step, mech_params, drive_params, drive_inputs, drive_input_fn, exchange, tlm=True)
-    times, rows, record = _recorder(mech, drive, record_names)
+    prog = _Progress(stop_time, progress, "tlm")
+    times, rows, record = _recorder(mech, drive, record_names, prog)
     record(0.0)
     n_steps = int(round(stop_time / step))
     every = max(1, int(round((record_every or step) / step)))
@@ -713,4 +841,4 @@ def cosimulate_tlm(mech: Slave, drive: Slave, stop_time: float, step: float, imp
             record(t)
         if stop_when is not None and stop_when(rows[-1]):
             break
-    return _result(times, rows, impedance=impedance)
+    return _result(times, rows, progress=prog, units=_units(mech, drive), impedance=impedance)

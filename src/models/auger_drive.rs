@@ -164,9 +164,10 @@ pub static INFO: ModelInfo = ModelInfo {
     description: "Seed 003 auger driller: hydraulic luffing drive (fixed pump, unloading valve, 4/3 directional valve, check and counterbalance valves, pipes 1-6, cylinder chambers); inputs piston motion, boom angle and valve command, output cylinder force",
     source: "seed 003 (Dynamic analysis of auger driller during luffing motion by bond graph), Section 3, eq. 16-23, Table 1",
     variables: VARIABLES,
-    experiment: Experiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: 1e-6 },
+    experiment: Experiment { start_time: 0.0, stop_time: 300.0, step_size: 1e-3, tolerance: 1e-6 }, // seed 003: the 0 -> 90 deg luffing and the hold after closing
     create: |v| Ok(Box::new(AugerDrive::new(v)?)),
-    equations_html: "<p>States p1..p6 (gauge). p<sub>i</sub>' = &beta;<sub>eff</sub>(p<sub>i</sub>)/V<sub>i</sub> (&Sigma;Q<sub>in</sub> &minus; V<sub>i</sub>') (eq. 16&ndash;23).</p>\
+    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): piston blocked (velocity 0), boom at 0&deg;, valve.command = 1: the valve opens over 2 s and the pump fills the cap chamber up to the unloading setting (&asymp;25 MPa, force &asymp;640 kN); nothing moves. The luffing needs the mechanics FMU.</p>\
+<p>States p1..p6 (gauge). p<sub>i</sub>' = &beta;<sub>eff</sub>(p<sub>i</sub>)/V<sub>i</sub> (&Sigma;Q<sub>in</sub> &minus; V<sub>i</sub>') (eq. 16&ndash;23).</p>\
 <ul><li>pipe 1: Q = &omega;D<sub>p</sub> &minus; p1/R<sub>lk</sub> &minus; max(0, p1 &minus; p<sub>set</sub>)/R<sub>rl</sub> &minus; Q<sub>vi</sub> (eq. 16)</li>\
 <li>pipe 2: Q<sub>vi</sub> &minus; Q<sub>cv</sub> (eq. 17); pipe 3 + cap chamber: Q<sub>cv</sub> &minus; A<sub>pis</sub>v (eq. 18)</li>\
 <li>F = p3 A<sub>pis</sub> &minus; p4 A<sub>ann</sub> &minus; r<sub>f</sub> v (eq. 19)</li>\

@@ -131,9 +131,10 @@ pub static INFO: ModelInfo = ModelInfo {
     description: "Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with cross-port relief valves and internal leakage; inputs piston motion and boom angles, output cylinder force",
     source: "seed 000 (Dynamic responses of hydraulic crane during luffing motion), Section 3.3, eqs. 19-27; parameters from shared/seed-models.md section 1",
     variables: VARIABLES,
-    experiment: Experiment { start_time: 0.0, stop_time: 60.0, step_size: 1e-3, tolerance: 1e-6 },
+    experiment: Experiment { start_time: 0.0, stop_time: 80.5, step_size: 1e-3, tolerance: 1e-6 }, // seed 000: the 10 -> 60 deg luff (0.8 deg/s from 1 s) and 15 s of hold
     create: |v| Ok(Box::new(CraneDrive::new(v)?)),
-    equations_html: "<p>States p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, u<sub>v</sub>, &xi;.</p>\
+    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): boom held at its start angle 10&deg; with boom.desired_angle equal to it: the PI controller holds, the chambers keep the static holding force (&asymp;1.1 MN); nothing moves. The luff needs the mechanics FMU and a desired-angle profile.</p>\
+<p>States p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, u<sub>v</sub>, &xi;.</p>\
 <ul><li>PI (eq. 21-22): x<sub>d</sub> = w &minus; &theta;, &xi;' = x<sub>d</sub> (conditional anti-windup), v<sub>y</sub> = K<sub>p</sub>(x<sub>d</sub> + &xi;/T<sub>p</sub>), limited to &plusmn;x<sub>v,max</sub></li>\
 <li>spool (eq. 23): x<sub>v</sub>' = u<sub>v</sub>, u<sub>v</sub>' = &omega;<sub>v</sub>&sup2;(v<sub>y</sub> &minus; x<sub>v</sub>) &minus; 2&zeta;<sub>v</sub>&omega;<sub>v</sub>u<sub>v</sub></li>\
 <li>valve (eq. 19-20): x<sub>v</sub> &ge; 0: Q<sub>a</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>s</sub> &minus; p<sub>a</sub>), Q<sub>b</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>b</sub> &minus; p<sub>T</sub>); x<sub>v</sub> &lt; 0: Q<sub>a</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>a</sub> &minus; p<sub>T</sub>), Q<sub>b</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>s</sub> &minus; p<sub>b</sub>)</li>\
