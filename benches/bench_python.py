@@ -12,9 +12,10 @@
 (c) the real-time factor of the seed-003 two-FMU co-simulation through
     python/cranemaster.py ``cosimulate`` (Gauss-Seidel) at 1 ms and 10 ms, 0-30 s.
 
-Writes docs/benchmarks_python.md and prints the tables.
+Writes results/benchmarks_python.md (docs/benchmarks_python.md with --write-docs) and prints
+the tables.
 
-    python3 benches/bench_python.py [--quick]
+    python3 benches/bench_python.py [--quick] [--write-docs]
 """
 
 from __future__ import annotations
@@ -336,9 +337,13 @@ def fmt_tables(a, b, c):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="fewer repeats and steps")
-    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "benchmarks_python.md"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "benchmarks_python.md"),
+                    help="where the details go (default results/; docs/benchmarks_python.md with --write-docs)")
+    ap.add_argument("--write-docs", action="store_true", help="write docs/benchmarks_python.md (a committed file)")
     ap.add_argument("--summary", help="also write key/value lines for the Rust bench (bin bench)")
     args = ap.parse_args()
+    if args.write_docs:
+        args.out = os.path.join(ROOT, "docs", "benchmarks_python.md")
     t_start = time.perf_counter()
     print("(a) SciPy vs reference ...", flush=True)
     a = part_a(args.quick)
@@ -367,6 +372,7 @@ def main():
         "",
     ]
     text = "\n".join(head) + tables
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, "w") as f:
         f.write(text)
     print()

@@ -1,5 +1,5 @@
-//! `cargo run --release --bin bench [-- --quick] [--no-python]`: the benchmark table
-//! (docs/benchmarks.md).
+//! `cargo run --release --bin bench [-- --quick] [--no-python] [--write-docs]`: the benchmark
+//! table, written to results/benchmarks.md (docs/benchmarks.md with `--write-docs`).
 //!
 //! Every figure is a ratio or a cost measured in this one run on the same machine:
 //! 1. µs per fmi2DoStep at 1 ms of every FMU in dist/ against the pass-through FMU, through the
@@ -15,7 +15,7 @@
 //! and the issue's targets, met or not, from these figures.
 //! The fmpy and SciPy figures come from `python3 benches/bench_python.py --summary FILE`, run
 //! by this binary in the same run (skip with `--no-python`); it also writes
-//! docs/benchmarks_python.md with the details.
+//! results/benchmarks_python.md (docs/ with `--write-docs`) with the details.
 
 use crane_fmu::alloc_count::{allocations_per_step, CountingAllocator};
 use crane_fmu::master::{Pair, Unit};
@@ -24,6 +24,18 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::time::Instant;
+
+#[path = "common/args.rs"]
+mod args;
+
+const USAGE: &str = "usage: cargo run --release --bin bench [-- [--quick] [--no-python] [--write-docs]]
+Benchmarks the FMUs in dist/ (build them first: cargo run --release --bin package):
+per-doStep cost against the pass-through FMU, real-time factors, SciPy vs the monolithic
+reference, element scaling, allocations and memory. Prints the table and writes
+results/benchmarks.md and results/benchmarks_python.md.
+  --quick       fewer steps and repeats (a smoke run; writes nothing)
+  --no-python   skip benches/bench_python.py (the fmpy and SciPy columns)
+  --write-docs  write docs/benchmarks.md and docs/benchmarks_python.md instead (committed files)";
 
 /// Counting allocator (part 5): sees the allocations of the FMUs run in-process.
 #[global_allocator]
@@ -42,12 +54,14 @@ struct PySummary {
     scipy: Vec<(String, [f64; 4])>,
 }
 
-fn run_python(quick: bool) -> Option<PySummary> {
+fn run_python(quick: bool, out_dir: &str) -> Option<PySummary> {
     let path = std::env::temp_dir().join(format!("bench_python_summary_{}.txt", std::process::id()));
     let mut cmd = std::process::Command::new("python3");
     cmd.arg("benches/bench_python.py").arg("--summary").arg(&path);
     if quick {
         cmd.arg("--quick").arg("--out").arg(std::env::temp_dir().join("benchmarks_python_quick.md"));
+    } else {
+        cmd.arg("--out").arg(format!("{}/benchmarks_python.md", out_dir)); // docs/ only with --write-docs
     }
     eprintln!("running python3 benches/bench_python.py (fmpy and SciPy figures) ...");
     match cmd.status() {
@@ -157,8 +171,10 @@ fn rss_kb() -> f64 {
 }
 
 fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
-    let no_python = std::env::args().any(|a| a == "--no-python");
+    let cli = args::parse(USAGE, &["--quick", "--no-python", "--write-docs"], &[], 0);
+    let quick = cli.flag("--quick");
+    let no_python = cli.flag("--no-python");
+    let out_dir = if cli.flag("--write-docs") { "docs" } else { "results" };
     let scale = if quick { 0.1 } else { 1.0 };
     let wall_total = Instant::now();
     let mut md = String::new();
@@ -248,7 +264,7 @@ fn main() {
     }
 
     // fmpy and SciPy (same run)
-    let py = if no_python { None } else { run_python(quick) };
+    let py = if no_python { None } else { run_python(quick, out_dir) };
     let py_ref = py.as_ref();
 
     writeln!(md, "## 1. Cost per fmi2DoStep at 1 ms\n\nEach FMU alone, stepped at 1 ms with plausible constant inputs. Native: after warm-up steps, {} blocks per FMU, each block timing the PassThrough FMU right before the FMU; cost = median over the blocks, ratio = median of the per-block ratios (PassThrough row: median of all its blocks). fmpy: `FMU2Slave.doStep` with the same inputs, PassThrough measured interleaved, median. Ratio = cost / PassThrough's in the same master.\n\n| FMU | native µs per doStep | native ratio | fmpy µs per doStep | fmpy ratio |\n|---|---:|---:|---:|---:|", BLOCKS).unwrap();
@@ -336,9 +352,10 @@ fn main() {
 
     print!("{}", md);
     if !quick {
-        std::fs::create_dir_all("docs").unwrap();
-        std::fs::write("docs/benchmarks.md", &md).unwrap();
-        eprintln!("wrote docs/benchmarks.md");
+        let path = format!("{}/benchmarks.md", out_dir);
+        std::fs::create_dir_all(out_dir).unwrap();
+        std::fs::write(&path, &md).unwrap();
+        eprintln!("wrote {}", path);
     }
 }
 

@@ -6,17 +6,24 @@
 use crane_fmu::master::Pair;
 use std::io::Write;
 
+#[path = "common/args.rs"]
+mod args;
+
+const USAGE: &str = "usage: cargo run --release --bin native_master -- MECHANICS.fmu DRIVE.fmu [--stop 10] [--step 1e-3] [--jacobi] [--csv FILE]
+Co-simulates a mechanics/drive FMU pair through the fmi crate's import API (Gauss-Seidel,
+mechanics first; --jacobi: both from the last values) and prints the final boom angle, the peak
+cap pressure and the cost per communication step. --csv writes a few outputs every 0.01 s.";
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let arg = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
-    let fmus: Vec<&String> = args.iter().skip(1).filter(|a| a.ends_with(".fmu")).collect();
-    if fmus.len() != 2 {
-        eprintln!("usage: native_master MECHANICS.fmu DRIVE.fmu [--stop S] [--step H] [--jacobi] [--csv FILE]");
-        std::process::exit(2);
+    let cli = args::parse(USAGE, &["--jacobi"], &["--stop", "--step", "--csv"], 2);
+    if cli.positional.len() != 2 || !cli.positional.iter().all(|f| f.ends_with(".fmu")) {
+        cli.fail("give the mechanics and the drive FMU");
     }
-    let stop: f64 = arg("--stop").map(|s| s.parse().unwrap()).unwrap_or(10.0);
-    let h: f64 = arg("--step").map(|s| s.parse().unwrap()).unwrap_or(1e-3);
-    let jacobi = args.iter().any(|a| a == "--jacobi");
+    let fmus: Vec<&String> = cli.positional.iter().collect();
+    let arg = |k: &str| cli.value(k).map(|s| s.to_string());
+    let stop: f64 = cli.num("--stop", 10.0);
+    let h: f64 = cli.num("--step", 1e-3);
+    let jacobi = cli.flag("--jacobi");
     let mut p = Pair::load(fmus[0], fmus[1]).unwrap_or_else(|e| panic!("{}", e));
     p.initialize();
     let wanted = ["boom.angle", "cylinder.cap_pressure", "cylinder.rod_pressure", "jointA.force", "cylinder.force"];

@@ -13,9 +13,19 @@
 use crane_fmu::master::{Pair, Unit};
 use fmi::fmi2::instance::{CoSimulation, Common};
 
+#[path = "common/args.rs"]
+mod args;
+
+const USAGE: &str = "usage: profile pair MECH.fmu DRIVE.fmu STOP STEP | reference STOP RTOL | single FMU.fmu N [hold] | model NAME N [vr=value ...]
+Fixed workloads for valgrind --tool=callgrind; build with line tables:
+  cargo build --profile profiling --bin profile
+  valgrind --tool=callgrind target/profiling/profile pair dist/AugerLuffingMechanics.fmu dist/AugerLuffingDrive.fmu 2 1e-3";
+
 fn main() {
-    let a: Vec<String> = std::env::args().collect();
-    let num = |i: usize| -> f64 { a[i].parse().expect("number") };
+    let cli = args::parse(USAGE, &[], &[], 64);
+    // a[0] is the program, as in std::env::args()
+    let a: Vec<String> = std::iter::once(String::from("profile")).chain(cli.positional.iter().cloned()).collect();
+    let num = |i: usize| -> f64 { cli.pos_num(i - 1, "number") };
     match a.get(1).map(|s| s.as_str()) {
         Some("pair") => {
             let mut p = Pair::load(&a[2], &a[3]).unwrap();
@@ -68,9 +78,6 @@ fn main() {
             }
             println!("{} model steps", n);
         }
-        _ => {
-            eprintln!("usage: profile pair MECH.fmu DRIVE.fmu STOP STEP | reference STOP RTOL | single FMU.fmu N [hold] | model NAME N [vr=value ...]");
-            std::process::exit(2);
-        }
+        _ => cli.fail("give a workload"),
     }
 }

@@ -8,30 +8,19 @@ use crane_fmu::reference::seed003_reference_default;
 use std::path::PathBuf;
 use std::time::Instant;
 
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).cloned()
-}
+#[path = "common/args.rs"]
+mod args;
 
-fn num(args: &[String], name: &str, default: f64) -> f64 {
-    match arg(args, name) {
-        None => default,
-        Some(s) => s.parse().unwrap_or_else(|_| {
-            eprintln!("error: {} needs a number, got {:?}", name, s);
-            std::process::exit(2)
-        }),
-    }
-}
+const USAGE: &str = "usage: cargo run --release --bin reference -- [--stop 300] [--dt 0.01] [--rtol 1e-9] [--out results/seed003_reference.csv]
+The seed-003 monolithic reference (one integrator over the mechanics and the drive): writes the
+CSV (every --dt seconds) and prints the latch time, peak cap pressure and joint-A force.";
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        println!("usage: reference [--stop 300] [--dt 0.01] [--rtol 1e-9] [--out results/seed003_reference.csv]");
-        return;
-    }
-    let stop = num(&args, "--stop", 300.0);
-    let dt = num(&args, "--dt", 0.01);
-    let rtol = num(&args, "--rtol", 1e-9);
-    let out = PathBuf::from(arg(&args, "--out").unwrap_or_else(|| "results/seed003_reference.csv".into()));
+    let a = args::parse(USAGE, &[], &["--stop", "--dt", "--rtol", "--out"], 0);
+    let stop = a.num("--stop", 300.0);
+    let dt = a.num("--dt", 0.01);
+    let rtol = a.num("--rtol", 1e-9);
+    let out = PathBuf::from(a.value("--out").unwrap_or("results/seed003_reference.csv"));
     if !(stop > 0.0 && dt > 0.0 && rtol > 0.0) {
         eprintln!("error: --stop, --dt and --rtol must be positive");
         std::process::exit(2);
