@@ -1,6 +1,19 @@
 #!/usr/bin/env bash
-# Build both seed-003 FMUs and co-simulate the auger-driller luffing scenario through them.
-# Writes dist/*.fmu, results/seed003.csv, docs/seed003_luffing.png and docs/seed003_results.md.
+# Build the FMUs and co-simulate the seed-003 auger-driller luffing scenario through them.
+# Writes dist/*.fmu and, into results/ (not committed), seed003.csv, seed003_luffing.png and
+# seed003_results.md; with --write-docs the plot and the table go to docs/ instead.
+case "${1:-}" in
+    -h|--help)
+        cat <<'USAGE'
+usage: ./run-demo.sh [--write-docs] [options of scripts/demo_seed003.py]
+Installs what is missing (see README, "What the setup installs"), builds dist/*.fmu
+(cargo run --release --bin package) and co-simulates the seed-003 luffing (300 s, Gauss-Seidel,
+1 ms) through the two FMUs. Writes results/seed003.csv, results/seed003_luffing.png and
+results/seed003_results.md; --write-docs writes the plot and the table to docs/ (committed files).
+Options of the demo script: python3 scripts/demo_seed003.py --help
+USAGE
+        exit 0 ;;
+esac
 source "$(dirname "$0")/scripts/setup.sh"
 echo "== building and packaging the FMUs"
 cargo run --release --bin package

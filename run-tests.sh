@@ -1,5 +1,15 @@
 #!/usr/bin/env bash
 # All tests: Rust unit and integration tests, then the FMUs through fmpy (pytest).
+case "${1:-}" in
+    -h|--help)
+        cat <<'USAGE'
+usage: ./run-tests.sh [pytest options, e.g. -k docs_blocks]
+Installs what is missing (see README, "What the setup installs"), then runs
+cargo test --release, builds dist/*.fmu and dist/*.ssp, and runs pytest tests/python
+(the extra arguments go to pytest). Writes only ignored folders (target/, dist/, results/).
+USAGE
+        exit 0 ;;
+esac
 source "$(dirname "$0")/scripts/setup.sh"
 echo "== cargo test"
 cargo test --release

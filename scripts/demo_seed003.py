@@ -2,13 +2,15 @@
 """Seed-003 demo: the auger driller's luffing from horizontal to vertical through the two FMUs.
 
 Co-simulates dist/AugerLuffingMechanics.fmu and dist/AugerLuffingDrive.fmu with the Python
-master (python/cranemaster.py: Gauss-Seidel, 1 ms, 300 s) and writes
+master (cranefmu.master: Gauss-Seidel, 1 ms, 300 s) and writes, into results/ (not committed):
 
-* results/seed003.csv         every output of both FMUs every 0.01 s (SI units)
-* docs/seed003_luffing.png    boom angle; cap and rod pressures; joint-A force
-* docs/seed003_results.md     key results next to the paper's values (also printed)
+* results/seed003.csv          every output of both FMUs every 0.01 s, headers "name [SI unit]"
+* results/seed003_luffing.png  boom angle; cap and rod pressures; joint-A force
+* results/seed003_results.md   key results next to the paper's values (also printed)
 
-Build the FMUs first: cargo run --release --bin package (run-demo.sh does both).
+With --write-docs the plot and the table go to docs/ instead (the committed
+docs/seed003_luffing.png and docs/seed003_results.md). Build the FMUs first:
+cargo run --release --bin package (run-demo.sh does both).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "python"))
 
-import cranemaster  # noqa: E402
+from cranefmu import master as cranemaster  # noqa: E402
 
 MECH_PARAMS = ["boom.mass", "boom.cg_x", "boom.cg_y", "gravity", "geometry.r1", "geometry.r3", "geometry.r4", "geometry.r2"]
 DRIVE_PARAMS = ["valve.open_time", "unloading_valve.set_pressure", "cylinder.piston_diameter", "cylinder.rod_diameter", "valve.close_angle",
@@ -39,16 +41,13 @@ PAPER = {
 }
 
 
-def run(stop_time=300.0, step=1e-3, record_every=0.01):
+def run(stop_time=300.0, step=1e-3, record_every=0.01, progress=None):
     """One coupled run; returns (Result, mechanics parameters, drive parameters)."""
-    mech = cranemaster.Slave(cranemaster.fmu_path("AugerLuffingMechanics"))
-    drive = cranemaster.Slave(cranemaster.fmu_path("AugerLuffingDrive"))
-    try:
-        res = cranemaster.cosimulate(mech, drive, stop_time, step, scheme="gauss-seidel", record_every=record_every)
+    with cranemaster.Slave(cranemaster.fmu_path("AugerLuffingMechanics")) as mech, \
+            cranemaster.Slave(cranemaster.fmu_path("AugerLuffingDrive")) as drive:
+        res = cranemaster.cosimulate(mech, drive, stop_time, step, scheme="gauss-seidel", record_every=record_every,
+                                     progress=progress)
         mp, dp = mech.get(MECH_PARAMS), drive.get(DRIVE_PARAMS)
-    finally:
-        mech.free()
-        drive.free()
     return res, mp, dp
 
 
@@ -150,7 +149,7 @@ def markdown(s: dict, wall: float | None = None, step: float = 1e-3, stop: float
         "# Seed 003: auger-driller luffing through the two FMUs",
         "",
         f"`scripts/demo_seed003.py`: AugerLuffingMechanics.fmu + AugerLuffingDrive.fmu, Gauss-Seidel, "
-        f"{step * 1e3:g} ms communication step, {stop:g} s" + (f" ({wall:.0f} s wall time)." if wall else "."),
+        f"{step * 1e3:g} ms communication step, {stop:g} s.",
         "Paper values: seed 003, Sec. 5-6 and Figs. 13-17 (nominal read from the figures; the ±10 % column is the range of "
         "the r1, r3, r4 variation studies).",
         "",
@@ -176,7 +175,7 @@ def markdown(s: dict, wall: float | None = None, step: float = 1e-3, stop: float
         "back-pressure of the counterbalance and directional valves.",
         "* The joint-A force at lift-off is the static value: the model's joints are ideal and its centre of gravity "
         "was calibrated to the cap pressure; the paper's 425–598 kN are not reached with M = 9.5 t at that CG (the "
-        "seed notes' static estimate is 282 kN, /work/shared/seed-models.md section 4). The paper's values must include "
+        "static hand value is 282 kN). The paper's values must include "
         "start-up dynamics of its compliant joints, or a mass and CG that its Table 1 does not give.",
         "* After closing, the over-centre boom hangs on the rod side, held by the counterbalance valve; with the valve "
         "closing over valve.close_time (0.5 s, assumed: the seed notes the real valve's operation delay) the cap side "
@@ -190,10 +189,8 @@ def markdown(s: dict, wall: float | None = None, step: float = 1e-3, stop: float
 
 
 def write_csv(res, path: str):
-    names = list(res.data)
-    arr = np.column_stack([res.time] + [res.data[n] for n in names])
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    np.savetxt(path, arr, delimiter=",", header=",".join(["time"] + names), comments="", fmt="%.10g")
+    """Every recorded output, the header naming each column with its SI unit: "boom.angle [rad]"."""
+    res.to_csv(path, fmt="%.10g")
 
 
 def plot(res, s: dict, path: str):
@@ -239,21 +236,29 @@ def write_all(res, s: dict, results_dir: str, docs_dir: str, wall=None, step=1e-
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--stop-time", type=float, default=300.0)
     ap.add_argument("--step", type=float, default=1e-3)
     ap.add_argument("--record-every", type=float, default=0.01)
-    ap.add_argument("--results-dir", default=os.path.join(ROOT, "results"))
-    ap.add_argument("--docs-dir", default=os.path.join(ROOT, "docs"))
+    ap.add_argument("--results-dir", default=os.path.join(ROOT, "results"), help="CSV (and, by default, plot and table)")
+    ap.add_argument("--write-docs", action="store_true",
+                    help="write the plot and the table to docs/ (the committed docs/seed003_luffing.png and docs/seed003_results.md)")
+    ap.add_argument("--docs-dir", default=None, help="where the plot and the table go (default: --results-dir, or docs/ with --write-docs)")
+    ap.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show the progress bar")
+    ap.add_argument("--no-progress", dest="progress", action="store_false", help="never show it (default: on a terminal)")
     a = ap.parse_args(argv)
+    if a.docs_dir is None:
+        a.docs_dir = os.path.join(ROOT, "docs") if a.write_docs else a.results_dir
     for n in ("AugerLuffingMechanics", "AugerLuffingDrive"):
         if not os.path.exists(cranemaster.fmu_path(n)):
             sys.exit(f"{cranemaster.fmu_path(n)} missing: run `cargo run --release --bin package` first")
+    print(f"co-simulating {a.stop_time:g} s of luffing at a {a.step * 1e3:g} ms step (Gauss-Seidel) ...", flush=True)
     t0 = time.time()
-    res, mp, dp = run(a.stop_time, a.step, a.record_every)
+    res, mp, dp = run(a.stop_time, a.step, a.record_every, progress=a.progress)
     wall = time.time() - t0
+    print(f"  done in {wall:.0f} s wall time; the first second again at every step (lift-off) ...", flush=True)
     # The lift-off lies between two 0.01 s samples: the first second again, at every step.
-    startup, _, _ = run(min(1.0, a.stop_time), a.step, None)
+    startup, _, _ = run(min(1.0, a.stop_time), a.step, None, progress=a.progress)
     s = summarize(res, mp, dp, startup)
     paths = write_all(res, s, a.results_dir, a.docs_dir, wall, a.step, a.stop_time)
     print(table(s))

@@ -245,7 +245,9 @@ def test_demo_summary_and_outputs(nominal, startup, tmp_path):
     with open(paths["csv"]) as f:
         header = f.readline().strip().split(",")
         n_rows = sum(1 for _ in f)
-    assert header[0] == "time" and "cylinder.cap_pressure" in header and "jointA.force" in header
+    # every column names its SI unit (the variable's unit in the XML)
+    assert header[0] == "time [s]" and "cylinder.cap_pressure [Pa]" in header and "jointA.force [N]" in header
+    assert "boom.angle [rad]" in header and "valve.opening [1]" in header
     assert n_rows == sc.t.size
     with open(paths["png"], "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
