@@ -9,7 +9,9 @@ Runs the seed's Section 6 scenarios and writes
   docs/seed002_fig7_speed.png, _fig8_tip.png, _fig10_speed_sweep.png, _fig11_torque.png,
   docs/seed002_fig12_pressures.png, _convergence.png, _presets.png
 
-Usage: python3 scripts/demo_seed002.py [--quick]   (--quick: fewer sweep points and elements)
+The docs/ files go to results/ unless --write-docs is given.
+
+Usage: python3 scripts/demo_seed002.py [--quick] [--write-docs]   (--quick: fewer sweep points and elements)
 """
 
 import math
@@ -19,6 +21,8 @@ import sys
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# plots and the results page: results/ (not committed); docs/ with --write-docs
+DOCS_OUT = os.path.join(ROOT, "results")
 sys.path.insert(0, os.path.join(ROOT, "python"))
 import cranemaster as cm  # noqa: E402
 
@@ -112,9 +116,18 @@ def summary(name, r, w):
 
 
 def main():
-    quick = "--quick" in sys.argv
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="fewer sweep points and elements")
+    ap.add_argument("--write-docs", action="store_true",
+                    help="write the plots and the results page to docs/ (committed files) instead of results/")
+    args = ap.parse_args()
+    global DOCS_OUT
+    DOCS_OUT = os.path.join(ROOT, "docs" if args.write_docs else "results")
+    quick = args.quick
     os.makedirs(os.path.join(ROOT, "results"), exist_ok=True)
-    os.makedirs(os.path.join(ROOT, "docs"), exist_ok=True)
+    os.makedirs(os.path.join(DOCS_OUT), exist_ok=True)
     if not all(os.path.exists(cm.fmu_path(n)) for n in (MECH, DRIVE)):
         sys.exit("build the FMUs first: cargo run --release --bin package")
     w = 0.5 * RPM
@@ -237,7 +250,7 @@ def main():
            % (static_geo["boom.axial_force_foot"] / 1e3, static_geo["boom.lateral_frequency"], dict(statics)[8]["boom.lateral_frequency"],
               sum_geo["max_tip_mm"], sum_geo["t_max_tip_s"], by["rotary 1"]["max_tip_mm"], sum_geo["max_tip_accel_mm"],
               sum_geo["max_tip_brake_mm"], sum_geo["t95_s"], sum_geo["t_stop5_s"]), ""]
-    with open(os.path.join(ROOT, "docs", "seed002_results.md"), "w") as f:
+    with open(os.path.join(DOCS_OUT, "seed002_results.md"), "w") as f:
         f.write("\n".join(md))
     print("\n".join(md))
 
@@ -254,7 +267,7 @@ def main():
         plt.grid(True, alpha=0.3)
         plt.legend(fontsize=8)
         plt.tight_layout()
-        plt.savefig(os.path.join(ROOT, "docs", "seed002_%s.png" % name), dpi=110)
+        plt.savefig(os.path.join(DOCS_OUT, "seed002_%s.png" % name), dpi=110)
         plt.close()
 
     rot = [(n, runs[n], None) for n in ROTARY]
@@ -272,18 +285,18 @@ def main():
     plt.axhline(50, color="k", lw=0.5)
     plt.xlabel("time [s]"); plt.ylabel("pressure [bar]"); plt.title("Regulator chamber pressures pa, pb (seed Fig. 12)")
     plt.grid(True, alpha=0.3); plt.legend(fontsize=8); plt.tight_layout()
-    plt.savefig(os.path.join(ROOT, "docs", "seed002_fig12_pressures.png"), dpi=110); plt.close()
+    plt.savefig(os.path.join(DOCS_OUT, "seed002_fig12_pressures.png"), dpi=110); plt.close()
     plt.figure(figsize=(6, 4))
     plt.plot([s for s, _ in sweep], [x for _, x in sweep], "o-", label="rotary 1 gains")
     plt.plot([0, 0.5], np.polyval(fit, [0, 0.5]), ":", label="linear fit")
     plt.xlabel("commanded slewing speed [rpm]"); plt.ylabel("peak tip displacement [mm]")
     plt.title("Peak tip displacement vs speed (seed Fig. 10)"); plt.grid(True, alpha=0.3); plt.legend(); plt.tight_layout()
-    plt.savefig(os.path.join(ROOT, "docs", "seed002_fig10_speed_sweep.png"), dpi=110); plt.close()
+    plt.savefig(os.path.join(DOCS_OUT, "seed002_fig10_speed_sweep.png"), dpi=110); plt.close()
     plt.figure(figsize=(6, 4))
     plt.plot([n for n, _ in conv], [x for _, x in conv], "o-")
     plt.xscale("log", base=2); plt.xlabel("boom elements"); plt.ylabel("peak tip displacement [mm]")
     plt.title("Element-count convergence (rotary 1)"); plt.grid(True, alpha=0.3); plt.tight_layout()
-    plt.savefig(os.path.join(ROOT, "docs", "seed002_convergence.png"), dpi=110); plt.close()
+    plt.savefig(os.path.join(DOCS_OUT, "seed002_convergence.png"), dpi=110); plt.close()
     fig("presets", "Slewing speed: presets and readings", "speed [rpm]", [(n, runs[n], "slewing.speed") for n in variants], scale=1 / RPM)
 
 

@@ -272,13 +272,20 @@ def triangle_argument():
 
 
 if __name__ == "__main__":
-    quick = "--quick" in sys.argv
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="fewer optimiser iterations")
+    ap.add_argument("--report", action="store_true", help="print the stored fits only (no fitting)")
+    ap.add_argument("--restart", action="store_true", help="start from results/seed001_fit.npy")
+    args = ap.parse_args()
+    quick = args.quick
     triangle_argument()
     report("placeholder", PLACEHOLDER, True)
-    if "--report" in sys.argv:  # print the stored fits only
+    if args.report:  # print the stored fits only
         p_all, p_no3 = FIT_ALL, FIT_NO_S3
     else:
-        start = np.load("results/seed001_fit.npy") if "--restart" in sys.argv else np.vstack([PLACEHOLDER, PLACEHOLDER])
+        start = np.load("results/seed001_fit.npy") if args.restart else np.vstack([PLACEHOLDER, PLACEHOLDER])
         p_all = fit(True, quick, x0=np.clip(start[0], *np.array(BOUNDS).T))
         p_no3 = fit(False, quick, x0=np.clip(start[1], *np.array(BOUNDS).T))
         import os

@@ -8,6 +8,10 @@
 # fuzz/corpus/capi_sequence are read only. Crash reproducers land in fuzz/artifacts/capi_sequence/;
 # replay one with: cargo +nightly fuzz run capi_sequence fuzz/artifacts/capi_sequence/<file>
 set -euo pipefail
+case "${1:-}" in
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "error: unknown option $1 (usage: scripts/fuzz_long.sh [SECONDS] [SEQUENCES])" >&2; exit 2 ;;
+esac
 cd "$(dirname "$0")/.."
 SECONDS_LIBFUZZER=${1:-600}
 FMPY_SEQUENCES=${2:-2000}

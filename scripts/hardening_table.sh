@@ -2,6 +2,10 @@
 # Regenerate docs/hardening.md from the bad-input tests (tests/bad_input.rs), which write their
 # rows to target/hardening/*.md while they assert.
 set -euo pipefail
+case "${1:-}" in
+    -h|--help) echo "usage: scripts/hardening_table.sh   (rewrites docs/hardening.md from tests/bad_input.rs)"; exit 0 ;;
+    ?*) echo "error: unknown argument $1 (usage: scripts/hardening_table.sh)" >&2; exit 2 ;;
+esac
 cd "$(dirname "$0")/.."
 rm -rf target/hardening
 nice cargo test --release --test bad_input -q

@@ -1,5 +1,9 @@
 # Sourced by run-demo.sh and run-tests.sh: make sure a fresh machine has what the build and the
-# Python harness need. Debian's libclang-dev is needed at build time by fmi-sys (bindgen).
+# Python harness need, installing only what is missing and saying where (README, "What the setup
+# installs", lists it with the commands that undo it):
+#   apt (as root only): libclang-dev (bindgen in fmi-sys, build time), valgrind (memcheck test);
+#   pip into the interpreter `python3` runs (a venv if one is active, else its site-packages):
+#     the packages of requirements.txt, and this checkout's python/ as the editable package cranefmu.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -22,7 +26,7 @@ if ! command -v valgrind >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get 
 fi
 
 if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest, pythonfmu, libcosimpy, dask.distributed, pyarrow, SALib, tqdm" >/dev/null 2>&1; then
-    echo "== installing Python packages (requirements.txt)"
+    echo "== installing Python packages (requirements.txt) with pip into $(python3 -c 'import sys; print(sys.prefix)')"
     if ! python3 -m pip install -q -r requirements.txt; then
         # libcosimpy ships a prebuilt libcosim for a few platforms only: without it, its tests
         # are skipped with the reason (pytest -rs), everything else must still install
@@ -35,6 +39,6 @@ fi
 # The project's own Python package (python/cranefmu: masters, studies on Dask, reports; command
 # `cranefmu`), installed editable so that it runs from this checkout's sources.
 if ! python3 -c "import cranefmu, sys; sys.exit(0 if cranefmu.__file__.startswith('$ROOT/') else 1)" >/dev/null 2>&1; then
-    echo "== installing the cranefmu Python package (pip install -e python/)"
+    echo "== installing the cranefmu Python package (pip install -e python/) into $(python3 -c 'import sys; print(sys.prefix)')"
     python3 -m pip install -q --no-deps -e python/
 fi
