@@ -36,6 +36,8 @@ fn many_steps_and_ten_thousand_instances_do_not_grow_memory() {
             unsafe { fmi2FreeInstance(new()) };
         }
         let r0 = rss_bytes();
+        // progress (shown with --nocapture, the way the long run is documented)
+        eprintln!("{}: 10^4 instantiate/free cycles ...", info.model_name);
         for _ in 0..10_000 {
             let c = new();
             unsafe {
@@ -58,7 +60,11 @@ fn many_steps_and_ten_thousand_instances_do_not_grow_memory() {
         let full = std::env::var_os("CRANE_MEMORY_STEPS").is_some();
         let budget = std::time::Instant::now();
         let mut done = n;
+        let tenth = (n / 10).max(1);
         for k in n / 10..n {
+            if k % tenth == 0 {
+                eprintln!("{}: step {} of {} ({:.0} s)", info.model_name, k, n, budget.elapsed().as_secs_f64());
+            }
             assert_eq!(unsafe { fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1) }, 0);
             if !full && k % 1000 == 0 && budget.elapsed().as_secs_f64() > 6.0 {
                 done = k + 1;
