@@ -251,6 +251,8 @@ def seed000_static_tip(params: dict, angles_deg) -> np.ndarray:
                 s.fmu.enterInitializationMode()
                 _STATIC_TIPS[key] = s.get(["boom.tip_deflection"])["boom.tip_deflection"]
                 s.fmu.exitInitializationMode()
+            except Exception as e:  # e.g. an angle outside boom.initial_angle's range: the metric is NaN
+                raise ValueError(f"static tip deflection at {a:g} deg: {e}") from e
             finally:
                 s.free()
         out.append(_STATIC_TIPS[key])
