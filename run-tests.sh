@@ -13,7 +13,8 @@ esac
 source "$(dirname "$0")/scripts/setup.sh"
 echo "== cargo test"
 cargo test --release
-echo "== packaging the FMUs"
+echo "== packaging the FMUs (and the study worker)"
+cargo build --release --bins
 cargo run --release --bin package
 echo "== SSP packages"
 cargo run --release --bin ssp
