@@ -2,7 +2,7 @@
 
 ``write_report(results_dir, out_dir="docs/studies")`` reads a results directory (``results.parquet`` with its
 ``b"cranefmu"`` provenance metadata, ``study.toml``, optional ``traces/<case>.parquet`` and ``sobol.parquet``)
-and writes ``OUT/<study name>.html`` with its PNG figures in ``OUT/<study name>/``. The page is plain HTML and
+and writes ``OUT/<study name>.html`` with its PNG figures in ``OUT/<study name>_files/``. The page is plain HTML and
 CSS: no script, no external resource. It returns the path of the page. ``python -m cranefmu.report DIR
 [--out OUT] [--screenshot PNG]``.
 
@@ -295,7 +295,8 @@ class Report:
         self.res = res
         self.out_dir = out_dir
         self.name = _safe_name(res.name)
-        self.fig_dir = out_dir / self.name
+        # OUT/<name>_files: never the results folder itself (cranefmu run --out OUT/<name>)
+        self.fig_dir = out_dir / f"{self.name}_files"
         self.parts: list[str] = []
         self.notes: list[str] = []
         self.figures: list[Path] = []
@@ -915,6 +916,8 @@ def build_report(results_dir: str | Path, out_dir: str | Path = "docs/studies") 
     out.mkdir(parents=True, exist_ok=True)
     rep = Report(res, out)
     if rep.fig_dir.exists():            # figures of an earlier report of the same study
+        if (rep.fig_dir / "results.parquet").exists() or (rep.fig_dir / "cases").exists():
+            raise ValueError(f"{rep.fig_dir} holds study results, not report figures: choose another --out")
         shutil.rmtree(rep.fig_dir)
     rep.summary()
     rep.results_table()
@@ -932,7 +935,7 @@ def build_report(results_dir: str | Path, out_dir: str | Path = "docs/studies") 
 
 
 def write_report(results_dir: str | Path, out_dir: str | Path = "docs/studies") -> Path:
-    """Write OUT/<study name>.html (figures in OUT/<study name>/) from a results directory; return the page."""
+    """Write OUT/<study name>.html (figures in OUT/<study name>_files/) from a results directory; return the page."""
     return build_report(results_dir, out_dir).page
 
 
