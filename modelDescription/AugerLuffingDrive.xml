@@ -66,7 +66,7 @@
     <Category name="logStatusFatal" description="Calls answered fmi2Fatal"/>
     <Category name="logAll" description="Everything, including every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="10.0" tolerance="1e-6" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="300.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
@@ -221,7 +221,7 @@
       <Real unit="Pa" displayUnit="MPa" min="0.0" start="3500000.0"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve (assumption)" causality="parameter" variability="fixed">
+    <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve, piloted from pipe 2 (the supply line upstream of the check valve; assumption: the seed gives no pilot line or ratio)" causality="parameter" variability="fixed">
       <Real min="0.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 40 -->
