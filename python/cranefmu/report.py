@@ -331,7 +331,7 @@ class Report:
         fig.savefig(path, dpi=90, bbox_inches="tight")
         plt.close(fig)
         self.figures.append(path)
-        rel = f"{self.name}/{path.name}"
+        rel = f"{self.fig_dir.name}/{path.name}"
         self.parts.append(f'<figure><img src="{_esc(rel)}" alt="{_esc(caption)}">'
                           f'<figcaption>{_esc(caption)}</figcaption></figure>')
 

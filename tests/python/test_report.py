@@ -420,7 +420,7 @@ def test_page_loads_in_chromium(tmp_path, kind):
     assert r["probe"], r
     assert r["errors"] == [] and r["console"] == [], r
     assert len(r["images"]) == len(rep.figures) > 0
-    widths = {f"{rep.name}/{p.name}": png_width(p) for p in rep.figures}
+    widths = {f"{rep.fig_dir.name}/{p.name}": png_width(p) for p in rep.figures}
     for im in r["images"]:
         assert im["complete"] and im["naturalWidth"] == widths[im["src"]] > 0, im
     assert r["ok"]
@@ -434,7 +434,7 @@ def test_broken_image_is_detected(tmp_path):
     r = check_page(rep.page)
     assert r["probe"] and not r["ok"]
     bad = [im for im in r["images"] if im["naturalWidth"] == 0]
-    assert [im["src"] for im in bad] == [f"{rep.name}/{gone.name}"]
+    assert [im["src"] for im in bad] == [f"{rep.fig_dir.name}/{gone.name}"]
     assert any(e.startswith("resource IMG") and gone.name in e for e in r["errors"]), r["errors"]
 
 
