@@ -10,7 +10,7 @@ cargo test --release, builds dist/*.fmu and dist/*.ssp, and runs pytest tests/py
 USAGE
         exit 0 ;;
 esac
-source "$(dirname "$0")/scripts/setup.sh"
+CRANE_SETUP_TESTS=1 source "$(dirname "$0")/scripts/setup.sh"
 echo "== cargo test"
 cargo test --release
 echo "== packaging the FMUs (and the study worker)"

@@ -42,3 +42,15 @@ if ! python3 -c "import cranefmu, sys; sys.exit(0 if cranefmu.__file__.startswit
     echo "== installing the cranefmu Python package (pip install -e python/) into $(python3 -c 'import sys; print(sys.prefix)')"
     python3 -m pip install -q --no-deps -e python/
 fi
+
+# The report tests load the study pages in headless Chromium (Debian's chromium); only the test
+# command needs it (run-tests.sh sets CRANE_SETUP_TESTS=1).
+if [ "${CRANE_SETUP_TESTS:-0}" = 1 ] && ! command -v chromium >/dev/null; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+        echo "== installing chromium (headless browser check of the study reports)"
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+    else
+        echo "warning: chromium is missing (sudo apt-get install chromium); the report browser tests will be skipped" >&2
+    fi
+fi

@@ -13,6 +13,8 @@ errors must be reported as broken.
 
 from __future__ import annotations
 
+import os
+
 import json
 import math
 import shutil
@@ -28,7 +30,10 @@ import pytest
 from cranefmu import report
 from cranefmu.report_browser import check_page, chromium_binary, screenshot
 
-needs_chromium = pytest.mark.skipif(chromium_binary() is None, reason="Debian package chromium not installed")
+# Under CI=true the browser is part of the set-up (scripts/setup.sh installs Debian's chromium): a
+# missing one fails the run instead of skipping the checks.
+needs_chromium = pytest.mark.skipif(chromium_binary() is None and os.environ.get("CI") != "true",
+                                    reason="Debian package chromium not installed")
 
 PROVENANCE = {"study": None, "study_file": "studies/x.toml", "git_commit": "0123456789abcdef0123456789abcdef01234567",
               "fmu_guids": {"AugerLuffingMechanics": "{11111111-2222-3333-4444-555555555555}",
