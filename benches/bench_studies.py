@@ -10,8 +10,8 @@ the medians and ratios within one run mean something):
 (c) the Dask overhead: cranefmu.studies.run_study (one Dask task per case, each case saved,
     results.parquet) on a LocalCluster of 1 and of 2 workers against the same cases through
     cranefmu.studies.run_case in one plain loop (path + metrics + traces), and against that
-    loop saving the cases as run_study does (which isolates Dask); cluster start-up timed
-    apart. Walls and the CPU time of the whole process tree (psutil) are both given: on a
+    loop saving the cases as run_study does (which isolates Dask), and a variant with 10 cases
+    per Dask task (how much of the overhead is per task); cluster start-up timed apart. Walls and the CPU time of the whole process tree (psutil) are both given: on a
     shared machine the CPU time is the steadier of the two.
 
     python3 benches/bench_studies.py [--cases 60] [--fmpy-cases 4] [--repeats 3] [--md FILE]
@@ -39,6 +39,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "python"))
 
+BATCH = 10  # cases per Dask task in the batched variant
 STUDY = os.path.join(ROOT, "studies", "seed003_joint_positions.toml")
 
 
@@ -186,6 +187,32 @@ def plain_loop(study):
     return time.perf_counter() - t0, tree_cpu() - c0
 
 
+def _run_batch(cases):
+    from cranefmu.studies import run_case
+    return [run_case(c) for c in cases]
+
+
+def dask_batched(study, client, out_root: str, tag: str, size: int):
+    """(wall, CPU) of run_study's work with `size` cases per Dask task instead of one (each
+    record still saved as its task finishes): how much of the overhead is per task."""
+    from dask.distributed import as_completed
+    from cranefmu.studies import _copy_study, _save_case, write_results
+    out = os.path.join(out_root, tag)
+    c0, t0 = tree_cpu(), time.perf_counter()
+    os.makedirs(out, exist_ok=True)
+    _copy_study(study, out)
+    chunks = [study.cases[i:i + size] for i in range(0, len(study.cases), size)]
+    done = {}
+    for fut in as_completed(client.map(_run_batch, chunks, pure=False)):
+        for rec in fut.result():
+            _save_case(out, rec)
+            done[rec["case"]] = rec
+    write_results(study, out, done)
+    r = time.perf_counter() - t0, tree_cpu() - c0
+    shutil.rmtree(out, ignore_errors=True)
+    return r
+
+
 def plain_saving_loop(study, out_root: str, tag: str):
     """(wall, CPU) of run_study's work without Dask: run_case, each case saved as it finishes
     (record + trace), results.parquet at the end; the baseline that isolates Dask itself."""
@@ -225,7 +252,7 @@ def main():
     fcases = cases[: args.fmpy_cases]
 
     res = {k: [] for k in ("n1", "n1_case", "n1_cpu", "n2", "f1", "f1_case", "f2", "plain", "d1", "d2", "start1", "start2",
-                           "n2_cpu", "plain_cpu", "d1_cpu", "d2_cpu", "f1_cpu", "saved", "saved_cpu", "idle1", "idle2")}
+                           "n2_cpu", "plain_cpu", "d1_cpu", "d2_cpu", "f1_cpu", "saved", "saved_cpu", "idle1", "idle2", "b1", "b1_cpu", "b2", "b2_cpu")}
     try:
         for rep in range(args.repeats):
             # interleaved, so that the load of the other users of the machine hits all alike
@@ -249,6 +276,9 @@ def main():
                     wall, cpu = dask_run(study, client, tmp, f"d{n}_{rep}")
                     res[f"d{n}"].append(wall)
                     res[f"d{n}_cpu"].append(cpu / len(cases))
+                    wall, cpu = dask_batched(study, client, tmp, f"b{n}_{rep}", BATCH)
+                    res[f"b{n}"].append(wall)
+                    res[f"b{n}_cpu"].append(cpu / len(cases))
                 finally:
                     cluster = getattr(client, "cluster", None)
                     client.close()
@@ -293,6 +323,11 @@ def main():
         f"| run_study on Dask | 2 | {N} | {med['d2']:.2f} | {per_min(N, med['d2']):.0f} | "
         f"{100 * (2 * med['d2'] / med['plain'] - 1):+.1f} % against half the plain loop (speed-up {med['plain'] / med['d2']:.2f} x) | "
         f"{med['d2_cpu'] * 1e3:.1f} ms | {100 * (med['d2_cpu'] / med['plain_cpu'] - 1):+.1f} % |",
+        f"| Dask, {BATCH} cases per task (bench variant of run_study) | 1 | {N} | {med['b1']:.2f} | {per_min(N, med['b1']):.0f} | "
+        f"{100 * (med['b1'] / med['plain'] - 1):+.1f} % | {med['b1_cpu'] * 1e3:.1f} ms | {100 * (med['b1_cpu'] / med['plain_cpu'] - 1):+.1f} % |",
+        f"| Dask, {BATCH} cases per task (bench variant of run_study) | 2 | {N} | {med['b2']:.2f} | {per_min(N, med['b2']):.0f} | "
+        f"{100 * (2 * med['b2'] / med['plain'] - 1):+.1f} % against half the plain loop (speed-up {med['plain'] / med['b2']:.2f} x) | "
+        f"{med['b2_cpu'] * 1e3:.1f} ms | {100 * (med['b2_cpu'] / med['plain_cpu'] - 1):+.1f} % |",
         "",
         f"Dask itself (run_study against the saving loop): {100 * (med['d1'] / med['saved'] - 1):+.1f} % wall, "
         f"{100 * (med['d1_cpu'] / med['saved_cpu'] - 1):+.1f} % CPU on 1 worker; 2 workers against half the saving loop: "
