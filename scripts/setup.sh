@@ -38,3 +38,28 @@ if ! python3 -c "import cranefmu, sys; sys.exit(0 if cranefmu.__file__.startswit
     echo "== installing the cranefmu Python package (pip install -e python/)"
     python3 -m pip install -q --no-deps -e python/
 fi
+
+# Windows binaries (binaries/win64 in every .fmu, issue 15): the Rust target x86_64-pc-windows-gnu
+# and Debian's MinGW-w64 cross compiler; Debian's wine64 runs the Windows builds in the tests
+# (tests/python/test_wine.py); fmu-manipulation-toolbox (requirements.txt) builds the one-FMU
+# containers. Under CI everything must be there: a missing piece is installed or the run fails.
+if command -v rustup >/dev/null && ! rustup target list --installed 2>/dev/null | grep -qx x86_64-pc-windows-gnu; then
+    echo "== installing the Rust target x86_64-pc-windows-gnu (win64 FMU binaries)"
+    rustup target add x86_64-pc-windows-gnu >/dev/null 2>&1 || echo "warning: rustup target add x86_64-pc-windows-gnu failed" >&2
+fi
+need_deb=()
+command -v x86_64-w64-mingw32-gcc >/dev/null || need_deb+=(gcc-mingw-w64-x86-64)
+[ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null || need_deb+=(wine64)
+if [ ${#need_deb[@]} -gt 0 ]; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+        echo "== installing ${need_deb[*]} (win64 cross build, Wine tests)"
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_deb[@]}" >/dev/null
+    else
+        echo "warning: ${need_deb[*]} missing (Debian: sudo apt-get install ${need_deb[*]}); package with --host-only" >&2
+    fi
+fi
+if ! command -v fmucontainer >/dev/null; then
+    echo "== installing fmu-manipulation-toolbox (one-FMU containers)"
+    python3 -m pip install -q "fmu-manipulation-toolbox>=1.8"
+fi

@@ -52,8 +52,18 @@ pub fn documentation_html(m: &ModelInfo) -> String {
     h
 }
 
-/// Write `<out_dir>/<modelName>.fmu` with the given shared library.
-pub fn write_fmu(m: &ModelInfo, library: &Path, out_dir: &Path) -> std::io::Result<std::path::PathBuf> {
+/// File extension of an FMI 2.0 platform folder's shared libraries.
+pub fn library_extension(platform: &str) -> &'static str {
+    match platform {
+        "win64" | "win32" => "dll",
+        "darwin64" => "dylib",
+        _ => "so",
+    }
+}
+
+/// Write `<out_dir>/<modelName>.fmu` with one shared library per platform:
+/// `(platform folder, library file)`, stored as `binaries/<platform>/<modelIdentifier>.<ext>`.
+pub fn write_fmu(m: &ModelInfo, libraries: &[(&str, &Path)], out_dir: &Path) -> std::io::Result<std::path::PathBuf> {
     std::fs::create_dir_all(out_dir)?;
     let path = out_dir.join(format!("{}.fmu", m.model_name));
     let file = std::fs::File::create(&path)?;
@@ -61,9 +71,10 @@ pub fn write_fmu(m: &ModelInfo, library: &Path, out_dir: &Path) -> std::io::Resu
     let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     zip.start_file("modelDescription.xml", opts)?;
     zip.write_all(model_description(m).as_bytes())?;
-    let ext = if cfg!(target_os = "windows") { "dll" } else if cfg!(target_os = "macos") { "dylib" } else { "so" };
-    zip.start_file(format!("binaries/{}/{}.{}", platform_folder(), m.identifier, ext), opts.unix_permissions(0o755))?;
-    zip.write_all(&std::fs::read(library)?)?;
+    for (platform, library) in libraries {
+        zip.start_file(format!("binaries/{}/{}.{}", platform, m.identifier, library_extension(platform)), opts.unix_permissions(0o755))?;
+        zip.write_all(&std::fs::read(library)?)?;
+    }
     zip.start_file("documentation/index.html", opts)?;
     zip.write_all(documentation_html(m).as_bytes())?;
     zip.finish()?;

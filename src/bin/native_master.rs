@@ -1,7 +1,8 @@
 //! Native co-simulation of a mechanics/drive FMU pair through the `fmi` crate's import API
 //! (`crane_fmu::master`), Gauss-Seidel (mechanics first) or `--jacobi`.
 //!
-//! `cargo run --release --bin native_master -- dist/AugerLuffingMechanics.fmu dist/AugerLuffingDrive.fmu [--stop 300] [--step 1e-3] [--jacobi] [--csv out.csv]`
+//! `cargo run --release --bin native_master -- dist/AugerLuffingMechanics.fmu dist/AugerLuffingDrive.fmu [--stop 300] [--step 1e-3] [--jacobi] [--csv out.csv] [--all]`
+//! (`--all`: the CSV has every real output of both FMUs)
 
 use crane_fmu::master::Pair;
 use std::io::Write;
@@ -11,7 +12,7 @@ fn main() {
     let arg = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
     let fmus: Vec<&String> = args.iter().skip(1).filter(|a| a.ends_with(".fmu")).collect();
     if fmus.len() != 2 {
-        eprintln!("usage: native_master MECHANICS.fmu DRIVE.fmu [--stop S] [--step H] [--jacobi] [--csv FILE]");
+        eprintln!("usage: native_master MECHANICS.fmu DRIVE.fmu [--stop S] [--step H] [--jacobi] [--csv FILE] [--all]");
         std::process::exit(2);
     }
     let stop: f64 = arg("--stop").map(|s| s.parse().unwrap()).unwrap_or(10.0);
@@ -20,8 +21,14 @@ fn main() {
     let mut p = Pair::load(fmus[0], fmus[1]).unwrap_or_else(|e| panic!("{}", e));
     p.initialize();
     let wanted = ["boom.angle", "cylinder.cap_pressure", "cylinder.rod_pressure", "jointA.force", "cylinder.force"];
-    let rec_m: Vec<String> = wanted.iter().filter(|n| p.mech.vr.contains_key(**n) && p.mech.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
-    let rec_d: Vec<String> = wanted.iter().filter(|n| p.drive.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
+    let all = args.iter().any(|a| a == "--all");
+    let mut rec_m: Vec<String> = wanted.iter().filter(|n| p.mech.vr.contains_key(**n) && p.mech.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
+    let mut rec_d: Vec<String> = wanted.iter().filter(|n| p.drive.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
+    if all {
+        // --all: every real output of both FMUs (the Wine test compares platforms on them)
+        rec_m = p.mech.outputs.clone();
+        rec_d = p.drive.outputs.clone();
+    }
     let mut csv = arg("--csv").map(|f| std::io::BufWriter::new(std::fs::File::create(f).unwrap()));
     if let Some(w) = csv.as_mut() {
         writeln!(w, "time,{},{}", rec_m.join(","), rec_d.join(",")).unwrap();

@@ -93,6 +93,7 @@ fn models() -> &'static [&'static ModelInfo] {
 
 /// File stem of the shared library this code was loaded from (`dladdr`), which FMI 2.0 makes
 /// equal to the `modelIdentifier` of the FMU it was unpacked from.
+#[cfg(not(windows))]
 fn library_stem() -> Option<String> {
     unsafe {
         let mut info: libc::Dl_info = std::mem::zeroed();
@@ -101,6 +102,34 @@ fn library_stem() -> Option<String> {
         }
         let path = CStr::from_ptr(info.dli_fname).to_string_lossy().into_owned();
         std::path::Path::new(&path).file_stem().map(|s| s.to_string_lossy().into_owned())
+    }
+}
+
+/// Windows: the module that contains this function (`GetModuleHandleExW` from an address) and
+/// its file name (`GetModuleFileNameW`); both in KERNEL32, declared here (no extra crate).
+#[cfg(windows)]
+fn library_stem() -> Option<String> {
+    use std::os::windows::ffi::OsStringExt;
+    type Hmodule = *mut c_void;
+    #[link(name = "kernel32")]
+    extern "system" {
+        fn GetModuleHandleExW(flags: u32, name: *const u16, module: *mut Hmodule) -> i32;
+        fn GetModuleFileNameW(module: Hmodule, name: *mut u16, size: u32) -> u32;
+    }
+    const FROM_ADDRESS: u32 = 0x4; // GET_MODULE_HANDLE_EX_FLAG_FROM_ADDRESS
+    const UNCHANGED_REFCOUNT: u32 = 0x2; // GET_MODULE_HANDLE_EX_FLAG_UNCHANGED_REFCOUNT
+    unsafe {
+        let mut module: Hmodule = std::ptr::null_mut();
+        if GetModuleHandleExW(FROM_ADDRESS | UNCHANGED_REFCOUNT, fmi2Instantiate as *const u16, &mut module) == 0 {
+            return None;
+        }
+        let mut buf = vec![0u16; 32768];
+        let n = GetModuleFileNameW(module, buf.as_mut_ptr(), buf.len() as u32) as usize;
+        if n == 0 || n >= buf.len() {
+            return None;
+        }
+        let path = std::path::PathBuf::from(std::ffi::OsString::from_wide(&buf[..n]));
+        path.file_stem().map(|s| s.to_string_lossy().into_owned())
     }
 }
 
