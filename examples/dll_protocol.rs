@@ -16,6 +16,7 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
 use fmi::fmi2::schema::Causality;
+use fmi::traits::{FmiImport, FmiStatus};
 use fmi::CS;
 
 struct Fmu {
@@ -34,7 +35,7 @@ fn load(path: &str) -> Result<Fmu, String> {
             match v.causality {
                 Causality::Input => inputs.push((v.name.clone(), v.value_reference, r.start.unwrap_or(0.0))),
                 Causality::Output => outputs.push(v.value_reference),
-                Causality::Parameter if parameter.is_none() => parameter = Some((v.name.clone(), v.value_reference)),
+                Causality::Parameter if parameter.is_none() && v.variability == Some(fmi::fmi2::schema::Variability::Fixed) => parameter = Some((v.name.clone(), v.value_reference)),
                 _ => {}
             }
         }
@@ -57,25 +58,28 @@ fn outputs(i: &mut Instance<CS>, vrs: &[u32]) -> Vec<f64> {
 }
 
 fn state_machine(f: &Fmu) -> Result<String, String> {
-    let mut i = f.import.instantiate_cs("sm", false, false).map_err(|e| e.to_string())?;
+    let i = f.import.instantiate_cs("sm", false, false).map_err(|e| e.to_string())?;
     if i.do_step(0.0, 1e-3, true).is_ok() {
         return Err("fmi2DoStep accepted before initialisation".into());
     }
     drop(i);
     let mut i = initialised(f, "sm")?;
-    let mut what = String::from("doStep before init refused");
-    if let Some((name, vr)) = &f.parameter {
-        if i.set_real(&[*vr], &[1.0]).is_ok() {
-            return Err(format!("fmi2SetReal of parameter {} accepted after initialisation", name));
-        }
-        what.push_str(&format!(", parameter {} fixed after init", name));
-    }
     i.do_step(0.0, 1e-3, true).map_err(|e| format!("first step: {:?}", e))?;
     i.terminate().map_err(|e| format!("terminate: {:?}", e))?;
     if i.do_step(1e-3, 1e-3, true).is_ok() {
         return Err("fmi2DoStep accepted after fmi2Terminate".into());
     }
-    Ok(what + ", doStep after terminate refused")
+    drop(i);
+    let mut what = String::from("doStep before init and after terminate refused");
+    if let Some((name, vr)) = &f.parameter {
+        // a fresh instance: a refused call leaves the FMU in its error state (FMI 2.0)
+        let mut i = initialised(f, "sm")?;
+        if i.set_real(&[*vr], &[1.0]).is_ok() {
+            return Err(format!("fmi2SetReal of parameter {} accepted after initialisation", name));
+        }
+        what.push_str(&format!(", parameter {} fixed after init", name));
+    }
+    Ok(what)
 }
 
 fn nan_refusal(f: &Fmu) -> Result<String, String> {

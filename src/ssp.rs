@@ -8,14 +8,20 @@
 //! variable tables as `modelDescription.xml` (causality, type, unit, start values); nothing is
 //! written by hand.
 //!
-//! Connectors: every output of a component, and the inputs that are connected. Inputs that no
+//! Connectors: every output of a component except the TLM wave ports (`tlm.*`, for a delay-line
+//! master only: docs/tools.md says how to connect them on purpose), and the inputs that are
+//! connected. Inputs that no
 //! other component drives (e.g. `valve.command` of the seed-003 drive, which must keep its start
 //! value 1) are deliberately *not* connectors: a fixed-step SSP master such as fmpy's
 //! `simulate_ssp` sets every input connector on every step, to 0 when nothing drives it.
 //!
-//! Parameter sets are bound at the system level, so parameter names are
-//! `<component>.<variable>`; the nominal set is bound in the `.ssd`, the others lie beside it in
-//! `resources/` for the tool to select. Calculated parameters of one component that are
+//! Parameter sets: every set is bound at one level only, the component level, from
+//! `resources/<component>/<scenario>.ssv` (names relative to the component): in
+//! `SystemStructure.ssd` the nominal (first) set, and in the SSP variant `<scenario>.ssd` beside it
+//! each other set. libcosim reads only component-level bindings; OMSimulator applied inline copies
+//! after a chosen set when both levels were bound. `resources/<scenario>.ssv` holds the whole set
+//! with `<component>.<variable>` names, unbound, for masters that take one set for the whole
+//! system (fmpy.ssp's `simulate_ssp(parameter_set=...)`). Calculated parameters of one component that are
 //! parameters of another one (the seed-000 holding force `cylinder.initial_force`) are computed
 //! with the model's own initialisation for each scenario and written into the set.
 
@@ -32,6 +38,8 @@ use std::path::{Path, PathBuf};
 pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// OMSimulator's annotation namespace (as its own SSP export writes it).
+pub const NS_OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 /// One FMU of a system, under its instance (element) name.
 #[derive(Clone, Copy)]
@@ -64,6 +72,9 @@ pub struct SystemExperiment {
     pub start_time: f64,
     pub stop_time: f64,
     pub step_size: f64,
+    /// Step for a Jacobi-type fixed-step master (fmpy.ssp, libcosim, OMSimulator's `wc` system):
+    /// the `oms:FixedStepMaster` annotation.
+    pub jacobi_step_size: f64,
 }
 
 pub struct SystemSpec {
@@ -105,14 +116,17 @@ impl SystemSpec {
         out
     }
 
-    /// Connectors of a component: all outputs, and the inputs that are connected.
+    /// Connectors of a component: all outputs except the TLM wave ports, and the inputs that are
+    /// connected.
     pub fn connectors(&self, c: &Component) -> Vec<&'static Var> {
         let con = self.connections();
         c.model
             .variables
             .iter()
             .filter(|v| match v.causality {
-                Causality::Output => true,
+                // TLM wave outputs are left out too: a tool that wires same-named connectors
+                // (OMSimulator) would otherwise connect them to the other FMU's wave inputs
+                Causality::Output => !is_tlm_port(v.name),
                 Causality::Input => con.iter().any(|k| k.end_element == c.name && k.end_connector == v.name),
                 _ => false,
             })
@@ -214,6 +228,20 @@ fn ssv_path(s: &Scenario) -> String {
     format!("resources/{}.ssv", s.name)
 }
 
+/// The part of a parameter set that belongs to one component, names relative to it.
+fn component_ssv_path(s: &Scenario, component: &str) -> String {
+    format!("resources/{}/{}.ssv", component, s.name)
+}
+
+/// File name of the `.ssd` that binds a scenario (the first is the archive's default).
+pub fn ssd_name(sys: &SystemSpec, s: &Scenario) -> String {
+    if sys.scenarios.first().map(|f| f.name == s.name).unwrap_or(false) {
+        "SystemStructure.ssd".into()
+    } else {
+        format!("{}.ssd", s.name)
+    }
+}
+
 fn fmu_path(m: &ModelInfo) -> String {
     format!("resources/{}.fmu", m.model_name)
 }
@@ -240,8 +268,15 @@ fn causality_kind(c: Causality) -> &'static str {
     }
 }
 
-/// `SystemStructure.ssd` of a system.
+/// `SystemStructure.ssd` of a system: the nominal (first) parameter set bound.
 pub fn system_structure(sys: &SystemSpec) -> String {
+    system_structure_variant(sys, sys.scenarios.first())
+}
+
+/// The `.ssd` of a system with parameter set `bound` bound at its components: `SystemStructure.ssd`
+/// for the nominal set, `<scenario>.ssd` (an SSP variant beside it in the archive root) for the
+/// others.
+pub fn system_structure_variant(sys: &SystemSpec, bound: Option<&Scenario>) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
     el(
@@ -251,6 +286,7 @@ pub fn system_structure(sys: &SystemSpec) -> String {
             ("xmlns:ssc", NS_SSC.into()),
             ("xmlns:ssd", NS_SSD.into()),
             ("xmlns:ssv", NS_SSV.into()),
+            ("xmlns:oms", NS_OMS.into()),
             ("version", "1.0".into()),
             ("name", sys.name.into()),
             ("description", sys.description.into()),
@@ -260,11 +296,6 @@ pub fn system_structure(sys: &SystemSpec) -> String {
         false,
     );
     el(&mut w, "ssd:System", &[("name", sys.name.into()), ("description", sys.description.into())], false);
-    if let Some(nominal) = sys.scenarios.first() {
-        el(&mut w, "ssd:ParameterBindings", &[], false);
-        el(&mut w, "ssd:ParameterBinding", &[("description", format!("scenario {}: {}", nominal.name, nominal.description)), ("source", ssv_path(nominal))], true);
-        end(&mut w, "ssd:ParameterBindings");
-    }
     el(&mut w, "ssd:Elements", &[], false);
     for c in &sys.components {
         el(&mut w, "ssd:Component", &[("name", c.name.into()), ("description", c.model.description.into()), ("type", "application/x-fmu-sharedlibrary".into()), ("source", fmu_path(c.model))], false);
@@ -275,22 +306,13 @@ pub fn system_structure(sys: &SystemSpec) -> String {
             end(&mut w, "ssd:Connector");
         }
         end(&mut w, "ssd:Connectors");
-        // The nominal set once more, inline at the component (names without the component
-        // prefix, SI without unit attributes): for SSP readers that apply only inline values of
-        // a component's binding (libcosim's loader ignores the system-level .ssv reference).
-        if let Some(nominal) = sys.scenarios.first() {
-            let vals = sys.scenario_values(nominal).unwrap_or_default();
-            let prefix = format!("{}.", c.name);
-            let mine: Vec<(&str, &Value)> = vals.iter().filter_map(|(n, v, _)| n.strip_prefix(prefix.as_str()).map(|n| (n, v))).collect();
-            if !mine.is_empty() {
+        // The variant's parameter set, bound here at the component level only (no system-level
+        // binding, no inline copy): libcosim reads only component bindings, OMSimulator and
+        // other SSP tools apply the one binding they find, so the chosen set is the one applied.
+        if let Some(s) = bound {
+            if sys.scenario_values(s).unwrap_or_default().iter().any(|(n, _, _)| n.starts_with(&format!("{}.", c.name))) {
                 start(&mut w, "ssd:ParameterBindings", &[]);
-                start(&mut w, "ssd:ParameterBinding", &[("description", format!("scenario {} (the same values as {}, inline)", nominal.name, ssv_path(nominal)))]);
-                start(&mut w, "ssd:ParameterValues", &[]);
-                start(&mut w, "ssv:ParameterSet", &[("version", "1.0".into()), ("name", format!("{}_{}", nominal.name, c.name))]);
-                parameters(&mut w, mine.iter().map(|(n, v)| (*n, *v, "")));
-                end(&mut w, "ssv:ParameterSet");
-                end(&mut w, "ssd:ParameterValues");
-                end(&mut w, "ssd:ParameterBinding");
+                empty(&mut w, "ssd:ParameterBinding", &[("description", format!("parameter set {}: {}", s.name, s.description)), ("source", component_ssv_path(s, c.name))]);
                 end(&mut w, "ssd:ParameterBindings");
             }
         }
@@ -307,6 +329,16 @@ pub fn system_structure(sys: &SystemSpec) -> String {
         );
     }
     end(&mut w, "ssd:Connections");
+    // OMSimulator decides the system type from its own annotation: without it its command-line
+    // importer refuses the system ("[NewSystem] internal error"). A fixed-step master (its weakly
+    // coupled `wc` system) at the step recommended for a Jacobi-type master.
+    el(&mut w, "ssd:Annotations", &[], false);
+    el(&mut w, "ssc:Annotation", &[("type", "org.openmodelica".to_string())], false);
+    el(&mut w, "oms:SimulationInformation", &[], false);
+    el(&mut w, "oms:FixedStepMaster", &[("description", "oms-ma".to_string()), ("stepSize", fmt_real(sys.experiment.jacobi_step_size))], true);
+    end(&mut w, "oms:SimulationInformation");
+    end(&mut w, "ssc:Annotation");
+    end(&mut w, "ssd:Annotations");
     end(&mut w, "ssd:System");
 
     // Units of every connector (SSP 1.0: units used by ssc:Real must be defined here).
@@ -335,6 +367,23 @@ pub fn parameter_set(sys: &SystemSpec, s: &Scenario) -> Result<String, String> {
     units(&mut w, "ssv:Units", values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect::<BTreeSet<&str>>());
     end(&mut w, "ssv:ParameterSet");
     Ok(finish(w))
+}
+
+/// `resources/<component>/<scenario>.ssv`: the values of a scenario that belong to one component,
+/// names relative to it (what a component-level binding applies); `None` if there are none.
+pub fn component_parameter_set(sys: &SystemSpec, s: &Scenario, component: &str) -> Result<Option<String>, String> {
+    let prefix = format!("{}.", component);
+    let values: Vec<(String, Value, &str)> = sys.scenario_values(s)?.into_iter().filter_map(|(n, v, u)| n.strip_prefix(prefix.as_str()).map(|n| (n.to_string(), v, u))).collect();
+    if values.is_empty() {
+        return Ok(None);
+    }
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
+    el(&mut w, "ssv:ParameterSet", &[("xmlns:ssc", NS_SSC.into()), ("xmlns:ssv", NS_SSV.into()), ("version", "1.0".into()), ("name", s.name.clone()), ("description", format!("{} ({} only)", s.description, component)), ("generationTool", format!("crane_fmu {}", env!("CARGO_PKG_VERSION")))], false);
+    parameters(&mut w, values.iter().map(|(n, v, u)| (n.as_str(), v, *u)));
+    units(&mut w, "ssv:Units", values.iter().map(|(_, _, u)| *u).filter(|u| !u.is_empty()).collect::<BTreeSet<&str>>());
+    end(&mut w, "ssv:ParameterSet");
+    Ok(Some(finish(w)))
 }
 
 /// `ssv:Parameters` of (name, value, unit); the unit attribute is left out where it is empty.
@@ -448,7 +497,7 @@ pub fn systems() -> Vec<SystemSpec> {
             name: "AugerLuffingSystem",
             description: "Seed 003 auger driller luffing: rigid boom mechanics FMU + hydraulic drive FMU coupled by cylinder force, piston motion and boom angle",
             components: vec![Component { name: "mechanics", model: am }, Component { name: "drive", model: &auger_drive::INFO }],
-            experiment: SystemExperiment { start_time: 0.0, stop_time: 300.0, step_size: 1e-3 },
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 300.0, step_size: 1e-3, jacobi_step_size: 1e-3 },
             master_note: "Gauss-Seidel with the mechanics first: stable to 20 ms; Jacobi: stable only up to about 2 ms (use 1 ms)",
             scenarios: s003,
         },
@@ -456,7 +505,7 @@ pub fn systems() -> Vec<SystemSpec> {
             name: "CraneLuffingSystem",
             description: "Seed 000 crane luffing: flexible boom with payload on an elastic rope (mechanics FMU) + servo-valve drive with PI angle control (drive FMU)",
             components: vec![Component { name: "mechanics", model: cm }, Component { name: "drive", model: &crane_drive::INFO }],
-            experiment: SystemExperiment { start_time: 0.0, stop_time: 20.0, step_size: 5e-4 },
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 20.0, step_size: 5e-4, jacobi_step_size: 5e-4 },
             master_note: "Gauss-Seidel with the mechanics first at 1 ms; Jacobi within 1 % up to 2 ms, diverges at 10 ms (docs/tools.md); the mechanics' calculated cylinder.initial_force is copied to the drive in these parameter sets",
             scenarios: s000,
         },
@@ -464,7 +513,7 @@ pub fn systems() -> Vec<SystemSpec> {
             name: "SlewingCraneSystem",
             description: "Seed 002 mobile crane slewing: superstructure with flexible boom and pendulum load (mechanics FMU) + hydrostatic slewing drive with PID speed control (drive FMU), coupled by motor torque and motor speed",
             components: vec![Component { name: "mechanics", model: &slewing_mechanics::INFO }, Component { name: "drive", model: sd }],
-            experiment: SystemExperiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3 },
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3, jacobi_step_size: 2e-3 },
             master_note: "Gauss-Seidel with the mechanics first at 2 ms (docs/seed002.md); Jacobi (e.g. fmpy.ssp, libcosim) adds a step of delay to the stiff speed loop: rotary 1 within 0.5 % of Gauss-Seidel at 2 ms, but rotary 3 (Kp = 25) rings in the motor torque even at 0.5 ms; the desired slewing speed controller.setpoint is not a connector: it keeps its start value 0.5 rpm unless the tool drives it (the seed drops it to 0 at 10 s)",
             scenarios: s002,
         },
@@ -472,7 +521,7 @@ pub fn systems() -> Vec<SystemSpec> {
             name: "PileLuffingSystem",
             description: "Seed 001 pile driver luffing: 2-DOF mast and luffing-frame mechanism (mechanics FMU) + load-sensing drive of the front and rear cylinder pairs (drive FMU), coupled by the planar pair forces and piston motion",
             components: vec![Component { name: "mechanics", model: &pile_luffing_mechanics::INFO }, Component { name: "drive", model: pd }],
-            experiment: SystemExperiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3 },
+            experiment: SystemExperiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3, jacobi_step_size: 5e-4 },
             master_note: "Gauss-Seidel with the mechanics first at 5 ms, stable up to 8 ms; 10 ms is unstable (a 29 Hz frame-on-oil mode, docs/seed001.md); Jacobi (e.g. fmpy.ssp, libcosim) needs 0.5 ms for a whole luffing: at 1 ms it diverges after about 87 s; the mechanics' calculated holding forces are copied to the drive in these parameter sets",
             scenarios: s001,
         },
@@ -489,9 +538,19 @@ pub fn write_ssp(sys: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<Pat
     let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     zip.start_file("SystemStructure.ssd", opts).map_err(|e| e.to_string())?;
     zip.write_all(system_structure(sys).as_bytes()).map_err(io)?;
+    for s in sys.scenarios.iter().skip(1) {
+        zip.start_file(ssd_name(sys, s), opts).map_err(|e| e.to_string())?;
+        zip.write_all(system_structure_variant(sys, Some(s)).as_bytes()).map_err(io)?;
+    }
     for s in &sys.scenarios {
         zip.start_file(ssv_path(s), opts).map_err(|e| e.to_string())?;
         zip.write_all(parameter_set(sys, s)?.as_bytes()).map_err(io)?;
+        for c in &sys.components {
+            if let Some(x) = component_parameter_set(sys, s, c.name)? {
+                zip.start_file(component_ssv_path(s, c.name), opts).map_err(|e| e.to_string())?;
+                zip.write_all(x.as_bytes()).map_err(io)?;
+            }
+        }
     }
     let mut done = BTreeSet::new();
     for c in &sys.components {

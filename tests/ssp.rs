@@ -1,10 +1,11 @@
 //! The generated SSP files are well formed: the `.ssd` parses back with quick-xml, every
 //! connection joins an output connector to an input connector of the same name with equal
 //! units, every connector is a variable of its FMU with the same causality and unit, every unit
-//! is defined, and every `.ssv` parameter is a parameter of its component.
+//! is defined, and every `.ssv` parameter is a parameter of its component; every parameter set is
+//! bound at the component level only (one level), and OMSimulator's system annotation is there.
 
 use crane_fmu::fmi::vars::Causality;
-use crane_fmu::ssp::{parameter_set, system_structure, systems, SystemSpec};
+use crane_fmu::ssp::{component_parameter_set, parameter_set, ssd_name, system_structure, system_structure_variant, systems, SystemSpec};
 use quick_xml::events::Event;
 use quick_xml::Reader;
 use std::collections::{BTreeMap, BTreeSet};
@@ -19,10 +20,14 @@ struct Parsed {
     connections: Vec<(String, String, String, String)>,
     units: BTreeSet<String>,
     default_experiment: Option<(f64, f64)>,
+    /// system-level bindings (sources)
     bindings: Vec<String>,
-    /// components with an inline binding; (component, parameter) of the inline values
-    inline: Vec<String>,
+    /// (component, source) of the component-level bindings
+    component_bindings: Vec<(String, String)>,
+    /// inline ssv:Parameter elements anywhere in the .ssd
     inline_values: Vec<(String, String)>,
+    /// stepSize of OMSimulator's oms:FixedStepMaster annotation of the system
+    oms_step: Option<f64>,
 }
 
 fn attrs(e: &quick_xml::events::BytesStart) -> BTreeMap<String, String> {
@@ -80,13 +85,17 @@ fn parse_ssd(xml: &str) -> Parsed {
             }
             "ssd:DefaultExperiment" => p.default_experiment = Some((a["startTime"].parse().unwrap(), a["stopTime"].parse().unwrap())),
             "ssd:ParameterBinding" if stack.last().map(|s| s.as_str()) == Some("ssd:ParameterBindings") && stack.iter().any(|s| s == "ssd:Component") => {
-                assert!(!a.contains_key("source"), "component bindings are inline");
-                p.inline.push(component.clone());
+                p.component_bindings.push((component.clone(), a.get("source").cloned().unwrap_or_default()));
             }
-            "ssd:ParameterBinding" => p.bindings.push(a["source"].clone()),
-            "ssv:Parameter" => {
-                assert!(stack.iter().any(|s| s == "ssd:Component"), "inline parameters belong to a component");
-                p.inline_values.push((component.clone(), a["name"].clone()));
+            "ssd:ParameterBinding" => p.bindings.push(a.get("source").cloned().unwrap_or_default()),
+            "ssv:Parameter" => p.inline_values.push((component.clone(), a["name"].clone())),
+            "oms:FixedStepMaster" => {
+                let path: Vec<&str> = stack.iter().map(|s| s.as_str()).collect();
+                assert_eq!(path, ["ssd:SystemStructureDescription", "ssd:System", "ssd:Annotations", "ssc:Annotation", "oms:SimulationInformation"], "where OMSimulator looks for it");
+                p.oms_step = Some(a["stepSize"].parse().unwrap());
+            }
+            "ssc:Annotation" if a.get("type").map(|t| t.as_str()) == Some("org.openmodelica") => {
+                assert_eq!(stack.last().map(|s| s.as_str()), Some("ssd:Annotations"));
             }
             _ => {}
         }
@@ -96,6 +105,19 @@ fn parse_ssd(xml: &str) -> Parsed {
     }
     assert!(stack.is_empty(), "unclosed elements {:?}", stack);
     p
+}
+
+fn ssv_names(ssv: &str) -> Vec<String> {
+    let mut r = Reader::from_str(ssv);
+    let mut names = Vec::new();
+    loop {
+        match r.read_event().expect("the .ssv is well-formed XML") {
+            Event::Start(e) | Event::Empty(e) if e.name().as_ref() == b"ssv:Parameter" => names.push(attrs(&e)["name"].clone()),
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    names
 }
 
 fn check_system(sys: &SystemSpec) {
@@ -131,7 +153,7 @@ fn check_system(sys: &SystemSpec) {
         for v in c.model.variables {
             let is_con = p.connectors.contains_key(&(c.name.to_string(), v.name.to_string()));
             match v.causality {
-                Causality::Output => assert!(is_con, "output {}.{} missing", c.name, v.name),
+                Causality::Output => assert_eq!(is_con, !v.name.starts_with("tlm."), "output {}.{}: every output but the TLM waves", c.name, v.name),
                 Causality::Input => assert_eq!(is_con, p.connections.iter().any(|k| k.2 == c.name && k.3 == v.name), "input {}.{}", c.name, v.name),
                 _ => assert!(!is_con),
             }
@@ -160,27 +182,35 @@ fn check_system(sys: &SystemSpec) {
     }
     let (t0, t1) = p.default_experiment.expect("DefaultExperiment");
     assert_eq!((t0, t1), (sys.experiment.start_time, sys.experiment.stop_time));
-    assert_eq!(p.bindings, vec![format!("resources/{}.ssv", sys.scenarios[0].name)]);
-    // the nominal set again inline at its components, the same names without the prefix
-    let nominal: BTreeSet<(String, String)> = sys.scenario_values(&sys.scenarios[0]).unwrap().into_iter().map(|(n, _, _)| {
-        let (c, v) = n.split_once('.').unwrap();
-        (c.to_string(), v.to_string())
-    }).collect();
-    assert_eq!(p.inline_values.iter().cloned().collect::<BTreeSet<_>>(), nominal, "{}", sys.name);
-    assert_eq!(p.inline.len(), nominal.iter().map(|(c, _)| c).collect::<BTreeSet<_>>().len());
+    // OMSimulator's system annotation: a fixed-step master at the Jacobi step
+    assert_eq!(root["xmlns:oms"], crane_fmu::ssp::NS_OMS);
+    assert_eq!(p.oms_step, Some(sys.experiment.jacobi_step_size));
+    // each set bound at one level only: the component level, from its component file
+    assert!(p.bindings.is_empty(), "{}: system-level binding {:?}", sys.name, p.bindings);
+    assert!(p.inline_values.is_empty(), "{}: inline values {:?}", sys.name, p.inline_values);
+    for (k, s) in sys.scenarios.iter().enumerate() {
+        let xml = if k == 0 { system_structure(sys) } else { system_structure_variant(sys, Some(s)) };
+        let v = parse_ssd(&xml);
+        assert!(v.bindings.is_empty() && v.inline_values.is_empty());
+        let mut want: Vec<(String, String)> = Vec::new();
+        for c in &sys.components {
+            let mine: Vec<String> = sys.scenario_values(s).unwrap().into_iter().filter_map(|(n, _, _)| n.strip_prefix(&format!("{}.", c.name)).map(|x| x.to_string())).collect();
+            let ssv = component_parameter_set(sys, s, c.name).unwrap();
+            assert_eq!(ssv.is_some(), !mine.is_empty());
+            if let Some(ssv) = ssv {
+                want.push((c.name.to_string(), format!("resources/{}/{}.ssv", c.name, s.name)));
+                // names relative to the component, the same values as the whole-system set
+                let names = ssv_names(&ssv);
+                assert_eq!(names, mine, "{} {}", s.name, c.name);
+            }
+        }
+        assert_eq!(v.component_bindings, want, "{} {}", sys.name, s.name);
+        assert_eq!(ssd_name(sys, s), if k == 0 { "SystemStructure.ssd".to_string() } else { format!("{}.ssd", s.name) });
+    }
 
     // parameter sets: parse back, every parameter is a parameter of its component
     for s in &sys.scenarios {
-        let ssv = parameter_set(sys, s).unwrap();
-        let mut r = Reader::from_str(&ssv);
-        let mut names = Vec::new();
-        loop {
-            match r.read_event().expect("the .ssv is well-formed XML") {
-                Event::Start(e) | Event::Empty(e) if e.name().as_ref() == b"ssv:Parameter" => names.push(attrs(&e)["name"].clone()),
-                Event::Eof => break,
-                _ => {}
-            }
-        }
+        let names = ssv_names(&parameter_set(sys, s).unwrap());
         assert!(!names.is_empty(), "{}: empty parameter set", s.name);
         for n in &names {
             let (comp, var) = n.split_once('.').unwrap();

@@ -25,6 +25,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from fmpy import read_model_description
 
 from conftest import ROOT, fmu_path
 
@@ -69,9 +70,10 @@ def wine(fmus):
             pytest.fail(f"CI must run the Wine tests: {why}")
         pytest.skip(why)
     for n in ALL_FMUS:
+        ident = read_model_description(str(fmu_path(n))).coSimulation.modelIdentifier
         with zipfile.ZipFile(fmu_path(n)) as z:
             names = z.namelist()
-        assert f"binaries/win64/{n}.dll" in names and f"binaries/linux64/{n}.so" in names, f"{n}.fmu: {names}"
+        assert f"binaries/win64/{ident}.dll" in names and f"binaries/linux64/{ident}.so" in names, f"{n}.fmu: {names}"
     env = dict(os.environ)
     var = "BINDGEN_EXTRA_CLANG_ARGS_" + TARGET.replace("-", "_")
     if var not in env:
