@@ -11,3 +11,4 @@ pub mod package;
 pub mod reference;
 pub mod solver;
 pub mod ssp;
+pub mod portable_math;

@@ -21,6 +21,7 @@
 //!   `ṗ_h = (Q_in − Q_r − Q_m)/Ch`, `Q_r = Kr·(p_h − sign(p_h)·p_set)` for |p_h| > p_set,
 //!   `M2 = (p_h − p0)·V2`. Braking drives p_h below p0 (down to −p_set).
 
+use crate::portable_math::PortableMath;
 use super::{smooth_ramp, smooth_ramp_slope};
 
 /// Absolute zero as gauge pressure [Pa]: the cavitation limit of the lines (two-line form).
@@ -120,7 +121,7 @@ impl HydrostaticLoop {
                 let r_ab = self.relief_coefficient * smooth_ramp(pa - self.relief_pressure, w);
                 let r_ba = self.relief_coefficient * smooth_ramp(pb - self.relief_pressure, w);
                 // shuttle: s = 1 connects B (the lower line) to the boost supply
-                let s = 0.5 + 0.5 * ((pa - pb) / 1e5).tanh();
+                let s = 0.5 + 0.5 * ((pa - pb) / 1e5).libm_tanh();
                 let b_a = self.boost_conductance * (self.low_pressure - pa) * (1.0 - s);
                 let b_b = self.boost_conductance * (self.low_pressure - pb) * s;
                 let dpa = (q_in - q_m - r_ab + r_ba + b_a) / self.capacity;
@@ -154,7 +155,7 @@ impl HydrostaticLoop {
                 let q_m = n2 * self.motor_displacement;
                 let r_ab = self.relief_coefficient * smooth_ramp(pa - self.relief_pressure, w);
                 let r_ba = self.relief_coefficient * smooth_ramp(pb - self.relief_pressure, w);
-                let th = ((pa - pb) / 1e5).tanh();
+                let th = ((pa - pb) / 1e5).libm_tanh();
                 let s = 0.5 + 0.5 * th;
                 let sd = 0.5 * (1.0 - th * th) / 1e5; // ∂s/∂p_A = −∂s/∂p_B
                 let gb = self.boost_conductance / self.capacity;

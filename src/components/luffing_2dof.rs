@@ -21,6 +21,7 @@
 //! Forces F = (F1, F2) are the planar forces of the cylinder pairs, positive pushing
 //! (extending); the real mechanism carries a tension (negative F) while erecting.
 
+use crate::portable_math::PortableMath;
 use nalgebra::{Matrix2, Vector2};
 
 type V2 = Vector2<f64>;
@@ -52,7 +53,7 @@ impl PointJet {
     }
     /// `pivot + r·(cos(q_k + off), sin(q_k + off))`.
     pub fn rotating(pivot: V2, r: f64, q: f64, off: f64, k: usize) -> Self {
-        let (s, c) = (q + off).sin_cos();
+        let (s, c) = (q + off).libm_sin_cos();
         let mut j = PointJet::fixed(pivot + V2::new(c, s) * r);
         j.g[k] = V2::new(-s, c) * r;
         j.h[k][k] = V2::new(-c, -s) * r;
@@ -107,7 +108,7 @@ impl ScalarJet {
 pub fn length_and_angle(w: &PointJet) -> (ScalarJet, ScalarJet) {
     let d = w.v.norm();
     let mut dj = ScalarJet { v: d, g: [0.0; 2], h: [[0.0; 2]; 2] };
-    let mut pj = ScalarJet { v: w.v.y.atan2(w.v.x), g: [0.0; 2], h: [[0.0; 2]; 2] };
+    let mut pj = ScalarJet { v: w.v.y.libm_atan2(w.v.x), g: [0.0; 2], h: [[0.0; 2]; 2] };
     for i in 0..2 {
         dj.g[i] = w.v.dot(&w.g[i]) / d;
         pj.g[i] = cross(&w.v, &w.g[i]) / (d * d);
@@ -123,7 +124,7 @@ pub fn length_and_angle(w: &PointJet) -> (ScalarJet, ScalarJet) {
 
 /// `base + r·(cos φ, sin φ)` along a line of angle φ (jets).
 pub fn along(base: &PointJet, phi: &ScalarJet, r: f64) -> PointJet {
-    let (s, c) = phi.v.sin_cos();
+    let (s, c) = phi.v.libm_sin_cos();
     let u = V2::new(c, s);
     let n = V2::new(-s, c);
     let mut j = *base;
@@ -233,8 +234,8 @@ impl Mechanism {
 
     /// Inverse position: (α, β) → (d1, d2) (eq. 9–10).
     pub fn lengths(&self, alpha: f64, beta: f64) -> (f64, f64) {
-        let a = self.geo.b + V2::new(alpha.cos(), alpha.sin()) * self.geo.ba;
-        let e = V2::new(beta.cos(), beta.sin()) * self.geo.ce;
+        let a = self.geo.b + V2::new(alpha.libm_cos(), alpha.libm_sin()) * self.geo.ba;
+        let e = V2::new(beta.libm_cos(), beta.libm_sin()) * self.geo.ce;
         ((e - a).norm(), (e - self.geo.d).norm())
     }
 
@@ -247,8 +248,8 @@ impl Mechanism {
         if !(c.abs() <= 1.0) {
             return None;
         }
-        let beta = self.geo.d.y.atan2(self.geo.d.x) - c.acos();
-        let ep = V2::new(beta.cos(), beta.sin()) * e;
+        let beta = self.geo.d.y.libm_atan2(self.geo.d.x) - c.libm_acos();
+        let ep = V2::new(beta.libm_cos(), beta.libm_sin()) * e;
         let eb = ep - self.geo.b;
         let n = eb.norm();
         let a = self.geo.ba;
@@ -256,7 +257,7 @@ impl Mechanism {
         if !(c2.abs() <= 1.0) {
             return None;
         }
-        let alpha = eb.y.atan2(eb.x) - c2.acos();
+        let alpha = eb.y.libm_atan2(eb.x) - c2.libm_acos();
         Some((alpha, beta))
     }
 
@@ -331,7 +332,7 @@ impl Mechanism {
         let cylinder = |ib: usize, ir: usize, phi: &ScalarJet, d: f64, rb: f64, rr: f64, force: f64| {
             let (mb, ib_) = self.body_mass(ib);
             let (mr, ir_) = self.body_mass(ir);
-            let (s, c) = phi.v.sin_cos();
+            let (s, c) = phi.v.libm_sin_cos();
             let u = V2::new(c, s);
             let n = V2::new(-s, c);
             let phidd = angacc(ib);

@@ -5,6 +5,7 @@
 //! r1 from B towards the tip: C = (r1, −r4). P is on the boom axis: P = r3·(cos θ, sin θ).
 //! The centre of gravity G sits at (x_G, y_G) in the boom frame.
 
+use crate::portable_math::PortableMath;
 use nalgebra::Vector2;
 
 #[derive(Clone, Copy, Debug)]
@@ -38,10 +39,10 @@ impl LuffingGeometry {
         Vector2::new(self.r1, -self.r4)
     }
     pub fn eye_p(&self, theta: f64) -> Vector2<f64> {
-        Vector2::new(self.r3 * theta.cos(), self.r3 * theta.sin())
+        Vector2::new(self.r3 * theta.libm_cos(), self.r3 * theta.libm_sin())
     }
     pub fn cylinder(&self, theta: f64) -> CylinderKinematics {
-        let (s, c) = theta.sin_cos();
+        let (s, c) = theta.libm_sin_cos();
         let p = Vector2::new(self.r3 * c, self.r3 * s);
         let d = p - self.base_c();
         let length = d.norm();
@@ -62,9 +63,9 @@ impl LuffingGeometry {
     pub fn angle_for_length(&self, l: f64) -> f64 {
         let ac2 = self.r1 * self.r1 + self.r4 * self.r4;
         let ac = ac2.sqrt();
-        let phi0 = self.r4.atan2(self.r1);
+        let phi0 = self.r4.libm_atan2(self.r1);
         let c = ((self.r3 * self.r3 + ac2 - l * l) / (2.0 * self.r3 * ac)).clamp(-1.0, 1.0);
-        c.acos() - phi0
+        c.libm_acos() - phi0
     }
 }
 
@@ -85,7 +86,7 @@ impl RigidBoom {
     }
     /// Position of G in the inertial frame (eq. 3).
     pub fn cg_world(&self, theta: f64) -> Vector2<f64> {
-        self.cg_world_sc(theta.sin_cos())
+        self.cg_world_sc(theta.libm_sin_cos())
     }
     /// [`cg_world`](Self::cg_world) from `(sin θ, cos θ)`.
     #[inline]
@@ -94,7 +95,7 @@ impl RigidBoom {
     }
     /// Gravity moment about A [N·m] (positive raises the boom).
     pub fn gravity_moment(&self, theta: f64) -> f64 {
-        self.gravity_moment_sc(theta.sin_cos())
+        self.gravity_moment_sc(theta.libm_sin_cos())
     }
     /// [`gravity_moment`](Self::gravity_moment) from `(sin θ, cos θ)`.
     #[inline]

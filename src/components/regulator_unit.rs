@@ -14,6 +14,7 @@
 //!   preload f0; sign smoothed by tanh over 0.1 mm), plus an optional end stop at ±x_stop (the
 //!   swash-plate limit x1max, off in the seed).
 
+use crate::portable_math::PortableMath;
 use super::end_stop::EndStop;
 use super::{smooth_ramp, smooth_ramp_slope};
 use super::hydrostatic_loop::CAVITATION_PRESSURE;
@@ -94,7 +95,7 @@ impl RegulatorUnit {
         let a = self.piston_area;
         let va = self.chamber_volume + a * xs;
         let vb = self.chamber_volume - a * xs;
-        let spring = self.spring_stiffness * xs + self.spring_preload * (xs / 1e-4).tanh();
+        let spring = self.spring_stiffness * xs + self.spring_preload * (xs / 1e-4).libm_tanh();
         let oil = Volume { bulk_modulus: self.bulk_modulus, cavitation_pressure: CAVITATION_PRESSURE };
         [
             vs,
@@ -139,7 +140,7 @@ impl RegulatorUnit {
             }
             None => (0.0, 0.0),
         };
-        let th = (xs / 1e-4).tanh();
+        let th = (xs / 1e-4).libm_tanh();
         let spring_x = self.spring_stiffness + self.spring_preload * (1.0 - th * th) / 1e-4;
         let va = self.chamber_volume + a * xs;
         let vb = self.chamber_volume - a * xs;

@@ -12,6 +12,7 @@
 //! Inputs: piston velocity and position (the position is extrapolated with the velocity
 //! inside the step), measured and desired boom angle.
 
+use crate::portable_math::PortableMath;
 use crate::components::cylinder::Cylinder;
 use crate::components::pi_controller::PiController;
 use crate::components::relief_valve::ReliefValve;
@@ -316,7 +317,7 @@ impl CraneDrive {
     /// Energy of the compressed oil in both chambers at piston position `pos` [J].
     pub fn oil_energy(&self, x: &SVector<f64, 5>, pos: f64) -> f64 {
         let e = self.oil.bulk_modulus;
-        let w = |p: f64, vol: f64| vol * e * ((p / e).exp_m1() - p / e);
+        let w = |p: f64, vol: f64| vol * e * ((p / e).libm_exp_m1() - p / e);
         w(x[0], self.cyl.cap_volume(pos)) + w(x[1], self.cyl.rod_volume(pos))
     }
 

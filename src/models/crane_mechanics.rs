@@ -21,6 +21,7 @@
 //! deflection, rope stretch, payload hanging straight below the tip) together with the
 //! cylinder force that holds it (`cylinder.initial_force`, for the drive FMU's start).
 
+use crate::portable_math::PortableMath;
 use crate::components::elastic_rope::ElasticRope;
 use crate::components::end_stop::EndStop;
 use crate::components::flexible_boom::{FlexibleBoom, ShapeAt};
@@ -405,7 +406,7 @@ impl CraneMechanics {
         let (nb, nq) = (self.nb, self.nb - 1);
         let th = y[0];
         let q = &y.as_slice()[1..1 + nq];
-        let (s, c) = th.sin_cos();
+        let (s, c) = th.libm_sin_cos();
         // Cylinder eye on the deformed boom.
         let (wp, dwp) = self.eye_shape.eval(q);
         let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
@@ -487,7 +488,7 @@ impl CraneMechanics {
         let ev = self.local_forces(y, force, &mut loc);
         let q = &y.as_slice()[1..1 + nq];
         let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
-        let (s, c) = y[0].sin_cos();
+        let (s, c) = y[0].libm_sin_cos();
         let g = self.gravity;
         let fq = self.boom.gravity_vector.dot(&y.rows(1, nq));
         w.kq.fill(0.0);
@@ -553,12 +554,12 @@ impl CraneMechanics {
 
     fn evaluate_with(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> MechEval {
         let (mut ev, _) = self.forces(y, force, w);
-        ev.swing_angle = (y[self.nb] - ev.tip.x).atan2(ev.tip.y - y[self.nb + 1]);
+        ev.swing_angle = (y[self.nb] - ev.tip.x).libm_atan2(ev.tip.y - y[self.nb + 1]);
         self.boom_accelerations(w);
         let (ng, nq) = (self.ng, self.nb - 1);
         let th = y[0];
         let om = y[ng];
-        let (s, c) = th.sin_cos();
+        let (s, c) = th.libm_sin_cos();
         let al = w.acc[0];
         let f = &self.boom.gravity_vector;
         let (fq, fqd, fqdd) = (f.dot(&y.rows(1, nq)), f.dot(&y.rows(ng + 1, nq)), f.dot(&w.acc.rows(1, nq)));
@@ -595,7 +596,7 @@ impl CraneMechanics {
         let kin_b = 0.5 * (self.boom.inertia_foot * om * om + 2.0 * om * cqd + quad(&self.mee, qd));
         let vl = Vector2::new(y[ng + nb], y[ng + nb + 1]);
         let kin_l = 0.5 * self.payload_mass * vl.norm_squared();
-        let (s, c) = y[0].sin_cos();
+        let (s, c) = y[0].libm_sin_cos();
         let g = self.gravity;
         let pot_b = g * (s * self.boom.first_moment + c * self.boom.gravity_vector.dot(&y.rows(1, nq)));
         let el = 0.5 * quad(&self.kband, q);
@@ -626,9 +627,9 @@ impl CraneMechanics {
     /// put in equilibrium under that force (so no bending mode is excited at the start).
     fn solve_static(&mut self) -> Result<(), String> {
         let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
-        let tension = self.payload_mass * self.gravity * self.swing0.cos();
+        let tension = self.payload_mass * self.gravity * self.swing0.libm_cos();
         let lr = self.rope.static_length(tension);
-        let (sw, cw) = self.swing0.sin_cos();
+        let (sw, cw) = self.swing0.libm_sin_cos();
         let k_lu = self.boom.stiffness.clone().lu();
         let mut y = DVector::zeros(2 * ng);
         y[0] = self.theta0;
@@ -637,7 +638,7 @@ impl CraneMechanics {
         let mut converged = false;
         for _ in 0..100 {
             let it = self.boom.tip_dof();
-            let (s, c) = self.theta0.sin_cos();
+            let (s, c) = self.theta0.libm_sin_cos();
             let tip = rot(s, c, Vector2::new(self.boom.length, y[1 + it]));
             y[nb] = tip.x + lr * sw;
             y[nb + 1] = tip.y - lr * cw;
@@ -812,7 +813,7 @@ impl StructuredJacobian for MechJacobian<'_> {
         }
         // Gravity (analytic): Q_θ = −g S1 cos θ + g sin θ fᵀq, Q_q = −g cos θ f.
         let g = m.gravity;
-        let (s, c) = y[0].sin_cos();
+        let (s, c) = y[0].libm_sin_cos();
         let fq = m.boom.gravity_vector.dot(&y.rows(1, nq));
         w.k_tt = g * m.boom.first_moment * s + g * c * fq;
         w.g_sin = g * s;

@@ -12,6 +12,7 @@
 //! overrunning loads. Capabilities COUPLING: velocity derivatives from the master are used inside
 //! the step; pressure and force derivatives are output.
 
+use crate::portable_math::PortableMath;
 use crate::components::check_valve::CheckValve;
 use crate::components::counterbalance_valve::CounterbalanceValve;
 use crate::components::cylinder::Cylinder;
@@ -229,7 +230,7 @@ impl PileDrive {
             }
             Ok(Cylinder { piston_diameter: g(dp), rod_diameter: g(dr), stroke: g(s) * c, cap_dead_volume: g(vr::VD), rod_dead_volume: g(vr::VD), friction: g(vr::RF) })
         };
-        let cos = [g(vr::GAMMA).cos(), 1.0];
+        let cos = [g(vr::GAMMA).libm_cos(), 1.0];
         let cyl = [mk(vr::DP1, vr::DR1, vr::S1, cos[0])?, mk(vr::DP2, vr::DR2, vr::S2, cos[1])?];
         let orifice = Orifice { discharge_coefficient: g(vr::CD), density: g(vr::RHO), laminar_pressure: 1e4 };
         let speed = [g(vr::VS1), g(vr::VS2)];

@@ -13,6 +13,7 @@
 //! Capabilities COUPLING: force derivatives from the master are used inside the step; the
 //! motion outputs have first time derivatives.
 
+use crate::portable_math::PortableMath;
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_2dof::{Geometry, HingeForces, MassProperties, Mechanism, Posture};
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
@@ -256,7 +257,7 @@ impl PileMechanics {
             stop: EndStop { stiffness: g(vr::STOP_K), damping: g(vr::STOP_D) },
             d_min,
             d_max,
-            cos_gamma: g(vr::GAMMA).cos(),
+            cos_gamma: g(vr::GAMMA).libm_cos(),
             y: SVector::<f64, 4>::zeros(),
             solver: Rosenbrock23::new(Tolerances::from_nominal(g(vr::RTOL), [1.0, 1.0, 0.01, 0.01]), 0.05),
         };
@@ -336,8 +337,8 @@ impl PileMechanics {
             v.set_real(ids[1], hv.y);
             v.set_real(ids[2], hv.norm());
         }
-        let u1 = Vector2::new(p.phi1.v.cos(), p.phi1.v.sin());
-        let u2 = Vector2::new(p.phi2.v.cos(), p.phi2.v.sin());
+        let u1 = Vector2::new(p.phi1.v.libm_cos(), p.phi1.v.libm_sin());
+        let u2 = Vector2::new(p.phi2.v.libm_cos(), p.phi2.v.libm_sin());
         let ece = p.e.v / p.e.v.norm();
         v.set_real(vr::HA_S, -h.a.dot(&u1));
         v.set_real(vr::HD_S, -h.d.dot(&u2));

@@ -14,6 +14,7 @@
 //! boost/flushing at p0 or the literal one-pressure eq. 28/32 (`loop.literal_eq28`); the error
 //! gain k that fixes the unknown unit of the speed error (`controller.error_gain`).
 
+use crate::portable_math::PortableMath;
 use crate::components::end_stop::EndStop;
 use crate::components::hydrostatic_loop::{HydrostaticLoop, LoopFlows, LoopForm};
 use crate::components::pid_controller::PidController;
@@ -324,7 +325,7 @@ impl SlewingDrive {
         let gate = if self.clamp && self.anti_windup && error * s[2] > 0.0 {
             let x1 = self.hyd.max_stroke;
             let r = (s[2].abs() - 0.99 * x1) / (0.005 * x1);
-            0.5 - 0.5 * r.tanh()
+            0.5 - 0.5 * r.libm_tanh()
         } else {
             1.0
         };
@@ -366,7 +367,7 @@ impl SlewingDrive {
         let error = self.pid.error(inp.setpoint, omega);
         if self.clamp && self.anti_windup && error * s[2] > 0.0 {
             let x1 = self.hyd.max_stroke;
-            let th = ((s[2].abs() - 0.99 * x1) / (0.005 * x1)).tanh();
+            let th = ((s[2].abs() - 0.99 * x1) / (0.005 * x1)).libm_tanh();
             j[(8, 2)] = error * (-0.5 * (1.0 - th * th) * s[2].signum() / (0.005 * x1));
         }
         j[(9, 9)] = -1.0 / self.pid.filter_time;

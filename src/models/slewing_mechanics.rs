@@ -31,6 +31,7 @@
 //! trapezoidal speed profile instead of the motor torque, and `slewing.required_torque` reports
 //! the motor torque that this motion needs.
 
+use crate::portable_math::PortableMath;
 use crate::components::rope_spring::RopeSpring;
 use crate::components::slew_profile::TrapezoidProfile;
 use crate::components::tied_boom::{InPlaneState, TiedBoom};
@@ -718,7 +719,7 @@ impl SlewingMechanics {
         }
         let cos_b = reach / length;
         let sin_b = (1.0 - cos_b * cos_b).sqrt();
-        let boom_angle = sin_b.atan2(cos_b);
+        let boom_angle = sin_b.libm_atan2(cos_b);
         let mut beam = Cantilever::with_radius_profile(section, length, n_el as usize, &inplane.radius_profile(foot_r, &inplane_state));
         // static axial compression along the boom: at the tip −(T t̂ + (0, −W))·ê, growing with
         // the boom's own weight towards the foot
@@ -887,8 +888,8 @@ impl SlewingMechanics {
         v.set_real(vr::TIP_VEL, y[np + 1 + tip]);
         v.set_real(vr::SWING_T, dt);
         v.set_real(vr::SWING_R, dr);
-        v.set_real(vr::SWING_ANGLE_T, dt.atan2(dz));
-        v.set_real(vr::SWING_ANGLE_R, dr.atan2(dz));
+        v.set_real(vr::SWING_ANGLE_T, dt.libm_atan2(dz));
+        v.set_real(vr::SWING_ANGLE_R, dr.libm_atan2(dz));
         v.set_real(vr::ROPE_FORCE, d.rope_force);
         v.set_real(vr::REQ_TORQUE, d.required_torque);
         let (e, h) = s.invariants(y.as_slice());

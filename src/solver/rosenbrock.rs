@@ -215,6 +215,7 @@ impl<const N: usize> Rosenbrock23<N> {
 /// Step-size control shared by [`Rosenbrock23`] and `Rosenbrock23Dyn` (one definition, so both
 /// take the same steps).
 pub(super) mod control {
+    use crate::portable_math::PortableMath;
     /// First step of a call: the saved proposal, else a tenth of the span; at most `h_max`.
     #[inline]
     pub fn first_step(h_next: f64, span: f64, h_max: f64) -> f64 {
@@ -261,7 +262,7 @@ pub(super) mod control {
     #[inline]
     pub fn inv_cbrt(x: f64) -> f64 {
         if !(x > 1e-15 && x < 1e15) {
-            return if x > 0.0 { x.powf(-1.0 / 3.0) } else { f64::INFINITY };
+            return if x > 0.0 { x.libm_powf(-1.0 / 3.0) } else { f64::INFINITY };
         }
         let mut y = f64::from_bits(0x5540_0000_0000_0000 - x.to_bits() / 3);
         for _ in 0..4 {

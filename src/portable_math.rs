@@ -1,0 +1,129 @@
+//! Transcendental functions of the models from the pure-Rust `libm` crate instead of the
+//! platform's C library, so that the linux64 and win64 binaries compute the same bits (glibc's
+//! and MinGW's sin, cos, atan2, exp and pow differ in the last bit). Written by a mechanical
+//! conversion: `x.sin()` became `x.libm_sin()`, and so on.
+
+/// `libm` versions of the f64 methods the models use.
+pub trait PortableMath: Sized {
+    fn libm_sin(self) -> f64;
+    fn libm_cos(self) -> f64;
+    fn libm_tan(self) -> f64;
+    fn libm_asin(self) -> f64;
+    fn libm_acos(self) -> f64;
+    fn libm_atan(self) -> f64;
+    fn libm_atan2(self, other: f64) -> f64;
+    fn libm_exp(self) -> f64;
+    fn libm_exp_m1(self) -> f64;
+    fn libm_ln(self) -> f64;
+    fn libm_ln_1p(self) -> f64;
+    fn libm_log10(self) -> f64;
+    fn libm_log2(self) -> f64;
+    fn libm_powf(self, other: f64) -> f64;
+    fn libm_sinh(self) -> f64;
+    fn libm_cosh(self) -> f64;
+    fn libm_tanh(self) -> f64;
+    fn libm_hypot(self, other: f64) -> f64;
+    fn libm_cbrt(self) -> f64;
+    fn libm_sin_cos(self) -> (f64, f64);
+}
+
+impl PortableMath for f64 {
+    #[inline]
+    fn libm_sin(self) -> f64 {
+        libm::sin(self)
+    }
+    #[inline]
+    fn libm_cos(self) -> f64 {
+        libm::cos(self)
+    }
+    #[inline]
+    fn libm_tan(self) -> f64 {
+        libm::tan(self)
+    }
+    #[inline]
+    fn libm_asin(self) -> f64 {
+        libm::asin(self)
+    }
+    #[inline]
+    fn libm_acos(self) -> f64 {
+        libm::acos(self)
+    }
+    #[inline]
+    fn libm_atan(self) -> f64 {
+        libm::atan(self)
+    }
+    #[inline]
+    fn libm_atan2(self, other: f64) -> f64 {
+        libm::atan2(self, other)
+    }
+    #[inline]
+    fn libm_exp(self) -> f64 {
+        libm::exp(self)
+    }
+    #[inline]
+    fn libm_exp_m1(self) -> f64 {
+        libm::expm1(self)
+    }
+    #[inline]
+    fn libm_ln(self) -> f64 {
+        libm::log(self)
+    }
+    #[inline]
+    fn libm_ln_1p(self) -> f64 {
+        libm::log1p(self)
+    }
+    #[inline]
+    fn libm_log10(self) -> f64 {
+        libm::log10(self)
+    }
+    #[inline]
+    fn libm_log2(self) -> f64 {
+        libm::log2(self)
+    }
+    #[inline]
+    fn libm_powf(self, other: f64) -> f64 {
+        libm::pow(self, other)
+    }
+    #[inline]
+    fn libm_sinh(self) -> f64 {
+        libm::sinh(self)
+    }
+    #[inline]
+    fn libm_cosh(self) -> f64 {
+        libm::cosh(self)
+    }
+    #[inline]
+    fn libm_tanh(self) -> f64 {
+        libm::tanh(self)
+    }
+    #[inline]
+    fn libm_hypot(self, other: f64) -> f64 {
+        libm::hypot(self, other)
+    }
+    #[inline]
+    fn libm_cbrt(self) -> f64 {
+        libm::cbrt(self)
+    }
+    #[inline]
+    fn libm_sin_cos(self) -> (f64, f64) {
+        libm::sincos(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PortableMath;
+
+    #[test]
+    fn libm_agrees_with_the_platform_to_an_ulp_or_two() {
+        for k in 0..200 {
+            let x = -7.0 + 0.0731 * k as f64;
+            let ulps = |a: f64, b: f64| ((a - b).abs() / (f64::EPSILON * a.abs().max(b.abs()).max(1e-300))).round();
+            assert!(ulps(x.libm_sin(), x.sin()) <= 2.0 && ulps(x.libm_cos(), x.cos()) <= 2.0, "{}", x);
+            assert!(ulps(x.libm_atan2(1.3), x.atan2(1.3)) <= 2.0 && ulps(x.libm_tanh(), x.tanh()) <= 2.0, "{}", x);
+            assert!(ulps(x.libm_exp(), x.exp()) <= 2.0 && ulps(x.abs().libm_powf(1.7), x.abs().powf(1.7)) <= 2.0, "{}", x);
+            let (s, c) = x.libm_sin_cos();
+            assert_eq!((s, c), (x.libm_sin(), x.libm_cos()));
+        }
+    }
+}
