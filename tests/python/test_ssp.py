@@ -1,6 +1,7 @@
 """SSP 1.0 packages (dist/<System>.ssp, written by `cargo run --release --bin ssp`) loaded by
 third-party SSP readers: fmpy.ssp (schema validation, read_ssd/read_ssv, simulate_ssp: a
-fixed-step Jacobi master) and, where available, libcosim's SSP loader. Results are compared with
+fixed-step Jacobi master) and, where available, libcosim's SSP loader. Every parameter set is
+bound at the component level only; choosing r4_minus10 changes geometry.r4 in both tools. Results are compared with
 the hand-built master cranemaster.cosimulate_system (Jacobi, same step, started the way
 simulate_ssp starts: connectors at 0), and the seed-003 geometry variants show the seed's trend."""
 
@@ -56,17 +57,21 @@ def ssps(fmus):
 def parameter_set(ssp, name):
     """A parameter set of the archive, with Boolean literals converted: fmpy.ssp's set_value
     turns any string into True ("TODO: convert literals" in fmpy), so "false" must become False."""
-    ps = read_ssv(str(ssp), resource=f"resources/{name}.ssv")
+    return _booleans(read_ssv(str(ssp), resource=f"resources/{name}.ssv"))
+
+
+def _booleans(ps):
     for p in ps.parameters:
         if p.type == "Boolean":
             p.value = p.value.strip().lower() in ("true", "1")
     return ps
 
 
-def by_component(ps):
+def by_component(ps, prefix=None):
+    """{component: {variable: value}}; prefix: the component of a component-level set."""
     out = {}
     for p in ps.parameters:
-        comp, var = p.name.split(".", 1)
+        comp, var = (prefix, p.name) if prefix else p.name.split(".", 1)
         v = p.value if p.type == "Boolean" else (int(p.value) if p.type == "Integer" else float(p.value))
         out.setdefault(comp, {})[var] = v
     return out
@@ -83,10 +88,21 @@ def test_archives_validate_and_carry_our_fmus(ssps):
                 assert z.read(f"resources/{n}.fmu") == fmu_path(n).read_bytes(), f"{s}: stale resources/{n}.fmu"
         con = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
         assert con == CONNECTIONS[s], s
-        assert [b.source for b in ssd.system.parameterBindings] == [f"resources/{SETS[s][0]}.ssv"]
-        ssv = sorted(n for n in zipfile.ZipFile(ssps[s]).namelist() if n.endswith(".ssv"))
-        assert ssv == sorted(f"resources/{n}.ssv" for n in SETS[s]), s
-    names = sorted(n for n in zipfile.ZipFile(ssps["AugerLuffingSystem"]).namelist() if n.endswith(".ssv"))
+        # one level only: the nominal set bound at the components, nothing at the system level
+        assert not ssd.system.parameterBindings
+        bound = {c.name: [b.source for b in c.parameterBindings] for c in ssd.system.elements}
+        nominal = by_component(parameter_set(ssps[s], SETS[s][0]))
+        assert bound == {c: ([f"resources/{c}/{SETS[s][0]}.ssv"] if c in nominal else []) for c in ("mechanics", "drive")}, s
+        names = zipfile.ZipFile(ssps[s]).namelist()
+        whole = sorted(n for n in names if n.endswith(".ssv") and n.count("/") == 1)
+        assert whole == sorted(f"resources/{n}.ssv" for n in SETS[s]), s
+        # the SSP variants: one .ssd per other set, beside SystemStructure.ssd
+        assert sorted(n for n in names if n.endswith(".ssd")) == sorted(["SystemStructure.ssd"] + [f"{n}.ssd" for n in SETS[s][1:]])
+        for n in SETS[s]:
+            per = {c: by_component(_booleans(read_ssv(str(ssps[s]), resource=f"resources/{c}/{n}.ssv")), prefix=c)[c]
+                   for c in ("mechanics", "drive") if f"resources/{c}/{n}.ssv" in names}
+            assert per == by_component(parameter_set(ssps[s], n)), (s, n)  # the same values, split by component
+    names = sorted(n for n in zipfile.ZipFile(ssps["AugerLuffingSystem"]).namelist() if n.endswith(".ssv") and n.count("/") == 1)
     assert names == sorted(f"resources/{n}.ssv" for n in S003)
     r4m = by_component(parameter_set(ssps["AugerLuffingSystem"], "r4_minus10"))
     assert r4m == {"mechanics": {"geometry.r4": pytest.approx(0.9 * 1.4, rel=1e-12)}}
@@ -329,7 +345,7 @@ def test_seed001_ssp_loads_agree_with_the_hand_built_master(ssps):
 def test_libcosim_ssp_loader_seed002_seed001_seed000(ssps, system, step, window, names):
     """libcosim's SSP loader on the seed-002, seed-001 and seed-000 archives, against cranemaster's
     Jacobi master with the bound set (rotary 1 = the table defaults; strategy 2 with the holding
-    forces; libcosim applies it from the inline copy in the .ssd, checked below). All to round-off
+    forces; libcosim applies it from the component-level binding of the .ssd, checked below). All to round-off
     (measured: seed 001 5e-13, seed 002 2e-12, seed 000 bit-equal). libcosim's step sizes are
     differences of integer-ns times (5e-4 to within a few ulp, summing to the exact time), ours a
     constant 5e-4 (summing to 1 - 5.5e-14 s after 1 s); seed 001 once differed by 5e-4 because its
@@ -362,16 +378,15 @@ def test_libcosim_ssp_loader_seed002_seed001_seed000(ssps, system, step, window,
               f"max relative difference to cranemaster {e:.2e}")
     assert worst < 1e-6
     if system == "CraneLuffingSystem":
-        # the holding force computed by the mechanics reached the drive through the inline set
+        # the holding force computed by the mechanics reached the drive through the component-level binding
         _, f = run.series("drive", "cylinder.force", n + 1)
         assert abs(f[0] / params["drive"]["cylinder.initial_force"] - 1) < 1e-3 and params["drive"]["cylinder.initial_force"] > 1e6
     elif system == "SlewingCraneSystem":
         _, om = run.series("mechanics", "slewing.speed", n + 1)
         assert om[-1] > 0.8 * 0.5 * RPM  # accelerating to the 0.5 rpm command
     else:
-        # libcosim's loader reads only inline ssd:ParameterValues of a component's binding, not the
-        # system-level .ssv reference; the .ssd carries the bound set inline as well, so the drive
-        # starts from the set's holding forces (the mechanics' own values), not the table's values
+        # libcosim's loader reads only component-level bindings, not system-level ones; the .ssd
+        # binds the set at the components (only there), so the drive starts from the set's holding forces (the mechanics' own values), not the table's values
         # rounded to 1 N: the pair whose rounding differs most proves the set was applied
         from fmpy import read_model_description
         mv = {v.name: v for v in read_model_description(str(fmu_path(drive))).modelVariables}
@@ -385,3 +400,53 @@ def test_libcosim_ssp_loader_seed002_seed001_seed000(ssps, system, step, window,
             assert abs(f[0] - bound) < 1e-6 * abs(f[0])
             gaps.append(abs(f[0] - start))
         assert max(gaps) > 0.1, "set and table agree to 0.1 N: this run cannot tell whether the set was applied"
+
+
+# ---------------------------------------------------------------------------------------------
+# Choosing a parameter set (issue 15): every set is bound at one level only, so the chosen one is
+# the one applied. fmpy.ssp takes the whole-system set; libcosim loads the SSP variant .ssd that
+# binds it (libcosim reads component-level bindings only, and the first one it finds).
+
+R4 = 1.4  # seed 003 Table 1
+
+
+def test_fmpy_applies_the_chosen_set_r4_minus10(ssps):
+    """fmpy.ssp's own instantiation with parameter_set = resources/r4_minus10.ssv: the FMU's
+    geometry.r4 reads 0.9 x 1.4 m; with the nominal set 1.4 m."""
+    from fmpy import extract
+    from fmpy.ssp.simulation import add_path, find_components, free_fmu, instantiate_fmu
+    ssd = read_ssd(str(ssps["AugerLuffingSystem"]))
+    add_path(ssd.system)
+    unzipdir = extract(str(ssps["AugerLuffingSystem"]))
+    got = {}
+    for name in ("nominal", "r4_minus10"):
+        comp = [c for c in find_components(ssd.system) if c.name == "mechanics"][0]
+        instantiate_fmu(comp, unzipdir, 0.0, 1.0, parameter_set(ssps["AugerLuffingSystem"], name))
+        try:
+            got[name] = comp.fmu.getReal([comp.variables["geometry.r4"].valueReference])[0]
+        finally:
+            free_fmu(comp)
+    print(f"\n[fmpy.ssp] geometry.r4: nominal {got['nominal']} m, r4_minus10 {got['r4_minus10']} m")
+    assert got["nominal"] == R4 and got["r4_minus10"] == pytest.approx(0.9 * R4, rel=1e-15)
+
+
+def test_libcosim_applies_the_chosen_set_r4_minus10(ssps, tmp_path):
+    """libcosim on the variant r4_minus10.ssd of the extracted archive: geometry.r4 is 0.9 x 1.4 m
+    from the first step on, and the boom rises faster than with SystemStructure.ssd (nominal)."""
+    from libcosim_helpers import LibcosimRun
+    with zipfile.ZipFile(ssps["AugerLuffingSystem"]) as z:
+        z.extractall(tmp_path)
+    out = {}
+    for name, ssd in (("nominal", "SystemStructure.ssd"), ("r4_minus10", "r4_minus10.ssd")):
+        run = LibcosimRun.from_ssp(tmp_path / ssd, STEP)
+        run.watch("mechanics", "geometry.r4")
+        run.watch("drive", "cylinder.cap_pressure")
+        run.run(WINDOW)
+        n = int(round(WINDOW / STEP))
+        _, r4 = run.series("mechanics", "geometry.r4", n + 1)
+        _, p = run.series("drive", "cylinder.cap_pressure", n + 1)
+        out[name] = (float(r4[0]), float(r4[-1]), float(np.max(p)))
+    print(f"\n[libcosim] geometry.r4 (first, last sample) and peak cap pressure: {out}")
+    assert out["nominal"][:2] == (R4, R4)
+    assert out["r4_minus10"][0] == out["r4_minus10"][1] == pytest.approx(0.9 * R4, rel=1e-15)
+    assert out["r4_minus10"][2] > out["nominal"][2]  # seed 003: a shorter r4 needs more pressure
