@@ -140,3 +140,31 @@ def test_c_api_protocol_on_every_win64_dll(wine):
     for n in ALL_FMUS:
         for check in ("state machine", "NaN refusal", "state round trip"):
             assert any(ln.startswith(f"ok   {n} {check}:") for ln in lines), (n, check)
+
+
+WINDOWS_SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll",
+                       "advapi32.dll", "api-ms-win-core-synch-l1-2-0.dll"}
+
+
+def test_win64_dll_imports_only_system_dlls_and_exports_exactly_fmi2(wine, tmp_path):
+    """The import and export tables of the DLL inside each .fmu (objdump -p): Windows system DLLs
+    only (no libgcc/libwinpthread beside the FMU), exactly the fmi2* functions of the FMI 2.0
+    header (fmi2Functions.h: 34 for co-simulation + model exchange; nothing of fmi-sys)."""
+    import re
+    # the same list as the linux64 library's dynamic symbols (tests/exports.rs checks those)
+    lin = subprocess.run(["nm", "-D", "--defined-only", str(ROOT / "target" / "release" / "libcrane_fmu.so")],
+                         capture_output=True, text=True, check=True).stdout
+    want = {ln.split()[-1] for ln in lin.splitlines() if ln.split()[-1].startswith("fmi2")}
+    assert len(want) == 34
+    for n in ALL_FMUS:
+        ident = read_model_description(str(fmu_path(n))).coSimulation.modelIdentifier
+        with zipfile.ZipFile(fmu_path(n)) as z:
+            dll = tmp_path / f"{ident}.dll"
+            dll.write_bytes(z.read(f"binaries/win64/{ident}.dll"))
+        dump = _run(["x86_64-w64-mingw32-objdump", "-p", str(dll)]).stdout
+        imports = {m.lower() for m in re.findall(r"DLL Name: (\S+)", dump)}
+        exports = set(re.findall(r"^\s*\[\s*\d+\]\s+(\S+)\s*$", dump.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0], re.M))
+        assert imports <= WINDOWS_SYSTEM_DLLS, (n, imports - WINDOWS_SYSTEM_DLLS)
+        assert exports == want, (n, exports ^ want)
+        assert "debug" not in " ".join(re.findall(r"^\s*\d+ (\S+)", _run(["x86_64-w64-mingw32-objdump", "-h", str(dll)]).stdout, re.M))
+    print(f"\n[win64 DLLs] imports: {sorted(imports)}; exports: the {len(want)} fmi2* functions")
