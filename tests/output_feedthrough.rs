@@ -201,7 +201,10 @@ fn check_case(errs: &mut Vec<String>, info: &'static ModelInfo, label: &str, i: 
     for (k, y) in outs.iter().enumerate() {
         // drift without the change, second-order remainder (1 % of the motion over one eps step
         // allows stiffness up to 1e7/s), rounding, and 1 ppm of the change itself
-        let tol = 4.0 * (drift[k] - before[k]).abs() + 0.01 * motion[k] + 1e-9 * before[k].abs().max(reference[k].abs()) + 1e-6 * (reference[k] - before[k]).abs() + 1e-13;
+        // balance residuals (`check.*_residual`, 0 up to rounding) are the rounding of sums of
+        // moments of order 1e6 N·m: 1e-8 absolute (1e-14 of the terms) is their rounding floor
+        let residual_floor = if y.name.starts_with("check.") && y.name.ends_with("_residual") { 1e-8 } else { 0.0 };
+        let tol = 4.0 * (drift[k] - before[k]).abs() + 0.01 * motion[k] + 1e-9 * before[k].abs().max(reference[k].abs()) + 1e-6 * (reference[k] - before[k]).abs() + 1e-13 + residual_floor;
         let declared = y.depends_on.contains(&u.vr);
         if declared {
             check!(
