@@ -1,7 +1,8 @@
 //! Native co-simulation of a mechanics/drive FMU pair through the `fmi` crate's import API
 //! (`crane_fmu::master`), Gauss-Seidel (mechanics first) or `--jacobi`.
 //!
-//! `cargo run --release --bin native_master -- dist/AugerLuffingMechanics.fmu dist/AugerLuffingDrive.fmu [--stop 300] [--step 1e-3] [--jacobi] [--csv out.csv]`
+//! `cargo run --release --bin native_master -- dist/AugerLuffingMechanics.fmu dist/AugerLuffingDrive.fmu [--stop 300] [--step 1e-3] [--jacobi] [--csv out.csv] [--all]`
+//! (`--all`: the CSV has every real output of both FMUs)
 
 use crane_fmu::master::Pair;
 use std::io::Write;
@@ -9,13 +10,14 @@ use std::io::Write;
 #[path = "common/args.rs"]
 mod args;
 
-const USAGE: &str = "usage: cargo run --release --bin native_master -- MECHANICS.fmu DRIVE.fmu [--stop 10] [--step 1e-3] [--jacobi] [--csv FILE]
+const USAGE: &str = "usage: cargo run --release --bin native_master -- MECHANICS.fmu DRIVE.fmu [--stop 10] [--step 1e-3] [--jacobi] [--csv FILE] [--all]
 Co-simulates a mechanics/drive FMU pair through the fmi crate's import API (Gauss-Seidel,
 mechanics first; --jacobi: both from the last values) and prints the final boom angle, the peak
-cap pressure and the cost per communication step. --csv writes a few outputs every 0.01 s.";
+cap pressure and the cost per communication step. --csv writes a few outputs every 0.01 s
+(--all: every real output of both FMUs).";
 
 fn main() {
-    let cli = args::parse(USAGE, &["--jacobi"], &["--stop", "--step", "--csv"], 2);
+    let cli = args::parse(USAGE, &["--jacobi", "--all"], &["--stop", "--step", "--csv"], 2);
     if cli.positional.len() != 2 || !cli.positional.iter().all(|f| f.ends_with(".fmu")) {
         cli.fail("give the mechanics and the drive FMU");
     }
@@ -27,8 +29,14 @@ fn main() {
     let mut p = Pair::load(fmus[0], fmus[1]).unwrap_or_else(|e| panic!("{}", e));
     p.initialize();
     let wanted = ["boom.angle", "cylinder.cap_pressure", "cylinder.rod_pressure", "jointA.force", "cylinder.force"];
-    let rec_m: Vec<String> = wanted.iter().filter(|n| p.mech.vr.contains_key(**n) && p.mech.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
-    let rec_d: Vec<String> = wanted.iter().filter(|n| p.drive.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
+    let all = cli.flag("--all");
+    let mut rec_m: Vec<String> = wanted.iter().filter(|n| p.mech.vr.contains_key(**n) && p.mech.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
+    let mut rec_d: Vec<String> = wanted.iter().filter(|n| p.drive.outputs.contains(&n.to_string())).map(|s| s.to_string()).collect();
+    if all {
+        // --all: every real output of both FMUs (the Wine test compares platforms on them)
+        rec_m = p.mech.outputs.clone();
+        rec_d = p.drive.outputs.clone();
+    }
     let mut csv = arg("--csv").map(|f| std::io::BufWriter::new(std::fs::File::create(f).unwrap()));
     if let Some(w) = csv.as_mut() {
         writeln!(w, "time,{},{}", rec_m.join(","), rec_d.join(",")).unwrap();
