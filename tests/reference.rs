@@ -204,14 +204,9 @@ fn figures(r: &ReferenceResult, close_time: f64, mech: &AugerMechanics) -> Figur
 fn variant(id: u32, factor: f64) -> Figures {
     let mut mech = Values::from_table(auger_mechanics::VARIABLES);
     mech.set_real(id, mech.real(id) * factor);
-    let mut drive = Values::from_table(auger_drive::VARIABLES);
-    // The stroke follows the geometry as in the default (stroke to vertical + 40 mm):
-    // l(θ) = |P(θ) − C|, C = (r1, −r4), P = r3 (cos θ, sin θ).
-    let (r1, r3, r4) = (mech.real(auger_mechanics::vr::R1), mech.real(auger_mechanics::vr::R3), mech.real(auger_mechanics::vr::R4));
-    let l = |th: f64| (r3 * th.cos() - r1).hypot(r3 * th.sin() + r4);
-    let stroke = l(FRAC_PI_2) - l(0.0) + 0.04;
-    mech.set_real(auger_mechanics::vr::STROKE, stroke);
-    drive.set_real(auger_drive::vr::STROKE, stroke);
+    // The stroke follows the geometry: the mechanics calculates it (stroke to vertical plus
+    // cylinder.stroke_margin) and seed003_reference hands it to the drive, as a master does.
+    let drive = Values::from_table(auger_drive::VARIABLES);
     figures(&seed003_reference(&mech, &drive, 300.0, 1e-8, 0.01), drive.real(auger_drive::vr::CLOSE_TIME), &AugerMechanics::new(&mech).unwrap())
 }
 

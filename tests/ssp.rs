@@ -236,10 +236,21 @@ fn seed003_has_the_nominal_and_the_plus_minus_10_percent_geometry_sets() {
     let names: Vec<&str> = sys.scenarios.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, ["nominal", "r1_plus10", "r1_minus10", "r3_plus10", "r3_minus10", "r4_plus10", "r4_minus10"]);
     let r4m = sys.scenario_values(&sys.scenarios[6]).unwrap();
-    assert_eq!(r4m.len(), 1);
+    assert_eq!(r4m.len(), 2);
     assert_eq!(r4m[0].0, "mechanics.geometry.r4");
     match r4m[0].1 {
         crane_fmu::ssp::Value::Real(x) => assert!((x - 0.9 * 1.4).abs() < 1e-12),
+        _ => panic!(),
+    }
+    // the drive's stroke follows the geometry (the mechanics' calculated cylinder.stroke): by hand,
+    // l(90°) − l(0) with C = (r1, −r4), P = r3(cos θ, sin θ), plus the 2.25 − 2.2099 m margin of Table 1
+    assert_eq!(r4m[1].0, "drive.cylinder.stroke");
+    let (r1, r3, r4) = (1.05_f64, 3.7_f64, 0.9 * 1.4);
+    let l = |c: f64, s: f64| ((r3 * c - r1).powi(2) + (r3 * s + r4).powi(2)).sqrt();
+    let nominal = |r4: f64| ((r1 * r1 + (r3 + r4).powi(2)).sqrt() - ((r3 - r1).powi(2) + r4 * r4).sqrt());
+    let expected = l(0.0, 1.0) - l(1.0, 0.0) + (2.25 - nominal(1.4));
+    match r4m[1].1 {
+        crane_fmu::ssp::Value::Real(x) => assert!((x - expected).abs() < 1e-9, "stroke {} m, by hand {} m", x, expected),
         _ => panic!(),
     }
 }
