@@ -472,7 +472,7 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
         f"Sources: `{revision}`. Whole study: {total_wall / 60:.1f} min wall on this machine.",
         "",
         "**Reference**: `cargo run --release --bin reference` (`src/reference.rs`): the same component "
-        "equations (AugerMechanics, AugerDrive) in one 8-state ODE y = [θ, ω, p1..p6], Rosenbrock 2(3) at "
+        "equations (AugerMechanics, AugerDrive) in one 8-state ODE y = [θ, ω, ψ1..ψ6] (ψ: the drive's oil states, the pressures while liquid; mass-conserving cavitation), Rosenbrock 2(3) at "
         "rtol 1e-9, force F = drive.force(p, h(θ)ω) and position l(θ) − l_min exact at every instant, "
         "valve latch at the continuous-time crossing of valve.close_angle (bisected to 1e-8 s). "
         + (f"Latch (time to vertical): **{rf.latch_time:.6f} s**; " if rf.latch_time is not None else "The boom does not reach vertical in this window; ")
