@@ -407,7 +407,8 @@ def study(fmu_dir: Path, refs: dict, windows: dict, log=print, jobs: int = 1, re
 # Analysis and report
 
 METRICS = [("angle_err_deg", "max Δθ [deg]"), ("p3_peak_rel", "peak cap pressure"),
-           ("ja_peak_rel", "peak joint-A force"), ("energy_rel", "energy residual")]
+           ("ja_peak_rel", "peak joint-A force"), ("energy_rel", "energy residual"),
+           ("p3_max_err", "pointwise p3"), ("p4_max_err", "pointwise p4"), ("ja_max_err", "pointwise F_A")]
 
 
 def orders(runs: list[Run], window: str, scheme: str, key: str):
@@ -555,7 +556,7 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
         txt += (f", diverges at {unstable * 1e3:g} ms" if math.isfinite(unstable) else " (all tested steps)")
         txt += f"; observed order of the boom-angle error {slope:.2f}, of the energy residual {slope_e:.2f} (0–{windows['window'][0]:g} s)"
         if math.isfinite(worst):
-            txt += f"; all four metrics within 1 % over 0–300 s up to the largest tested step {worst * 1e3:g} ms"
+            txt += f"; all metrics within 1 % over 0–300 s up to the largest tested step {worst * 1e3:g} ms"
         if ests:
             txt += f" (power law: the first metric reaches 1 % at ≈ {min(ests) * 1e3:.3g} ms"
             txt += f", beyond the stability limit)" if math.isfinite(unstable) and min(ests) >= unstable else ")"
@@ -628,8 +629,8 @@ def write_markdown(path: Path, runs: list[Run], refs: dict, walls: dict, windows
               "which the metric reaches exactly 1 % (interpolated between the tested steps around it, or "
               "extrapolated from the two largest stable steps), flagged when the co-simulation already "
               "diverges at that step.", "",
-              "| scheme | window | max \\|Δθ\\| | peak p3 | peak F_A | energy residual | all four |",
-              "|---|---|---:|---:|---:|---:|---:|"]
+              "| scheme | window | " + " | ".join(label.replace("|", "\\|") for _k, label in METRICS) + " | all |",
+              "|---|---|" + "---:|" * (len(METRICS) + 1)]
     for scheme in SCHEMES:
         for wname in ("full", "window"):
             cells, largest_all = [], []
@@ -726,7 +727,7 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
     lines.append("")
 
     lines += ["## Step for 1 % and its cost", "",
-              "Largest tested step at which the run is within 1 % on all four metrics over the whole scenario "
+              "Largest tested step at which the run is within 1 % on all metrics (peaks, energy and the pointwise errors) over the whole scenario "
               "(0–300 s, steps ≥ 1 ms) and also over the lift-off window, and the CPU time per simulated second "
               "at that step.", "",
               "| scheme | largest step within 1 % (0–300 s and 0–20 s) | CPU [s per sim. s] at that step | first unstable step |",
@@ -749,7 +750,7 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
 
     lines += ["## Recommendation", "",
               "Which scheme to pick at a given communication step (the step a tool imposes), from the runs above: "
-              "among the schemes within 1 % on all four metrics over 0–300 s at that step, the cheapest, and the "
+              "among the schemes within 1 % on all metrics (peaks, energy and the pointwise errors) over 0–300 s at that step, the cheapest, and the "
               "most accurate (smallest worst-metric fraction).", "",
               "| step [ms] | within 1 % | cheapest of them | most accurate |", "|---:|---|---|---|"]
     for h in [x for x in steps if x >= 1e-3]:
@@ -771,7 +772,7 @@ def cost_and_recommendation(runs: list[Run], walls: dict) -> list[str]:
         ("a master that also sets input derivatives / reads output derivatives", ("gauss-seidel", "gauss-seidel-interpolated", "jacobi-extrapolated")),
         ("a master with rollback (fmi2Get/SetFMUstate) and directional derivatives", ("gauss-seidel", "gauss-seidel-interpolated", "iterative", "iterative-implicit")),
     ]
-    lines += ["**By what the master can do** (largest step within 1 % on all four metrics over 0–300 s and "
+    lines += ["**By what the master can do** (largest step within 1 % on all metrics (peaks, energy and the pointwise errors) over 0–300 s and "
               "0–20 s; accuracy and CPU cost at 10 ms):", ""]
     for label, schemes in classes:
         cand = [sc for sc in schemes if sc in best and math.isfinite(best[sc][0])]
