@@ -93,6 +93,10 @@ def test_one_millisecond_gauss_seidel_is_accurate(errors):
     assert m["energy_rel"] < 1e-3, m
     # Work done on the boom matches the reference.
     assert abs(m["work_rel"]) < 1e-3, m
+    # Pointwise (max over the communication points) within 1 % of each reference peak for the cap
+    # and rod pressures and the joint-A force: the README's criterion for a recommended step.
+    for k in ("p3", "p4", "ja"):
+        assert m[f"{k}_max_err"] < 0.01, (k, m[f"{k}_max_err"], m[f"{k}_max_err_t"])
 
 
 def test_one_millisecond_jacobi_is_within_one_percent(errors):
@@ -105,6 +109,9 @@ def test_one_millisecond_jacobi_is_within_one_percent(errors):
     assert math.isfinite(m["energy_rel"]) and m["energy_rel"] < 1e-3, m
     gs = errors[("gauss-seidel", 1e-3)]
     assert abs(gs["p3_peak_rel"]) < abs(m["p3_peak_rel"])
+    # Pointwise it is not within 1 % (0-5 s: the cap pressure and joint-A force at lift-off lag by
+    # about one step), which is why the README no longer recommends Jacobi at 1 ms for 1 %.
+    assert max(m["p3_max_err"], m["ja_max_err"]) > 0.01, m
 
 
 @pytest.fixture(scope="module")
