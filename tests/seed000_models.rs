@@ -357,8 +357,17 @@ fn pendulum_under_pi_control_decays_at_the_default_gain_and_grows_at_kp_025() {
     let (s15, p15) = pendulum_growth(60.0, 0.15, 40.0);
     let (s25, p25) = pendulum_growth(60.0, 0.25, 40.0);
     eprintln!("60 deg: Kp 0.15 sigma {:.3e} 1/s, drive power {:.3e} W; Kp 0.25 sigma {:.3e} 1/s, drive power {:.3e} W", s15, p15, s25, p25);
-    assert!(s15 < -1.5e-4 && s15 > -3.5e-4, "default gain: swing decays, sigma {}", s15);
-    assert!(s25 > 2.0e-4 && s25 < 4.5e-4, "Kp 0.25: swing grows, sigma {}", s25);
+    // Oracle: the monolithic linearisation (eigenvalues of the exactly coupled linear model,
+    // examples/seed000_probe.rs), within 5 %: the estimate here is a log-linear fit to the peaks of
+    // a finite (2°) swing over 6 periods of a co-simulation at 1 ms, whose coupling error is below
+    // 2 % (docs/seed000.md: the same at 1, 0.5 and 0.2 ms).
+    let (lin15, lin25) = (-2.35e-4, 3.19e-4);
+    assert!((s15 / lin15 - 1.0).abs() < 0.05, "monolithic linearisation: default gain sigma {s15} vs {lin15} 1/s");
+    assert!((s25 / lin25 - 1.0).abs() < 0.05, "monolithic linearisation: Kp 0.25 sigma {s25} vs {lin25} 1/s");
+    // The check can fail: Kp 0.16 instead of 0.15 moves sigma well outside the 5 % band.
+    let (s16, _) = pendulum_growth(60.0, 0.16, 40.0);
+    eprintln!("60 deg: Kp 0.16 sigma {s16:.3e} 1/s");
+    assert!((s16 / lin15 - 1.0).abs() > 0.1, "a 0.01 change of Kp must be caught: sigma {s16}");
     // the energy comes from / goes to the drive: its mean dynamic power has the sign of sigma
     assert!(p15 < 0.0 && p25 > 0.0, "drive power {} W (Kp 0.15), {} W (Kp 0.25)", p15, p25);
 }
