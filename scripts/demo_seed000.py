@@ -200,8 +200,9 @@ def main():
             r = run(wc.end_time + 8.0, desired=wc, drive_params=STUDY_DRIVE, record_every=0.02)
             curves[key] = (r, metrics(r, qs_angles, qs_tip))
         rows.append((kind, rate, ta, rate / ta, curves[key][1]))
-    md += ["## Acceleration versus velocity (10 -> 30 deg)", "",
-           "Desired angle with trapezoidal rate profile; the PI loop (Kp = 0.25 m/rad for this study, see the script) follows it. Dynamic rope force = max |T - m g|;",
+    md += ["## Acceleration versus velocity (10 -> 30 deg), commanded series", "",
+           "Desired angle with trapezoidal rate profile; the PI loop (Kp = 0.25 m/rad for this study, see the script) follows it. "
+           "The commanded series are not what the boom realises; the realised-motion study follows below. Dynamic rope force = max |T - m g|;",
            "dynamic tip deflection = max |w(L) - w_static(theta)|, with w_static from the static solution at each angle.", "",
            "| series | peak rate [deg/s] | ramp ta [s] | acceleration [deg/s2] | measured top speed [deg/s] | measured peak acc. [deg/s2] | peak dyn. rope force [kN] | max T/(m g) | peak dyn. tip deflection [mm] | peak swing [deg] | peak pa [MPa] |",
            "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -220,6 +221,9 @@ def main():
            f"(4x acceleration), {spread(vel_rows, 'peak_rope_dyn_kN'):.2f} over the velocity series (2x speed).",
            f"Same for the dynamic tip deflection: {spread(acc_rows, 'peak_tip_dyn_mm'):.2f} vs {spread(vel_rows, 'peak_tip_dyn_mm'):.2f}; "
            f"swing angle: {spread(acc_rows, 'peak_swing_deg'):.2f} vs {spread(vel_rows, 'peak_swing_deg'):.2f}.", ""]
+
+    # The same question on the realised motion, at the default and at the study gain.
+    md += study_markdown([acc_vel_study(DEFAULT_GAIN, qs=(qs_angles, qs_tip)), acc_vel_study(0.25, qs=(qs_angles, qs_tip))])
 
     fig, ax = plt.subplots(2, 2, figsize=(11, 7), sharex="col")
     for col, rs, title in ((0, acc_rows, "(i) 0.8 deg/s, ta = 1, 2, 4 s"), (1, vel_rows, "(ii) 0.4 deg/s2: 0.4, 0.6, 0.8 deg/s")):
