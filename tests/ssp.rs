@@ -247,7 +247,7 @@ fn seed003_has_the_nominal_and_the_plus_minus_10_percent_geometry_sets() {
     assert_eq!(r4m[1].0, "drive.cylinder.stroke");
     let (r1, r3, r4) = (1.05_f64, 3.7_f64, 0.9 * 1.4);
     let l = |c: f64, s: f64| ((r3 * c - r1).powi(2) + (r3 * s + r4).powi(2)).sqrt();
-    let nominal = |r4: f64| ((r1 * r1 + (r3 + r4).powi(2)).sqrt() - ((r3 - r1).powi(2) + r4 * r4).sqrt());
+    let nominal = |r4: f64| (r1 * r1 + (r3 + r4).powi(2)).sqrt() - ((r3 - r1).powi(2) + r4 * r4).sqrt();
     let expected = l(0.0, 1.0) - l(1.0, 0.0) + (2.25 - nominal(1.4));
     match r4m[1].1 {
         crane_fmu::ssp::Value::Real(x) => assert!((x - expected).abs() < 1e-9, "stroke {} m, by hand {} m", x, expected),
