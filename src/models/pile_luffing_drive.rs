@@ -12,6 +12,7 @@
 //! overrunning loads. Capabilities COUPLING: velocity derivatives from the master are used inside
 //! the step; pressure and force derivatives are output.
 
+use crate::portable_math::PortableMath;
 use crate::components::check_valve::CheckValve;
 use crate::components::counterbalance_valve::CounterbalanceValve;
 use crate::components::cylinder::Cylinder;
@@ -165,7 +166,8 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3, tolerance: 1e-6 },
     create: |v| Ok(Box::new(PileDrive::new(v)?)),
-    equations_html: "<p>States p<sub>cap,i</sub>, p<sub>rod,i</sub> (i = front, rear). p' = &beta;<sub>eff</sub>/V (&Sigma;Q &minus; V'), V<sub>cap</sub> = 2(V<sub>0</sub> + A<sub>cap</sub>c x), V<sub>rod</sub> = 2(V<sub>0</sub> + A<sub>ann</sub>c(S &minus; x)), c = cos&gamma; (front), 1 (rear).</p>\
+    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): pistons blocked at the start posture (fully extended): strategy 2 opens the front section at 1 s and its rod pressure rises to the supply limit against the blocked piston; the rear section keeps its holding pressure. The luffing needs the mechanics FMU.</p>\
+<p>States p<sub>cap,i</sub>, p<sub>rod,i</sub> (i = front, rear). p' = &beta;<sub>eff</sub>/V (&Sigma;Q &minus; V'), V<sub>cap</sub> = 2(V<sub>0</sub> + A<sub>cap</sub>c x), V<sub>rod</sub> = 2(V<sub>0</sub> + A<sub>ann</sub>c(S &minus; x)), c = cos&gamma; (front), 1 (rear).</p>\
 <p>Retracting (u &gt; 0): Q<sub>rod</sub> = u Q<sub>nom</sub> s &phi;(p<sub>max</sub> &minus; p<sub>rod</sub>), Q<sub>nom</sub> = 2A<sub>ann</sub>c v<sub>i</sub>; Q<sub>cap</sub> = &minus;C<sub>d</sub>uA<sub>out</sub>&radic;(2p<sub>cap</sub>/&rho;); s = min(1, Q<sub>rated</sub>/&Sigma;demand).</p>\
 <p>F<sub>i</sub> = 2c(p<sub>cap</sub>A<sub>cap</sub> &minus; p<sub>rod</sub>A<sub>ann</sub> &minus; r<sub>f</sub>c v).</p>\
 <p>Opening: smoothstep start over &tau;, stop u = &radic;(x/(v&tau;)) (uniform deceleration). Strategy 1: rear, then front; 2: front, then rear; 3: both; 0: external.</p>\
@@ -229,7 +231,7 @@ impl PileDrive {
             }
             Ok(Cylinder { piston_diameter: g(dp), rod_diameter: g(dr), stroke: g(s) * c, cap_dead_volume: g(vr::VD), rod_dead_volume: g(vr::VD), friction: g(vr::RF) })
         };
-        let cos = [g(vr::GAMMA).cos(), 1.0];
+        let cos = [g(vr::GAMMA).libm_cos(), 1.0];
         let cyl = [mk(vr::DP1, vr::DR1, vr::S1, cos[0])?, mk(vr::DP2, vr::DR2, vr::S2, cos[1])?];
         let orifice = Orifice { discharge_coefficient: g(vr::CD), density: g(vr::RHO), laminar_pressure: 1e4 };
         let speed = [g(vr::VS1), g(vr::VS2)];

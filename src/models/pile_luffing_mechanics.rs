@@ -13,6 +13,7 @@
 //! Capabilities COUPLING: force derivatives from the master are used inside the step; the
 //! motion outputs have first time derivatives.
 
+use crate::portable_math::PortableMath;
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_2dof::{Geometry, HingeForces, MassProperties, Mechanism, Posture};
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
@@ -188,7 +189,8 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3, tolerance: 1e-6 },
     create: |v| Ok(Box::new(PileMechanics::new(v)?)),
-    equations_html: "<p>q = (&alpha;, &beta;); A = B + BA(cos&alpha;, sin&alpha;), E = CE(cos&beta;, sin&beta;), d1 = |E &minus; A|, d2 = |E &minus; D| (eq. 9&ndash;10); forward position by the cosine theorem (eq. 4&ndash;8).</p>\
+    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): front.force = rear.force = 0: the fully extended cylinder pairs rest on their end stops (a few mm) and the hinges carry the weight; nothing luffs. The luffing needs the drive FMU (seed scenario: strategy 2, Gauss-Seidel, 5 ms, 140 s).</p>\
+<p>q = (&alpha;, &beta;); A = B + BA(cos&alpha;, sin&alpha;), E = CE(cos&beta;, sin&beta;), d1 = |E &minus; A|, d2 = |E &minus; D| (eq. 9&ndash;10); forward position by the cosine theorem (eq. 4&ndash;8).</p>\
 <p>Jacobian J = &part;d/&part;q, Hessian &part;&sup2;d/&part;q&sup2; (eq. 11&ndash;20): q' = J<sup>&minus;1</sup>d', q'' = J<sup>&minus;1</sup>(d'' &minus; q'<sup>T</sup>Hq').</p>\
 <p>M(q)q'' + h(q,q') = Q<sub>g</sub>(q) + J<sup>T</sup>(F + F<sub>stop</sub>), M = &Sigma; m<sub>i</sub>J<sub>Gi</sub><sup>T</sup>J<sub>Gi</sub> + I<sub>i</sub>J<sub>&theta;i</sub><sup>T</sup>J<sub>&theta;i</sub> over the six bodies.</p>\
 <p>Hinge forces from the Newton&ndash;Euler equations of each body (eq. 29&ndash;35): cylinder block and rod (pins, sliding-pair force and moment), mast (B), pin E (&Sigma; = 0), frame (C). Real cylinder forces: rear F2/2, front F1/(2cos&gamma;).</p>",
@@ -256,7 +258,7 @@ impl PileMechanics {
             stop: EndStop { stiffness: g(vr::STOP_K), damping: g(vr::STOP_D) },
             d_min,
             d_max,
-            cos_gamma: g(vr::GAMMA).cos(),
+            cos_gamma: g(vr::GAMMA).libm_cos(),
             y: SVector::<f64, 4>::zeros(),
             solver: Rosenbrock23::new(Tolerances::from_nominal(g(vr::RTOL), [1.0, 1.0, 0.01, 0.01]), 0.05),
         };
@@ -336,8 +338,8 @@ impl PileMechanics {
             v.set_real(ids[1], hv.y);
             v.set_real(ids[2], hv.norm());
         }
-        let u1 = Vector2::new(p.phi1.v.cos(), p.phi1.v.sin());
-        let u2 = Vector2::new(p.phi2.v.cos(), p.phi2.v.sin());
+        let u1 = Vector2::new(p.phi1.v.libm_cos(), p.phi1.v.libm_sin());
+        let u2 = Vector2::new(p.phi2.v.libm_cos(), p.phi2.v.libm_sin());
         let ece = p.e.v / p.e.v.norm();
         v.set_real(vr::HA_S, -h.a.dot(&u1));
         v.set_real(vr::HD_S, -h.d.dot(&u2));

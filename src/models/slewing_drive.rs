@@ -14,6 +14,7 @@
 //! boost/flushing at p0 or the literal one-pressure eq. 28/32 (`loop.literal_eq28`); the error
 //! gain k that fixes the unknown unit of the speed error (`controller.error_gain`).
 
+use crate::portable_math::PortableMath;
 use crate::components::end_stop::EndStop;
 use crate::components::hydrostatic_loop::{HydrostaticLoop, LoopFlows, LoopForm};
 use crate::components::pid_controller::PidController;
@@ -162,7 +163,8 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3, tolerance: 1e-6 },
     create: |v| Ok(Box::new(SlewingDrive::new(v)?)),
-    equations_html: "<p>States p<sub>A</sub>, p<sub>B</sub>, x<sub>s</sub>, x<sub>s</sub>', p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, x<sub>v</sub>', x<sub>i</sub>, z.</p>\
+    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): motor blocked (motor.speed = 0) with the 0.5 rpm setpoint: the PID strokes the pump out, the high-pressure side rises to the relief setting (&asymp;32 MPa) and the pump flow goes over the relief valve. The slewing needs the mechanics FMU.</p>\
+<p>States p<sub>A</sub>, p<sub>B</sub>, x<sub>s</sub>, x<sub>s</sub>', p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, x<sub>v</sub>', x<sub>i</sub>, z.</p>\
 <ul><li>Loop (eq. 25&ndash;32): Q<sub>in</sub> = n<sub>1</sub>V<sub>1max</sub>x<sub>s</sub>/x<sub>1max</sub>, Q<sub>m</sub> = n<sub>2</sub>V<sub>2</sub>, Q<sub>r</sub> = K<sub>r</sub>max(0, p &minus; p<sub>set</sub>); C<sub>h</sub>p<sub>A</sub>' = Q<sub>in</sub> &minus; Q<sub>m</sub> &minus; Q<sub>rAB</sub> + Q<sub>rBA</sub> + Q<sub>bA</sub>, C<sub>h</sub>p<sub>B</sub>' = &minus;Q<sub>in</sub> + Q<sub>m</sub> + Q<sub>rAB</sub> &minus; Q<sub>rBA</sub> + Q<sub>bB</sub>; boost: G<sub>b</sub>(p<sub>0</sub> &minus; p) into the lower line; M<sub>2</sub> = (p<sub>A</sub> &minus; p<sub>B</sub>)V<sub>2</sub>. Literal: C<sub>h</sub>p<sub>h</sub>' = Q<sub>in</sub> &minus; Q<sub>r</sub> &minus; Q<sub>m</sub>, M<sub>2</sub> = (p<sub>h</sub> &minus; p<sub>0</sub>)V<sub>2</sub>.</li>\
 <li>Spool (eq. 35): m<sub>v</sub>x<sub>v</sub>'' = f<sub>R</sub> &minus; d<sub>v</sub>x<sub>v</sub>' &minus; c<sub>v</sub>x<sub>v</sub>.</li>\
 <li>Valve (eq. 36): Q<sub>1</sub> = B<sub>v</sub>max(0, x<sub>0</sub>+x<sub>v</sub>)&radic;(p<sub>s</sub>&minus;p<sub>a</sub>), Q<sub>2</sub> = B<sub>v</sub>max(0, x<sub>0</sub>&minus;x<sub>v</sub>)&radic;p<sub>a</sub>, Q<sub>3</sub> = B<sub>v</sub>max(0, x<sub>0</sub>+x<sub>v</sub>)&radic;p<sub>b</sub>, Q<sub>4</sub> = B<sub>v</sub>max(0, x<sub>0</sub>&minus;x<sub>v</sub>)&radic;(p<sub>s</sub>&minus;p<sub>b</sub>).</li>\
@@ -324,7 +326,7 @@ impl SlewingDrive {
         let gate = if self.clamp && self.anti_windup && error * s[2] > 0.0 {
             let x1 = self.hyd.max_stroke;
             let r = (s[2].abs() - 0.99 * x1) / (0.005 * x1);
-            0.5 - 0.5 * r.tanh()
+            0.5 - 0.5 * r.libm_tanh()
         } else {
             1.0
         };
@@ -366,7 +368,7 @@ impl SlewingDrive {
         let error = self.pid.error(inp.setpoint, omega);
         if self.clamp && self.anti_windup && error * s[2] > 0.0 {
             let x1 = self.hyd.max_stroke;
-            let th = ((s[2].abs() - 0.99 * x1) / (0.005 * x1)).tanh();
+            let th = ((s[2].abs() - 0.99 * x1) / (0.005 * x1)).libm_tanh();
             j[(8, 2)] = error * (-0.5 * (1.0 - th * th) * s[2].signum() / (0.005 * x1));
         }
         j[(9, 9)] = -1.0 / self.pid.filter_time;
