@@ -588,6 +588,12 @@ def _fmpy_runner(case):
     return r
 
 
+def run_cases(cases: list[dict]) -> list[dict]:
+    """Several cases in one Dask task (fewer, longer tasks: the scheduler's cost per task is
+    spread over them); each is still saved on its own when the task returns."""
+    return [run_case(c) for c in cases]
+
+
 def run_case(case: dict) -> dict:
     """Run one case (in a Dask worker or a plain loop) and extract its metrics; never raises."""
     t0 = time.perf_counter()
@@ -624,7 +630,8 @@ def run_case(case: dict) -> dict:
     if case.get("trace") and t.size:
         every = max(1, int(round(case["trace_every"] / case["record_every"])))
         idx = np.arange(0, t.size, every)
-        trace = {"time": t[idx].tolist(), **{c: np.asarray(data[c])[idx].tolist() for c in case["trace"] if c in data}}
+        # numpy arrays (not lists): Dask moves them to the client as buffers
+        trace = {"time": np.ascontiguousarray(t[idx]), **{c: np.ascontiguousarray(np.asarray(data[c])[idx]) for c in case["trace"] if c in data}}
     return {"case": case["id"], "case_name": case["name"], "key": case["key"], "varied": case["varied"], "status": status,
             "message": message, "metrics": values, "wall_time": time.perf_counter() - t0, "path": case["path"], "trace": trace}
 
@@ -750,11 +757,13 @@ def make_client(scheduler: str | None = None, n_workers: int | None = None):
 
 
 def run_study(study: Study | str, out_dir: str, scheduler: str | None = None, n_workers: int | None = None,
-              resume: bool = False, progress: bool = True, client=None, path: str | None = None) -> str:
+              resume: bool = False, progress: bool = True, client=None, path: str | None = None,
+              batch: int | None = None) -> str:
     """Run every case of a study on Dask; returns the path of results.parquet.
 
     Each finished case is saved at once (OUT/cases/<id>.json); with ``resume`` the saved ones are
-    not run again. A case that fails is a row with its status and message; the others go on.
+    not run again. ``batch`` cases go into one Dask task (default: about eight tasks per worker,
+    at most 16 cases each). A case that fails is a row with its status and message; the others go on.
     """
     if isinstance(study, str):
         study = load_study(study)
@@ -786,13 +795,17 @@ def run_study(study: Study | str, out_dir: str, scheduler: str | None = None, n_
             from dask.distributed import as_completed
             if own:
                 client = make_client(scheduler, n_workers)
-            futures = client.map(run_case, todo, key=[f"{study.name}-{c['key']}" for c in todo], pure=False, retries=2)
+            if batch is None:  # about 8 tasks per worker, at most 16 cases per task
+                workers = max(1, len(client.scheduler_info().get("workers", {})))
+                batch = max(1, min(16, len(todo) // (8 * workers)))
+            groups = [todo[i:i + batch] for i in range(0, len(todo), batch)]
+            futures = client.map(run_cases, groups, key=[f"{study.name}-{g[0]['key']}-{len(g)}" for g in groups], pure=False, retries=2)
             for fut in as_completed(futures):
-                rec = fut.result()
-                _save_case(out_dir, rec)
-                done[rec["case"]] = rec
-                if bar:
-                    bar.update(1)
+                for rec in fut.result():
+                    _save_case(out_dir, rec)
+                    done[rec["case"]] = rec
+                    if bar:
+                        bar.update(1)
     except KeyboardInterrupt:
         if bar:
             bar.close()

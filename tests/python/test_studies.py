@@ -236,17 +236,17 @@ def test_killing_a_worker_loses_no_case(tmp_path, dask_cluster):
 
 
 def test_resume_after_ctrl_c_recomputes_nothing_saved(tmp_path):
-    p = short_study(tmp_path, "resume")
+    p = short_study(tmp_path, "resume", {'relative = [-0.1, 0.1]': 'relative = [-0.1, -0.05, -0.02, 0.02, 0.05, 0.1]'})
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "cranefmu", "run", str(p), "--out", str(out), "--workers", "1", "--no-progress"]
     proc = subprocess.Popen(cmd, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 300
     while len(S.saved_cases(str(out))) < 2 and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.1)
+        time.sleep(0.02)
     proc.send_signal(signal.SIGINT)  # Ctrl-C
     _, err = proc.communicate(timeout=120)
     saved = {f.name: (f.stat().st_mtime_ns, f.read_bytes()) for f in (out / "cases").glob("*.json")}
-    assert 2 <= len(saved) < 7, f"{len(saved)} cases saved when interrupted; stderr: {err[-2000:]}"
+    assert 2 <= len(saved) < 19, f"{len(saved)} cases saved when interrupted; stderr: {err[-2000:]}"
     assert not (out / "results.parquet").exists()
     # without --resume the folder is not overwritten
     r = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=300)
@@ -254,10 +254,10 @@ def test_resume_after_ctrl_c_recomputes_nothing_saved(tmp_path):
     r = subprocess.run(cmd + ["--resume"], env=ENV, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     after = {f.name: (f.stat().st_mtime_ns, f.read_bytes()) for f in (out / "cases").glob("*.json")}
-    assert len(after) == 7
+    assert len(after) == 19
     for name, v in saved.items():
         assert after[name] == v, f"{name} was recomputed by --resume"
-    assert len(table(out / "results.parquet")) == 7
+    assert len(table(out / "results.parquet")) == 19
 
 
 def test_a_diverging_case_is_recorded_and_the_others_complete(tmp_path):
