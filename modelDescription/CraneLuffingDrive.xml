@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingDrive" guid="{94f0d86e-d373-1c88-0d99-8303ff1db5b5}" description="Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with cross-port relief valves and internal leakage; inputs piston motion and boom angles, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingDrive" guid="{582036b1-3622-be70-1021-57f1bab5af96}" description="Seed 000 crane luffing: constant-pressure supply, zero-lapped 4/3 servo valve with spool dynamics, PI angle-position control, cylinder chambers with cross-port relief valves and internal leakage; inputs piston motion and boom angles, output cylinder force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="crane_luffing_drive" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="J">
@@ -70,19 +70,19 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="cylinder.velocity" valueReference="1" description="Piston velocity, positive extending; from the mechanics FMU" causality="input" variability="continuous">
-      <Real unit="m/s" displayUnit="mm/s" start="0.0"/>
+      <Real unit="m/s" displayUnit="mm/s" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="cylinder.position" valueReference="2" description="Piston stroke position (0 = retracted); sets the chamber volumes; from the mechanics FMU" causality="input" variability="continuous">
-      <Real unit="m" displayUnit="mm" start="0.457"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0" start="0.457"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="boom.angle" valueReference="3" description="Measured boom angle (feedback of the PI controller); from the mechanics FMU" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" start="0.17453292519943295"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0" start="0.17453292519943295"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="boom.desired_angle" valueReference="4" description="Desired boom angle w(t) of the PI controller (seed 000, eq. 21); used when controller.enabled" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" start="0.17453292519943295"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0" start="0.17453292519943295"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="valve.command" valueReference="5" description="External spool command, normalised: +1 = full opening P-a, b-T (raising), -1 = P-b, a-T; used only when controller.enabled = false (third-party controller)" causality="input" variability="continuous">
@@ -90,59 +90,59 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="cylinder.force" valueReference="6" description="Cylinder force Fk = pa*Aa - pb*Ab - c*v, positive pushing (seed 000, eq. 27)" causality="output" variability="continuous">
-      <Real unit="N" displayUnit="kN"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="cylinder.pressure_a" valueReference="7" description="Pressure in chamber a (piston side) and its line" causality="output" variability="continuous">
-      <Real unit="Pa" displayUnit="MPa"/>
+      <Real unit="Pa" displayUnit="MPa" min="-200000.0" max="100000000.0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="cylinder.pressure_b" valueReference="8" description="Pressure in chamber b (rod side) and its line" causality="output" variability="continuous">
-      <Real unit="Pa" displayUnit="MPa"/>
+      <Real unit="Pa" displayUnit="MPa" min="-200000.0" max="100000000.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="valve.flow_a" valueReference="9" description="Valve flow Qa into chamber a (seed 000, eq. 19)" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+      <Real unit="m3/s" displayUnit="L/min" min="-100.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="valve.flow_b" valueReference="10" description="Valve flow Qb out of chamber b (seed 000, eq. 20)" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+      <Real unit="m3/s" displayUnit="L/min" min="-100.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="relief_valve_1.flow" valueReference="11" description="Flow Qr1 of cross-port relief valve s1 from line a into line b (opens when pa - pb exceeds its setting)" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+      <Real unit="m3/s" displayUnit="L/min" min="-100.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="relief_valve_2.flow" valueReference="12" description="Flow Qr2 of cross-port relief valve s2 from line b into line a (opens when pb - pa exceeds its setting)" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+      <Real unit="m3/s" displayUnit="L/min" min="-100.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="valve.spool_position" valueReference="13" description="Spool position xv (positive: P-a, b-T open)" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="valve.spool_velocity" valueReference="14" description="Spool velocity uv (seed 000, eq. 23)" causality="output" variability="continuous">
-      <Real unit="m/s" displayUnit="mm/s"/>
+      <Real unit="m/s" displayUnit="mm/s" min="-1000.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="controller.command" valueReference="15" description="Spool command vy after the stroke limit (PI output, eq. 21-22, or the external command)" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="controller.error" valueReference="16" description="Angle error xd = w - theta" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="supply.flow" valueReference="17" description="Flow drawn from the constant-pressure supply" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+      <Real unit="m3/s" displayUnit="L/min" min="-100.0" max="100.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="oil.energy" valueReference="18" description="Energy stored in the compressed oil of both chambers, V*E*(exp(p/E) - 1 - p/E) each (exact for the chamber law with constant E)" causality="output" variability="continuous">
-      <Real unit="J" displayUnit="kJ"/>
+      <Real unit="J" displayUnit="kJ" min="-1000000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="supply.pressure" valueReference="19" description="Constant supply pressure ps (assumption; seed-models.md 1)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="25000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="25000000.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="tank.pressure" valueReference="20" description="Tank pressure pT (gauge)" causality="parameter" variability="fixed">
@@ -150,27 +150,27 @@
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="valve.nominal_flow" valueReference="21" description="Flow of one metering edge at full opening and valve.nominal_pressure_drop; Bv = Q_N/(xv_max*sqrt(dp_N)) = 1.919e-4 m2/(s*sqrt(Pa)) (assumption, seed 002&apos;s valve)" causality="parameter" variability="fixed">
-      <Real unit="m3/s" displayUnit="L/min" min="0.0" start="0.001795"/>
+      <Real unit="m3/s" displayUnit="L/min" min="1e-12" max="100.0" start="0.001795"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="valve.nominal_pressure_drop" valueReference="22" description="Pressure drop per metering edge at which valve.nominal_flow is rated" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="3500000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="3500000.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="valve.max_opening" valueReference="23" description="Spool stroke xv_max (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m" displayUnit="mm" min="0.0" start="0.005"/>
+      <Real unit="m" displayUnit="mm" min="1e-9" max="1000000.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="valve.laminar_pressure" valueReference="24" description="Pressure drop below which the valve flow is regularised to laminar (numerical assumption)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="100000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="100000.0"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="valve.natural_frequency" valueReference="25" description="Natural frequency of the spool dynamics sqrt(cv/mv) (assumption: mv = 0.1 kg, cv = 1.58 kN/m)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="125.7"/>
+      <Real unit="rad/s" min="1e-9" max="100000.0" start="125.7"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="valve.damping_ratio" valueReference="26" description="Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)" causality="parameter" variability="fixed">
-      <Real min="0.0" start="0.7"/>
+      <Real min="1e-18" max="1000000000000.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="controller.enabled" valueReference="27" description="true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)" causality="parameter" variability="fixed">
@@ -182,59 +182,59 @@
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="controller.reset_time" valueReference="29" description="Integral time constant Tp (seed 000, eq. 21)" causality="parameter" variability="tunable">
-      <Real unit="s" min="0.0" start="5.0"/>
+      <Real unit="s" min="0.001" max="10000000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="relief_valve_1.set_pressure" valueReference="30" description="Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="28000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="28000000.0"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="relief_valve_2.set_pressure" valueReference="31" description="Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="28000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="28000000.0"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="relief_valve.resistance" valueReference="32" description="Pressure rise per flow above the setting of s1 and s2 (1/Kr, Kr = 1.85e-9 m3/(s*Pa) from seed 002)" causality="parameter" variability="fixed">
-      <Real unit="Pa.s/m3" min="0.0" start="540000000.0"/>
+      <Real unit="Pa.s/m3" min="0.001" max="1e18" start="540000000.0"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="oil.bulk_modulus" valueReference="33" description="Effective bulk modulus E of oil and hoses (assumption, seed 002)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="1600000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="1600000000.0"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="cylinder.piston_diameter" valueReference="34" description="Bore (assumption: Aa = 0.0804 m2)" causality="parameter" variability="fixed">
-      <Real unit="m" displayUnit="mm" min="0.0" start="0.32"/>
+      <Real unit="m" displayUnit="mm" min="1e-9" max="1000000.0" start="0.32"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="cylinder.rod_diameter" valueReference="35" description="Rod diameter (Ab = 0.0424 m2)" causality="parameter" variability="fixed">
-      <Real unit="m" displayUnit="mm" min="0.0" start="0.22"/>
+      <Real unit="m" displayUnit="mm" min="1e-9" max="1000000.0" start="0.22"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="cylinder.stroke" valueReference="36" description="Stroke (same as in the mechanics FMU)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="2.8"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="2.8"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="cylinder.dead_volume_a" valueReference="37" description="Oil volume of chamber a at position 0, including its line (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m3" displayUnit="L" min="0.0" start="0.005"/>
+      <Real unit="m3" displayUnit="L" min="1e-12" max="1000.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="cylinder.dead_volume_b" valueReference="38" description="Oil volume of chamber b at full stroke, including its line (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m3" displayUnit="L" min="0.0" start="0.005"/>
+      <Real unit="m3" displayUnit="L" min="1e-12" max="1000.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="cylinder.damping" valueReference="39" description="Viscous damping coefficient c of the cylinder (seed 000, eq. 27; assumption)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="50000.0"/>
+      <Real unit="N.s/m" min="0.0" max="10000000000000.0" start="50000.0"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="cylinder.initial_force" valueReference="40" description="Cylinder force at the start (static holding force; take the mechanics FMU&apos;s calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa, or with leakage and the PI on, the valve bridge&apos;s rest state pa0 + pb0 = ps + pT" causality="parameter" variability="fixed">
-      <Real unit="N" displayUnit="kN" start="1116000.0"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0" start="1116000.0"/>
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="cylinder.initial_pressure_b" valueReference="41" description="Pressure in chamber b at the start when the circuit is leak-free or the controller is off (assumption: 1 MPa preload); otherwise the rest state follows from the valve bridge" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="1000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.0" max="1000000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="solver.relative_tolerance" valueReference="42" description="Relative tolerance of the internal Rosenbrock integrator" causality="parameter" variability="fixed">
-      <Real min="0.0" max="0.01" start="1e-6"/>
+      <Real min="1e-18" max="0.01" start="1e-6"/>
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="valve.flow_coefficient" valueReference="43" description="Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -246,7 +246,7 @@
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="cylinder.leakage_flow" valueReference="45" description="Internal leakage flow across the piston from chamber a to chamber b" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+      <Real unit="m3/s" displayUnit="L/min" min="-100.0" max="100.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingMechanics" guid="{3199f907-f325-7c2d-745d-0429fbac9d09}" description="Seed 000 crane luffing: flexible boom (floating frame, Euler-Bernoulli elements) luffed by a cylinder, point-mass payload on an elastic rope; input cylinder force, outputs piston motion, boom angle, tip deflection, rope force, swing angle, foot reaction" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="CraneLuffingMechanics" guid="{02a52d0c-84a3-ed88-c631-fd398fa99f96}" description="Seed 000 crane luffing: flexible boom (floating frame, Euler-Bernoulli elements) luffed by a cylinder, point-mass payload on an elastic rope; input cylinder force, outputs piston motion, boom angle, tip deflection, rope force, swing angle, foot reaction" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="crane_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -75,107 +75,107 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="cylinder.force" valueReference="1" description="Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU" causality="input" variability="continuous">
-      <Real unit="N" displayUnit="kN" start="0.0"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="cylinder.velocity" valueReference="2" description="Piston velocity = rate of the pin-to-pin length l, positive extending (seed 000, eq. 25-26)" causality="output" variability="continuous">
-      <Real unit="m/s" displayUnit="mm/s"/>
+      <Real unit="m/s" displayUnit="mm/s" min="-1000.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="cylinder.position" valueReference="3" description="Piston stroke position x = l - cylinder.min_length (seed 000, eq. 7)" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="cylinder.length" valueReference="4" description="Cylinder pin-to-pin length l between the base C and the eye P on the deformed boom" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="boom.angle" valueReference="5" description="Boom angle above horizontal: angle of the floating (tangent) frame at the foot, as an angle sensor at the foot measures it" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="boom.angular_velocity" valueReference="6" description="Rate of boom.angle" causality="output" variability="continuous">
-      <Real unit="rad/s" displayUnit="deg/s"/>
+      <Real unit="rad/s" displayUnit="deg/s" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="boom.angular_acceleration" valueReference="7" description="Angular acceleration of the floating frame" causality="output" variability="continuous">
-      <Real unit="rad/s2"/>
+      <Real unit="rad/s2" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="boom.tip_deflection" valueReference="8" description="Elastic bending deflection w(L) of the boom tip normal to the boom frame, positive towards the upper side (negative = sagging)" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="rope.force" valueReference="9" description="Rope tension (0 when slack)" causality="output" variability="continuous">
-      <Real unit="N" displayUnit="kN"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="payload.swing_angle" valueReference="10" description="Angle of the rope from the vertical, positive when the payload is further out (+x) than the tip" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="foot.force_x" valueReference="11" description="Force of the foot joint A on the boom, horizontal component" causality="output" variability="continuous">
-      <Real unit="N" displayUnit="kN"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="foot.force_y" valueReference="12" description="Force of the foot joint A on the boom, vertical component" causality="output" variability="continuous">
-      <Real unit="N" displayUnit="kN"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="foot.force" valueReference="13" description="Magnitude of the joint reaction at the boom foot A" causality="output" variability="continuous">
-      <Real unit="N" displayUnit="kN"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="boom.tip_x" valueReference="14" description="Horizontal position of the deformed boom tip (foot A at the origin)" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="boom.tip_y" valueReference="15" description="Vertical position of the deformed boom tip" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="payload.x" valueReference="16" description="Horizontal payload position" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="payload.y" valueReference="17" description="Vertical payload position" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="cylinder.lever_arm" valueReference="18" description="dl/dtheta: moment arm of the cylinder force about the foot (at the current deflection)" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="mechanics.energy" valueReference="19" description="Kinetic + gravitational + elastic (boom bending, rope, end stops) energy of boom and payload; datum y = 0 at the foot" causality="output" variability="continuous">
-      <Real unit="J" displayUnit="kJ"/>
+      <Real unit="J" displayUnit="kJ" min="-1000000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="geometry.base_x" valueReference="20" description="Cylinder base C, horizontal position relative to the boom foot A (assumption, seed-models.md 1)" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.0"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="geometry.base_y" valueReference="21" description="Cylinder base C, vertical position relative to the boom foot A (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m" start="-2.2"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="-2.2"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="geometry.eye_position" valueReference="22" description="Cylinder eye P on the boom: arc length from the foot along the boom axis (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="7.0"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="7.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="geometry.eye_offset" valueReference="23" description="Cylinder eye P: offset normal to the boom axis, negative = below (assumption; rigidly attached to the cross-section)" causality="parameter" variability="fixed">
-      <Real unit="m" start="-0.5"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="-0.5"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="boom.length" valueReference="24" description="Boom length L from the foot to the rope sheave at the tip (assumption: mid-size truck crane)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="30.0"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="boom.mass" valueReference="25" description="Boom mass, uniformly distributed along L (assumption)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="8000.0"/>
+      <Real unit="kg" min="1e-6" max="100000000.0" start="8000.0"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="boom.bending_stiffness" valueReference="26" description="Bending stiffness EI in the luffing plane, uniform (assumption: first clamped bending mode 1.1 Hz)" causality="parameter" variability="fixed">
-      <Real unit="N.m2" min="0.0" start="840000000.0"/>
+      <Real unit="N.m2" min="1e-9" max="1000000000000000.0" start="840000000.0"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="boom.elements" valueReference="27" description="Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %" causality="parameter" variability="fixed">
@@ -187,7 +187,7 @@
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="payload.mass" valueReference="29" description="Payload point mass including the hook block (assumption)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="5300.0"/>
+      <Real unit="kg" min="1e-6" max="100000000.0" start="5300.0"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="payload.initial_swing_angle" valueReference="30" description="Initial swing angle of the payload (released at rest; 0 = hanging still)" causality="parameter" variability="fixed">
@@ -195,43 +195,43 @@
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="rope.length" valueReference="31" description="Unstretched rope length from the tip to the payload (no hoisting during luffing)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="10.0"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="rope.area" valueReference="32" description="Metallic cross-section of the rope (all falls together; assumption)" causality="parameter" variability="fixed">
-      <Real unit="m2" displayUnit="mm2" min="0.0" start="0.0002"/>
+      <Real unit="m2" displayUnit="mm2" min="1e-12" max="1000.0" start="0.0002"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="rope.youngs_modulus" valueReference="33" description="Young&apos;s modulus of the wire rope (assumption: 100 GPa for stranded steel rope)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="100000000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="100000000000.0"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="rope.damping" valueReference="34" description="Axial rope damping (assumption: about 1 % of critical for the bounce mode)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="2000.0"/>
+      <Real unit="N.s/m" min="0.0" max="10000000000000.0" start="2000.0"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="gravity" valueReference="35" description="Gravitational acceleration" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+      <Real unit="m/s2" min="1e-6" max="10000.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="cylinder.min_length" valueReference="36" description="Pin-to-pin length of the fully retracted cylinder (stroke position 0)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="6.2"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="6.2"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="cylinder.stroke" valueReference="37" description="Cylinder stroke (end stops at 0 and at the stroke)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="2.8"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="2.8"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="cylinder.end_stop_stiffness" valueReference="38" description="Stiffness of the cylinder end stops" causality="parameter" variability="fixed">
-      <Real unit="N/m" min="0.0" start="1000000000.0"/>
+      <Real unit="N/m" min="1e-9" max="100000000000000.0" start="1000000000.0"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="cylinder.end_stop_damping" valueReference="39" description="Damping of the cylinder end stops" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="1000000.0"/>
+      <Real unit="N.s/m" min="0.0" max="10000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="solver.relative_tolerance" valueReference="40" description="Relative tolerance of the internal Rosenbrock integrator" causality="parameter" variability="fixed">
-      <Real min="0.0" max="0.01" start="1e-6"/>
+      <Real min="1e-18" max="0.01" start="1e-6"/>
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="cylinder.initial_force" valueReference="41" description="Cylinder force that holds boom and payload in the initial static equilibrium (give it to the drive FMU&apos;s parameter of the same name)" causality="calculatedParameter" variability="fixed" initial="calculated">

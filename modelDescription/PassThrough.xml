@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThrough" guid="{a4d78908-d530-5828-d085-0ee8db74f925}" description="Trivial pass-through FMU (y = u): the benchmark floor for the per-step cost of the FMI layer" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThrough" guid="{90e71f98-3903-ef35-565f-c15520ae12ef}" description="Trivial pass-through FMU (y = u): the benchmark floor for the per-step cost of the FMI layer" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="pass_through" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -22,11 +22,11 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="u" valueReference="1" description="Input, copied to y" causality="input" variability="continuous">
-      <Real start="0.0"/>
+      <Real min="-1000000000000.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="y" valueReference="2" description="Output y = u (direct feedthrough)" causality="output" variability="continuous">
-      <Real/>
+      <Real min="-1000000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

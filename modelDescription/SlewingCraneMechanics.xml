@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SlewingCraneMechanics" guid="{d641a28f-6ddf-984f-7cb3-d61c524a3c34}" description="Seed 002 mobile crane slewing: rigid superstructure, flexible 96 m boom (Timoshenko elements, floating frame), load swinging on the elastic hoist rope; input motor torque, output motor speed, tip displacement, load swing, rope force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SlewingCraneMechanics" guid="{1d6f3b5a-b3b0-bff9-c2b8-7fce8d2a86c8}" description="Seed 002 mobile crane slewing: rigid superstructure, flexible 96 m boom (Timoshenko elements, floating frame), load swinging on the elastic hoist rope; input motor torque, output motor speed, tip displacement, load swing, rope force" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="slewing_crane_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -85,111 +85,111 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="motor.torque" valueReference="1" description="Torque of the hydraulic slewing motor on its shaft, positive driving the slewing angle positive; from the drive FMU (acts on the superstructure as i times this, gear efficiency 1)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+      <Real unit="N.m" min="-1000000000000.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="boom.tip_force" valueReference="2" description="External lateral force at the boom tip in body direction yy (e.g. wind; 0 in the seed scenario; used by the static-deflection test)" causality="input" variability="continuous">
-      <Real unit="N" displayUnit="kN" start="0.0"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="motor.speed" valueReference="3" description="Hydraulic-motor shaft speed = i x slewing speed (to the drive FMU)" causality="output" variability="continuous">
-      <Real unit="rad/s" displayUnit="rpm"/>
+      <Real unit="rad/s" displayUnit="rpm" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="slewing.angle" valueReference="4" description="Slewing angle of the superstructure about the vertical axis" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="slewing.speed" valueReference="5" description="Slewing speed of the superstructure" causality="output" variability="continuous">
-      <Real unit="rad/s" displayUnit="rpm"/>
+      <Real unit="rad/s" displayUnit="rpm" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="slewing.acceleration" valueReference="6" description="Slewing acceleration of the superstructure" causality="output" variability="continuous">
-      <Real unit="rad/s2"/>
+      <Real unit="rad/s2" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="boom.tip_displacement" valueReference="7" description="Elastic lateral displacement of the boom tip in body direction yy (seed Fig. 8 quantity), positive in the slewing direction" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="boom.tip_velocity" valueReference="8" description="Rate of the elastic lateral tip displacement" causality="output" variability="continuous">
-      <Real unit="m/s" displayUnit="mm/s"/>
+      <Real unit="m/s" displayUnit="mm/s" min="-1000.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="load.swing_tangential" valueReference="9" description="Horizontal offset of the load from the boom tip in body direction yy (tangential swing)" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="load.swing_radial" valueReference="10" description="Horizontal offset of the load from the boom tip in body direction xx (radial swing, outwards positive)" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="mm"/>
+      <Real unit="m" displayUnit="mm" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="load.swing_angle_tangential" valueReference="11" description="Tangential rope angle from the vertical" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="load.swing_angle_radial" valueReference="12" description="Radial rope angle from the vertical" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
+      <Real unit="rad" displayUnit="deg" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="rope.force" valueReference="13" description="Hoist-rope tension" causality="output" variability="continuous">
-      <Real unit="N" displayUnit="kN"/>
+      <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="slewing.required_torque" valueReference="14" description="Motor torque that the current motion needs (kinematic forcing: the torque the imposed profile requires; driven: equals motor.torque)" causality="output" variability="continuous">
-      <Real unit="N.m"/>
+      <Real unit="N.m" min="-1000000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="mechanics.energy" valueReference="15" description="Kinetic plus potential energy (elastic, rope, load gravity relative to z = 0)" causality="output" variability="continuous">
-      <Real unit="J" displayUnit="kJ"/>
+      <Real unit="J" displayUnit="kJ" min="-1000000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="mechanics.angular_momentum" valueReference="16" description="Angular momentum of superstructure, boom and load about the slewing axis" causality="output" variability="continuous">
-      <Real unit="N.m.s"/>
+      <Real unit="N.m.s" min="-1000000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="load.height" valueReference="17" description="Height of the load above the boom-foot reference (z)" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="boom.length" valueReference="18" description="Boom length (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="96.0"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="96.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="boom.mass_per_length" valueReference="19" description="Boom mass per length (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="kg/m" min="0.0" start="550.0"/>
+      <Real unit="kg/m" min="1e-6" max="1000000.0" start="550.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="boom.second_moment" valueReference="20" description="Effective second moment of area for lateral bending (seed 002, Table 1: about the element zz axis)" causality="parameter" variability="fixed">
-      <Real unit="m4" min="0.0" start="0.0665"/>
+      <Real unit="m4" min="1e-12" max="1000.0" start="0.0665"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="boom.shear_area" valueReference="21" description="Reduced shear area for lateral bending (seed 002, Table 1: about zz)" causality="parameter" variability="fixed">
-      <Real unit="m2" min="0.0" start="0.0032"/>
+      <Real unit="m2" min="1e-12" max="1000.0" start="0.0032"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="boom.youngs_modulus" valueReference="22" description="Young&apos;s modulus of the boom (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="108000000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="108000000000.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="boom.shear_modulus" valueReference="23" description="Shear modulus (assumption: G = E/2.6, steel with nu = 0.3)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="41538461538.46154"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="41538461538.46154"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="boom.elements" valueReference="24" description="Number of Timoshenko elements of the boom (seed: 8; 1..64); the state has 4n+8 components" causality="parameter" variability="fixed">
-      <Integer start="8"/>
+      <Integer min="1" max="64" start="8"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="boom.foot_radius" valueReference="25" description="Horizontal distance of the boom foot from the slewing axis (assumption, not in the seed)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="1.5"/>
+      <Real unit="m" min="0.0" max="1000000.0" start="1.5"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="boom.foot_height" valueReference="26" description="Height of the boom foot (assumption; sets only the load height output)" causality="parameter" variability="fixed">
-      <Real unit="m" start="2.5"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="2.5"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="load.radius" valueReference="27" description="Load radius = horizontal distance of the boom tip from the slewing axis (seed 002, Table 1); sets the boom angle" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="12.0"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="12.0"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="boom.stiffness_damping" valueReference="28" description="Stiffness-proportional (Rayleigh) damping coefficient of the boom, C = beta K (assumption: 1e-3 s gives the first mode 0.07 % damping, i.e. the seed&apos;s undamped boom over the run, and damps the high element modes that would otherwise force tiny integrator steps; 0 = undamped)" causality="parameter" variability="fixed">
@@ -197,51 +197,51 @@
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="superstructure.mass" valueReference="29" description="Superstructure mass (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="53000.0"/>
+      <Real unit="kg" min="1e-6" max="100000000.0" start="53000.0"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="superstructure.radius_of_gyration" valueReference="30" description="Radius of gyration of the superstructure about the slewing axis (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="2.5"/>
+      <Real unit="m" min="0.0" max="1000000.0" start="2.5"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="counterweight.mass" valueReference="31" description="Counterweight mass (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="150000.0"/>
+      <Real unit="kg" min="0.0" max="100000000.0" start="150000.0"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="counterweight.radius" valueReference="32" description="Radius of the counterweight&apos;s centre of mass (assumption; point mass)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="6.0"/>
+      <Real unit="m" min="0.0" max="1000000.0" start="6.0"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="load.mass" valueReference="33" description="Load mass (seed 002, Table 1), a point mass with the hook" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="55000.0"/>
+      <Real unit="kg" min="1e-6" max="100000000.0" start="55000.0"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="hook.mass" valueReference="34" description="Load-hook mass (seed 002, Table 1), lumped with the load" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="5526.0"/>
+      <Real unit="kg" min="0.0" max="100000000.0" start="5526.0"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="rope.length" valueReference="35" description="Unstretched hoist-rope length from the boom tip to the load (seed 002, Table 1; assumption: one fall)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="71.51"/>
+      <Real unit="m" min="1e-9" max="1000000.0" start="71.51"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="rope.area" valueReference="36" description="Rope metallic area (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="m2" displayUnit="mm2" min="0.0" start="0.0004"/>
+      <Real unit="m2" displayUnit="mm2" min="1e-12" max="1000.0" start="0.0004"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="rope.youngs_modulus" valueReference="37" description="Rope modulus (assumption: Table 1&apos;s E)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="108000000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="108000000000.0"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="rope.damping" valueReference="38" description="Axial rope damping (seed: neglected)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.0"/>
+      <Real unit="N.s/m" min="0.0" max="10000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="gear.ratio" valueReference="39" description="Slewing-gear ratio i = motor speed / slewing speed (seed 002, Table 2); same value in the drive FMU" causality="parameter" variability="fixed">
-      <Real min="0.0" start="3500.0"/>
+      <Real min="1e-18" max="1000000000000.0" start="3500.0"/>
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="gravity" valueReference="40" description="Gravitational acceleration" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+      <Real unit="m/s2" min="1e-6" max="10000.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 42 -->
     <ScalarVariable name="load.initial_offset_radial" valueReference="41" description="Initial radial displacement of the load from its static position (0 in the seed; for swing tests)" causality="parameter" variability="fixed">
@@ -261,19 +261,19 @@
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="forcing.ramp_time" valueReference="45" description="Acceleration = deceleration time of the imposed profile (seed: 2.0 s and 4.0 s)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="4.0"/>
+      <Real unit="s" min="1e-9" max="10000000.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 47 -->
     <ScalarVariable name="forcing.start_time" valueReference="46" description="Start of the acceleration ramp" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="0.0"/>
+      <Real unit="s" min="0.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 48 -->
     <ScalarVariable name="forcing.brake_time" valueReference="47" description="Start of the deceleration ramp (seed: the command drops at 10 s)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" start="10.0"/>
+      <Real unit="s" min="0.0" max="10000000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="solver.relative_tolerance" valueReference="48" description="Relative tolerance of the internal Rosenbrock integrator (1e-5: peak tip displacement agrees with 1e-6 to 6 digits at a third of the cost)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="0.01" start="1e-5"/>
+      <Real min="1e-18" max="0.01" start="1e-5"/>
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="superstructure.inertia" valueReference="49" description="J_s = m_s r_g^2 + m_cw r_cw^2 (rigid part)" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -297,23 +297,23 @@
     </ScalarVariable>
     <!-- index 55 -->
     <ScalarVariable name="boom.second_moment_inplane" valueReference="54" description="Effective second moment of area for in-plane (luffing-plane) bending (seed 002, Table 1: about the element yy axis)" causality="parameter" variability="fixed">
-      <Real unit="m4" min="0.0" start="0.0838"/>
+      <Real unit="m4" min="1e-12" max="1000.0" start="0.0838"/>
     </ScalarVariable>
     <!-- index 56 -->
     <ScalarVariable name="boom.shear_area_inplane" valueReference="55" description="Reduced shear area for in-plane bending (seed 002, Table 1: about yy)" causality="parameter" variability="fixed">
-      <Real unit="m2" min="0.0" start="0.0034"/>
+      <Real unit="m2" min="1e-12" max="1000.0" start="0.0034"/>
     </ScalarVariable>
     <!-- index 57 -->
     <ScalarVariable name="boom.axial_area" valueReference="56" description="Effective area of the boom for its axial stiffness (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="m2" min="0.0" start="0.0443"/>
+      <Real unit="m2" min="1e-12" max="1000.0" start="0.0443"/>
     </ScalarVariable>
     <!-- index 58 -->
     <ScalarVariable name="ties.area" valueReference="57" description="Area of the suspension ties, one truss element from the boom tip to the mast head (seed 002, Table 1)" causality="parameter" variability="fixed">
-      <Real unit="m2" displayUnit="cm2" min="0.0" start="0.0084"/>
+      <Real unit="m2" displayUnit="cm2" min="1e-12" max="1000.0" start="0.0084"/>
     </ScalarVariable>
     <!-- index 59 -->
     <ScalarVariable name="ties.youngs_modulus" valueReference="58" description="Young&apos;s modulus of the ties (seed 002, Table 1&apos;s E)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="MPa" min="0.0" start="108000000000.0"/>
+      <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="108000000000.0"/>
     </ScalarVariable>
     <!-- index 60 -->
     <ScalarVariable name="mast.head_radius" valueReference="59" description="Horizontal position of the mast head (tie anchor) from the slewing axis, negative = behind the axis (assumption, not in the seed: a rigid luffing mast)" causality="parameter" variability="fixed">

@@ -24,8 +24,15 @@ fi
 if ! python3 -c "import fmpy, numpy, scipy, matplotlib, pytest, pythonfmu, libcosimpy, dask.distributed, pyarrow, SALib, tqdm" >/dev/null 2>&1; then
     echo "== installing Python packages (requirements.txt)"
     if ! python3 -m pip install -q -r requirements.txt; then
-        # libcosimpy ships a prebuilt libcosim for a few platforms only: without it, its tests
-        # are skipped with the reason (pytest -rs), everything else must still install
+        # libcosimpy ships a prebuilt libcosim for a few platforms only. Under CI=true a missing
+        # third-party tool is a failure (its tests fail too, see tests/python/libcosim_helpers.py);
+        # on a developer machine its tests are skipped with the reason (pytest -rs), so
+        # everything else must still install.
+        case "${CI:-}" in
+            true|TRUE|True|1|yes)
+                echo "error: pip install -r requirements.txt failed under CI=true; not dropping libcosimpy" >&2
+                exit 1 ;;
+        esac
         echo "warning: pip install -r requirements.txt failed; retrying without libcosimpy" >&2
         grep -v '^libcosimpy' requirements.txt > /tmp/crane_fmu_requirements.txt
         python3 -m pip install -q -r /tmp/crane_fmu_requirements.txt

@@ -60,7 +60,8 @@ fn real_outputs(info: &ModelInfo) -> Vec<&'static Var> {
 fn outputs(i: &mut Instance) -> Vec<f64> {
     let vrs: Vec<u32> = real_outputs(i.info).iter().map(|v| v.vr).collect();
     let mut y = vec![0.0; vrs.len()];
-    assert_eq!(i.get_real(&vrs, &mut y), Status::Ok, "{}: outputs must stay readable", i.info.model_name);
+    // fmi2Warning: an output is outside its declared physical range (the values are finite)
+    assert!(i.get_real(&vrs, &mut y) <= Status::Warning, "{}: outputs must stay readable", i.info.model_name);
     y
 }
 
@@ -105,9 +106,15 @@ fn run(i: &mut Instance, log: &Log, n: usize) -> Run {
     let mut lo = vec![f64::INFINITY; outs.len()];
     let mut hi = vec![f64::NEG_INFINITY; outs.len()];
     let mut last = vec![f64::NAN; outs.len()];
+    let mut warned: Option<(usize, String)> = None;
     for k in 0..n {
         let t = i.time();
         let s = i.do_step(t, H);
+        if s == Status::Warning && warned.is_none() {
+            let m = last_message(log, Status::Warning).unwrap_or_else(|| panic!("{}: step answered fmi2Warning without a message", i.info.model_name));
+            assert!(m.starts_with("fmi2DoStep: output outside its physical range"), "{}", m);
+            warned = Some((k, m));
+        }
         let y = outputs(i);
         if s <= Status::Warning {
             for ((v, x), (l, h)) in outs.iter().zip(&y).zip(lo.iter_mut().zip(hi.iter_mut())) {
@@ -125,7 +132,11 @@ fn run(i: &mut Instance, log: &Log, n: usize) -> Run {
             return Run { status: s, steps: k, message: m, lo, hi, last };
         }
     }
-    Run { status: Status::Ok, steps: n, message: String::new(), lo, hi, last }
+    match warned {
+        // every step completed, but some answered fmi2Warning (an output left its physical range)
+        Some((k, m)) => Run { status: Status::Warning, steps: k, message: m, lo, hi, last },
+        None => Run { status: Status::Ok, steps: n, message: String::new(), lo, hi, last },
+    }
 }
 
 fn out_index(info: &ModelInfo, name: &str) -> Option<usize> {
@@ -167,6 +178,7 @@ fn refused(i: &Instance, log: &Log, s: Status, var: &Var) -> String {
 fn answer(r: &Run, n: usize) -> String {
     match r.status {
         Status::Ok => format!("fmi2OK, {} steps, outputs finite", n),
+        Status::Warning => format!("{} steps completed, fmi2Warning from step {} on (output outside its physical range)", n, r.steps + 1),
         s => format!("fmi2{:?} at step {}", s, r.steps + 1),
     }
 }

@@ -12,6 +12,7 @@
 
 use crane_fmu::fmi::capi::*;
 use crane_fmu::fmi::model::ModelInfo;
+use crane_fmu::fmi::model::Fnv128;
 use crane_fmu::fmi::vars::{Causality, Kind};
 use crane_fmu::models::ALL;
 use fmi::fmi2::binding as b;
@@ -136,6 +137,95 @@ struct Stats {
     sequences: usize,
     calls: usize,
     errors: usize,
+    /// steps answered fmi2Warning (an output outside its physical range)
+    range_warnings: usize,
+    edited_states_refused: usize,
+}
+
+/// The value oracle on an fmi2OK fmi2GetReal: every value finite, every output inside its
+/// declared physical range.
+fn check_values(info: &ModelInfo, vrs: &[u32], y: &[f64], context: &str) {
+    for (&vr, &x) in vrs.iter().zip(y) {
+        let Some(v) = info.variables.get(vr as usize) else { continue };
+        assert!(x.is_finite(), "{}: {}: fmi2GetReal fmi2OK with {} = {}", info.model_name, context, v.name, x);
+        if v.causality == Causality::Output {
+            assert!(v.in_range(x), "{}: {}: fmi2GetReal fmi2OK with {} = {} outside {}", info.model_name, context, v.name, x, v.range_text());
+        }
+    }
+}
+
+/// Read every real variable; fmi2OK values must pass the oracle.
+fn read_all(info: &ModelInfo, c: b::fmi2Component, context: &str) -> u32 {
+    let vrs: Vec<u32> = info.variables.iter().filter(|v| v.kind == Kind::Real).map(|v| v.vr).collect();
+    let mut y = vec![0.0; vrs.len()];
+    let st = unsafe { fmi2GetReal(c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr()) };
+    if st == OK {
+        check_values(info, &vrs, &y, context);
+    }
+    st
+}
+
+/// Serialize the current state of `c`, set one parameter or input to a value a set would refuse
+/// (or the time to NaN / -1e300, or the mode to Fatal), recompute the checksum: the edited state
+/// must be refused by fmi2DeSerializeFMUstate with a logged message.
+fn edited_state_is_refused(info: &ModelInfo, c: b::fmi2Component, r: &mut Rng) -> bool {
+    unsafe {
+        let mut st: b::fmi2FMUstate = std::ptr::null_mut();
+        if fmi2GetFMUstate(c, &mut st) != OK {
+            return false;
+        }
+        let mut n = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, st, &mut n), OK);
+        let mut data = vec![0u8; n];
+        assert_eq!(fmi2SerializeFMUstate(c, st, data.as_mut_ptr() as *mut i8, n), OK);
+        assert_eq!(fmi2FreeFMUstate(c, &mut st), OK);
+        let rd = |d: &[u8], p: usize| u32::from_le_bytes(d[p..p + 4].try_into().unwrap()) as usize;
+        let mode = 12 + rd(&data, 8);
+        let time = mode + 2;
+        let nv = rd(&data, time + 33);
+        let reals = time + 37;
+        let ints = reals + 8 * nv;
+        let cands: Vec<_> = info.variables.iter().filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input) && (v.kind == Kind::Real || v.max.is_some())).collect();
+        let what = match r.below(6) {
+            0 => {
+                data[mode] = 6;
+                "mode = Fatal".to_string()
+            }
+            1 => {
+                let x = [f64::NAN, -1e300, 1e300][r.below(3) as usize];
+                data[time..time + 8].copy_from_slice(&x.to_le_bytes());
+                format!("time = {}", x)
+            }
+            _ => {
+                let v = cands[r.below(cands.len() as u64) as usize];
+                if v.kind == Kind::Integer {
+                    let x = v.max.unwrap() as i32 + 1 + r.below(100) as i32;
+                    data[ints + 4 * v.vr as usize..][..4].copy_from_slice(&x.to_le_bytes());
+                    format!("{} = {}", v.name, x)
+                } else {
+                    let x = match (r.below(3), v.min) {
+                        (0, _) => f64::NAN,
+                        (1, Some(lo)) => if lo > 0.0 { -1e4 } else { lo - 1.0 - lo.abs() },
+                        _ => v.max.map(|hi| hi + 1.0 + hi.abs()).unwrap_or(f64::INFINITY),
+                    };
+                    data[reals + 8 * v.vr as usize..][..8].copy_from_slice(&x.to_le_bytes());
+                    format!("{} = {}", v.name, x)
+                }
+            }
+        };
+        let body = data.len() - 16;
+        let mut h = Fnv128::new();
+        h.write(&data[..body]);
+        data.truncate(body);
+        data.extend_from_slice(&h.finish().to_le_bytes());
+        let before = n_errors_logged();
+        let mut p: b::fmi2FMUstate = std::ptr::null_mut();
+        let s = fmi2DeSerializeFMUstate(c, data.as_ptr() as *const i8, data.len(), &mut p);
+        assert_eq!(s, ERROR, "{}: edited state accepted ({})", info.model_name, what);
+        assert!(n_errors_logged() > before && last_log().contains("restored state"), "{}: {}", info.model_name, last_log());
+        assert!(p.is_null());
+        true
+    }
 }
 
 fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
@@ -181,7 +271,7 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
     for _ in 0..n_calls {
         stats.calls += 1;
         let before = n_errors_logged();
-        let call = r.below(19);
+        let call = r.below(22);
         // vr array: valid, unknown, wrong type, or null
         let pick_vr = |r: &mut Rng, kind: Kind| -> u32 {
             match r.below(10) {
@@ -201,24 +291,39 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
         let null_arrays = r.chance(0.05);
         let huge = r.chance(0.02);
         let nn = if huge { 1usize << 40 } else { n };
+        let mut force_error = false;
         let (status, legal): (u32, bool) = unsafe {
             match call {
                 0 => (fmi2SetupExperiment(c, r.below(2) as i32, 1e-6, if r.chance(0.9) { 0.0 } else { f64::NAN }, r.below(2) as i32, 1e6), s == S::Instantiated),
                 1 => (fmi2EnterInitializationMode(c), s == S::Instantiated),
                 2 => (fmi2ExitInitializationMode(c), s == S::Init),
                 3 | 4 | 5 => {
-                    let h = match r.below(12) {
+                    let h = match r.below(14) {
                         0 => 0.0,
                         1 => -1e-3,
                         2 => f64::NAN,
+                        3 => 1e-300, // below the time resolution once t > 0
+                        4 => 5e-324,
                         _ => 1e-4 + r.unit() * 5e-3,
                     };
                     let tc = if r.chance(0.9) { t } else { t + 0.5 };
                     let st = fmi2DoStep(c, tc, h, 0);
-                    if st == OK {
+                    let advances = !(h > 0.0) || t + h != t;
+                    if st == OK || st == WARNING {
                         t += h;
+                        if st == WARNING {
+                            stats.range_warnings += 1;
+                        }
+                        // the physical-range oracle after every completed step
+                        let g = read_all(info, c, "after a completed step");
+                        assert!(g == OK || g == WARNING, "{}: outputs unreadable after a completed step ({})", info.model_name, g);
                     }
-                    (st, s == S::StepComplete)
+                    if st == DISCARD {
+                        // GetReal after Discard: never fmi2OK with a non-finite or out-of-range value
+                        let g = read_all(info, c, "after fmi2Discard");
+                        force_error = g == ERROR;
+                    }
+                    (st, s == S::StepComplete && advances)
                 }
                 6 | 7 => {
                     let vrs: Vec<u32> = (0..n).map(|_| pick_vr(&mut r, Kind::Real)).collect();
@@ -235,7 +340,7 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
                     let p = if null_arrays { std::ptr::null_mut() } else { out.as_mut_ptr() };
                     let st = fmi2GetReal(c, vrs.as_ptr(), nn, p);
                     if st == OK {
-                        assert!(out.iter().all(|x| x.is_finite()), "{}: fmi2OK with non-finite output {:?}", info.model_name, out);
+                        check_values(info, &vrs, &out, "random get");
                     }
                     (st, matches!(s, S::Init | S::StepComplete | S::StepFailed | S::Terminated | S::Error))
                 }
@@ -281,7 +386,45 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
                 }
                 17 => {
                     let cats = [c"logAll".as_ptr(), c"nonsense".as_ptr()];
-                    (fmi2SetDebugLogging(c, r.below(2) as i32, r.below(3) as usize, cats.as_ptr()), true)
+                    let k = r.below(3) as usize;
+                    let st = fmi2SetDebugLogging(c, r.below(2) as i32, k, cats.as_ptr());
+                    // an unknown category is a warning, the instance stays usable
+                    if s != S::Error {
+                        assert_eq!(st, if k == 2 { WARNING } else { OK }, "{}: fmi2SetDebugLogging with {} categories", info.model_name, k);
+                    }
+                    (st, true)
+                }
+                19 => {
+                    // edited-and-rechecksummed state
+                    if matches!(s, S::Error) {
+                        let st = fmi2Reset(c);
+                        if st == OK {
+                            t = 0.0;
+                        }
+                        (st, true)
+                    } else {
+                        if edited_state_is_refused(info, c, &mut r) {
+                            stats.edited_states_refused += 1;
+                            s = S::Error;
+                        }
+                        continue;
+                    }
+                }
+                20 => {
+                    // directional derivatives with extreme seeds
+                    let ins: Vec<u32> = vars.iter().filter(|v| v.causality == Causality::Input && v.kind == Kind::Real).map(|v| v.vr).collect();
+                    let outs: Vec<u32> = vars.iter().filter(|v| v.causality == Causality::Output && v.kind == Kind::Real).map(|v| v.vr).collect();
+                    if ins.is_empty() || outs.is_empty() {
+                        continue;
+                    }
+                    let k = ins[r.below(ins.len() as u64) as usize];
+                    let seed = [1e300, -1e300, f64::MAX, 5e-324, 1e-300, 1.0, -1e6][r.below(7) as usize];
+                    let mut dy = vec![0.0; outs.len()];
+                    let st = fmi2GetDirectionalDerivative(c, outs.as_ptr(), outs.len(), &k, 1, &seed, dy.as_mut_ptr());
+                    if st == OK {
+                        assert!(dy.iter().all(|x| x.is_finite()), "{}: directional derivative with seed {} answered fmi2OK with {:?}", info.model_name, seed, dy);
+                    }
+                    (st, info.capabilities.provides_directional_derivative && !matches!(s, S::Instantiated))
                 }
                 _ => {
                     let mut x = 0.0;
@@ -291,7 +434,7 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
         };
         assert_ne!(status, b::fmi2Status_fmi2Fatal, "{}: fatal on call {} ({})", info.model_name, call, last_log());
         assert!(status <= ERROR, "status {} out of range", status);
-        if !legal || s == S::Error && !matches!(call, 8 | 9 | 12 | 14 | 15 | 16 | 17) {
+        if !legal || s == S::Error && !matches!(call, 8 | 9 | 12 | 14 | 15 | 16 | 17 | 19 | 20) {
             assert_eq!(status, ERROR, "{}: call {} in state {:?} must be refused", info.model_name, call, s);
         }
         if status == ERROR {
@@ -307,6 +450,7 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
         s = match (status, call) {
             (ERROR, _) => S::Error,
             (OK | WARNING, 1) => S::Init,
+            (OK, 19) => S::Instantiated,
             (OK, 2) => S::StepComplete,
             (DISCARD, 3..=5) => S::StepFailed,
             (OK, 13) => S::Terminated,
@@ -318,6 +462,9 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
             }
             _ => s,
         };
+        if force_error {
+            s = S::Error;
+        }
     }
     unsafe {
         for (mut st, _, _) in saved {
@@ -333,14 +480,17 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
     let n: usize = std::env::var("CRANE_FUZZ_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(4000);
     for (k, info) in ALL.iter().enumerate() {
         let reference = reference_run(info);
-        let mut stats = Stats { sequences: 0, calls: 0, errors: 0 };
+        let mut stats = Stats { sequences: 0, calls: 0, errors: 0, range_warnings: 0, edited_states_refused: 0 };
         for i in 0..n {
             clear_log();
             fuzz_one(info, 0x9E37_79B9_7F4A_7C15 ^ ((k as u64) << 40) ^ i as u64, &mut stats);
         }
         // After all that, a valid run on a new instance is exactly the fresh-process result.
         assert_eq!(reference_run(info), reference, "{}: results changed after fuzzing", info.model_name);
-        println!("{}: {} sequences, {} calls, {} answered fmi2Error, 0 crashes", info.model_name, stats.sequences, stats.calls, stats.errors);
+        println!(
+            "{}: {} sequences, {} calls, {} answered fmi2Error, {} steps answered fmi2Warning (output out of range), {} edited states refused, 0 crashes, 0 fmi2OK with non-finite or out-of-range values",
+            info.model_name, stats.sequences, stats.calls, stats.errors, stats.range_warnings, stats.edited_states_refused
+        );
     }
 }
 

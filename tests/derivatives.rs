@@ -280,7 +280,7 @@ fn interface_mode_other_than_0_or_1_is_refused() {
     let info = ALL.iter().find(|m| m.identifier == "auger_luffing_drive").unwrap();
     let mut i = Instance::new(info, "d", Logger::Rust(Box::new(|_, _, _| {})), false).unwrap();
     i.setup_experiment(None, 0.0, None);
-    assert_eq!(i.set_integer(&[vr_of(info, "interface.mode")], &[2]), Status::Ok);
-    i.enter_initialization_mode();
-    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    // refused in the set (the range [0, 1] is declared in the table and the XML), not later
+    assert_eq!(i.set_integer(&[vr_of(info, "interface.mode")], &[2]), Status::Error);
+    assert_eq!(i.values().integer(vr_of(info, "interface.mode")), 0);
 }

@@ -141,8 +141,10 @@ fn communication_point_must_match_with_a_drift_tolerance() {
 fn debug_logging_categories() {
     let (mut i, log) = instance(ALL[0]);
     assert_eq!(i.set_debug_logging(true, &["logEvents", "logAll"]), Status::Ok);
-    assert_eq!(i.set_debug_logging(true, &["noSuchCategory"]), Status::Error);
-    assert!(last_message(&log).contains("unknown log category"));
+    // an unknown category is ignored with a warning; the instance stays usable
+    assert_eq!(i.set_debug_logging(true, &["noSuchCategory"]), Status::Warning);
+    assert!(last_message(&log).contains("unknown log category \"noSuchCategory\" ignored"));
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
     // logAll traces calls; with logging off nothing but errors is reported
     let (mut i, log) = instance(ALL[0]);
     i.set_debug_logging(true, &[]);

@@ -207,7 +207,10 @@ fn locked_motor_pressure_sits_at_the_relief_and_the_literal_form_brakes_beyond_i
         set(&mut d, "controller.external_force", f);
         let mut t = 0.0;
         for _ in 0..300 {
-            assert_eq!(d.do_step(t, 1e-2), Status::Ok);
+            // the literal form drives p_h below absolute zero: the FMU says so with fmi2Warning
+            // (output outside its physical range); the two-line form stays inside
+            let s = d.do_step(t, 1e-2);
+            assert!(s == Status::Ok || (literal && s == Status::Warning), "{:?}", s);
             t += 1e-2;
         }
         let qp = get(&mut d, "pump.flow");

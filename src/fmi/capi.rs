@@ -24,6 +24,9 @@ struct Handle {
 }
 const HANDLE_MAGIC: u64 = 0x4352_414e_4546_4d55; // "CRANEFMU"
 const STATE_MAGIC: u64 = 0x4352_414e_4553_5441; // "CRANESTA"
+/// Largest serialized state `fmi2DeSerializeFMUstate` reads (the states of these FMUs are a few
+/// kilobytes: the values of all variables plus the model's integrator states).
+pub const MAX_STATE_BYTES: usize = 16 << 20;
 
 struct Saved {
     magic: u64,
@@ -249,15 +252,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if let Err(e) = info.check_table() {
             return refuse(e);
         }
-        let l = Logger::C(Box::new(move |s, cat, msg| logger.log(s, cat, msg)));
-        match Instance::new(info, &name, l, logging_on != 0) {
-            Ok(inst) => {
-                let h = Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, inst }));
-                LIVE_INSTANCES.write().unwrap_or_else(|e| e.into_inner()).insert(h as usize);
-                h as b::fmi2Component
-            }
-            Err(_) => std::ptr::null_mut(),
-        }
+        register(info, &name, logger, logging_on)
     }));
     match r {
         Ok(c) => c,
@@ -275,8 +270,41 @@ pub unsafe extern "C" fn fmi2Instantiate(
 }
 const _: b::fmi2InstantiateTYPE = Some(fmi2Instantiate);
 
+/// Create and register the instance of a selected model.
+fn register(info: &'static ModelInfo, name: &str, logger: CLogger, logging_on: b::fmi2Boolean) -> b::fmi2Component {
+    let l = Logger::C(Box::new(move |s, cat, msg| logger.log(s, cat, msg)));
+    match Instance::new(info, name, l, logging_on != 0) {
+        Ok(inst) => {
+            let h = Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, inst }));
+            LIVE_INSTANCES.write().unwrap_or_else(|e| e.into_inner()).insert(h as usize);
+            h as b::fmi2Component
+        }
+        Err(_) => std::ptr::null_mut(),
+    }
+}
+
+/// Instantiate a model that is not in [`crate::models::ALL`] (a Rust-only entry, not exported to
+/// C): lets tests drive a test-only model, e.g. one that panics, through the exported
+/// functions above. Returns NULL when `functions` has no logger.
+#[doc(hidden)]
+pub unsafe fn instantiate_model_for_tests(info: &'static ModelInfo, instance_name: &str, functions: *const b::fmi2CallbackFunctions) -> b::fmi2Component {
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    let Some(f) = (*functions).logger else { return std::ptr::null_mut() };
+    let logger = CLogger { f, env: (*functions).componentEnvironment, name: cstring_lossy(instance_name) };
+    catch_unwind(AssertUnwindSafe(|| register(info, instance_name, logger, 0))).unwrap_or(std::ptr::null_mut())
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: b::fmi2Component) {
+    // Everything, the drop of the instance's FMU states included, runs inside catch_unwind: a
+    // panicking drop (of a model that failed with fmi2Fatal, say) must not unwind into the host.
+    let _ = catch_unwind(AssertUnwindSafe(|| free_instance(c)));
+}
+const _: b::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+
+unsafe fn free_instance(c: b::fmi2Component) {
     let h = c as *mut Handle;
     if !instance_is_live(h) || (*h).magic != HANDLE_MAGIC {
         return;
@@ -296,9 +324,8 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: b::fmi2Component) {
         drop_state(s as *mut Saved);
     }
     (*h).magic = 0;
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(h))));
+    drop(Box::from_raw(h));
 }
-const _: b::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetupExperiment(c: b::fmi2Component, tolerance_defined: b::fmi2Boolean, tolerance: b::fmi2Real, start: b::fmi2Real, stop_defined: b::fmi2Boolean, stop: b::fmi2Real) -> b::fmi2Status {
@@ -536,6 +563,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: b::fmi2Component, data: *con
         }
         if let Err(s) = i.check_fmu_state_call("fmi2DeSerializeFMUstate") {
             return s;
+        }
+        // Bound the size before reading: a wrong `size` must not make us read (or copy)
+        // gigabytes beyond the host's buffer, and from_raw_parts needs size <= isize::MAX.
+        if size > MAX_STATE_BYTES {
+            return i.fail("fmi2DeSerializeFMUstate", &format!("size = {} bytes is larger than any state of this FMU can be (at most {} bytes)", size, MAX_STATE_BYTES));
         }
         let bytes = std::slice::from_raw_parts(data as *const u8, size).to_vec();
         if let Err(e) = i.validate_state(&bytes) {

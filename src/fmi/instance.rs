@@ -133,6 +133,8 @@ pub struct Instance {
     scratch_bools: Vec<bool>,
     /// Some output declares a direct dependency on an input (ModelStructure/Outputs).
     has_feedthrough: bool,
+    /// Real outputs with a declared physical range (checked after every step and on get).
+    ranged_outputs: Vec<u32>,
     /// Input derivatives may be non-zero (set since the last step, or restored): cleared after
     /// the next step.
     derivatives_set: bool,
@@ -163,6 +165,7 @@ impl Instance {
             scratch_reals: vec![0.0; info.variables.len()],
             scratch_bools: vec![false; info.variables.len()],
             has_feedthrough: info.variables.iter().any(|v| !v.depends_on.is_empty()),
+            ranged_outputs: info.variables.iter().filter(|v| v.kind == Kind::Real && v.causality == Causality::Output && (v.min.is_some() || v.max.is_some())).map(|v| v.vr).collect(),
             derivatives_set: false,
             start_time: 0.0,
             stop_time: None,
@@ -220,6 +223,7 @@ impl Instance {
             self.log(Status::Ok, CAT_ALL, &format!("{} called in state {:?}", function, self.mode));
         }
         if self.mode == Mode::Fatal {
+            self.log(Status::Error, 0, &format!("{}: refused: an internal failure (fmi2Fatal) broke this instance; only fmi2FreeInstance is allowed", function));
             return Err(Status::Error);
         }
         if mask & self.mode.bit() == 0 {
@@ -237,20 +241,22 @@ impl Instance {
             self.debug = [on; 6];
             return Status::Ok;
         }
-        let mut idx = Vec::new();
+        // An unknown category (some tools send every category they know to every FMU) is
+        // ignored with a warning; the known ones are switched and the instance stays usable.
+        let mut unknown = Vec::new();
         for c in categories {
             match LOG_CATEGORIES.iter().position(|(n, _)| n == c) {
-                Some(i) => idx.push(i),
-                None => {
-                    let names: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
-                    return self.fail("fmi2SetDebugLogging", &format!("unknown log category \"{}\" (known: {})", c, names.join(", ")));
-                }
+                Some(i) => self.debug[i] = on,
+                None => unknown.push(*c),
             }
         }
-        for i in idx {
-            self.debug[i] = on;
+        if unknown.is_empty() {
+            return Status::Ok;
         }
-        Status::Ok
+        let names: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+        let list: Vec<String> = unknown.iter().map(|c| format!("\"{}\"", c)).collect();
+        self.log(Status::Warning, 0, &format!("fmi2SetDebugLogging: unknown log category {} ignored (known: {})", list.join(", "), names.join(", ")));
+        Status::Warning
     }
 
     // ---------------------------------------------------------------- life cycle
@@ -321,6 +327,7 @@ impl Instance {
         if s == Status::Ok {
             self.mode = Mode::StepComplete;
             self.last_successful_time = self.time;
+            return self.warn_out_of_range("fmi2ExitInitializationMode");
         }
         s
     }
@@ -417,10 +424,50 @@ impl Instance {
         if let Err(s) = self.get_common("fmi2GetReal", vrs, Kind::Real) {
             return s;
         }
+        let mut outside: Option<&'static Var> = None;
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = if vr == 0 && self.info.variables[0].causality == Causality::Independent { self.time } else { self.values.real(vr) };
+            let x = if vr == 0 && self.info.variables[0].causality == Causality::Independent { self.time } else { self.values.real(vr) };
+            let var = &self.info.variables[vr as usize];
+            if !x.is_finite() {
+                // after a discarded step or a failed initialisation the model may have left a
+                // non-finite value: never hand it out as a valid number
+                let why = match self.mode {
+                    Mode::StepFailed => " (the last step was discarded)",
+                    Mode::Error => " (the instance is in the error state)",
+                    _ => "",
+                };
+                return self.fail("fmi2GetReal", &format!("{} = {} is not a finite number{}", var.name, x, why));
+            }
+            if outside.is_none() && var.causality == Causality::Output && !var.in_range(x) {
+                outside = Some(var);
+            }
+            *o = x;
+        }
+        if let Some(var) = outside {
+            let x = self.values.real(var.vr);
+            self.log(Status::Warning, 0, &format!("fmi2GetReal: {} = {} {} is outside its physical range {} at t = {}", var.name, super::vars::fmt_num(x), var.unit, var.range_text(), self.time));
+            return Status::Warning;
         }
         Status::Ok
+    }
+
+    /// fmi2Warning with a message when a real output left its declared physical range.
+    fn warn_out_of_range(&self, function: &str) -> Status {
+        let mut bad = Vec::new();
+        for &vr in &self.ranged_outputs {
+            let v = &self.info.variables[vr as usize];
+            let x = self.values.reals[vr as usize];
+            if !v.in_range(x) {
+                bad.push(format!("{} = {} {} (range {})", v.name, super::vars::fmt_num(x), v.unit, v.range_text()));
+            }
+        }
+        if bad.is_empty() {
+            return Status::Ok;
+        }
+        let more = if bad.len() > 3 { format!(" and {} more", bad.len() - 3) } else { String::new() };
+        bad.truncate(3);
+        self.log(Status::Warning, 0, &format!("{}: output outside its physical range at t = {}: {}{}", function, self.time, bad.join(", "), more));
+        Status::Warning
     }
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
         if let Err(s) = self.get_common("fmi2GetInteger", vrs, Kind::Integer) {
@@ -483,7 +530,7 @@ impl Instance {
             match check(var, x) {
                 Ok((_, saturated)) => {
                     if saturated {
-                        warnings.push(format!("{} outside its range [{}, {}]: saturated", var.name, var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY)));
+                        warnings.push(format!("{} outside its range {}: saturated", var.name, var.range_text()));
                     }
                 }
                 Err(e) => return self.fail(function, &e),
@@ -575,6 +622,9 @@ impl Instance {
         if !(h.is_finite() && h > 0.0) {
             return self.fail(F, &format!("communicationStepSize = {} must be finite and > 0", h));
         }
+        if self.time + h == self.time {
+            return self.fail(F, &format!("communicationStepSize = {} is below the time resolution at t = {} (the step would not advance time)", super::vars::fmt_num(h), self.time));
+        }
         if (t - self.time).abs() > Self::time_tolerance(self.time) {
             return self.fail(F, &format!("currentCommunicationPoint = {} does not match the FMU's time {} (the previous step ended there)", t, self.time));
         }
@@ -606,13 +656,17 @@ impl Instance {
                     let msg = format!("output {} became non-finite at t = {}", v.name, self.time);
                     return self.fail(F, &msg);
                 }
-                Status::Ok
+                self.warn_out_of_range(F)
             }
             StepOutcome::Discard { message, last_successful_time } => {
                 self.time = last_successful_time;
                 self.last_successful_time = last_successful_time;
                 self.mode = Mode::StepFailed;
-                self.log(Status::Discard, 0, &format!("{}: {} (last successful time {})", F, message, last_successful_time));
+                let note = match self.first_nonfinite_output() {
+                    Some(v) => format!("; {} is not finite and fmi2GetReal refuses it", v.name),
+                    None => String::new(),
+                };
+                self.log(Status::Discard, 0, &format!("{}: {} (last successful time {}){}", F, message, last_successful_time, note));
                 Status::Discard
             }
             StepOutcome::Error(e) => self.fail(F, &e),
@@ -723,13 +777,15 @@ impl Instance {
             dv_unknown.iter_mut().for_each(|x| *x = 0.0);
             return Status::Ok;
         }
-        let eps = 1e-6 * scale.max(1e-3) / dnorm;
+        // The seed is normalised (d / |d|max): a seed of 1e300 perturbs the inputs as much as a
+        // seed of 1, and the result is scaled back by |d|max at the end.
+        let eps = 1e-6 * scale.max(1e-3);
         // Central differences, one-sided where an input sits at its min/max (e.g. a valve
         // command at full opening), so the derivative is the one inside the range.
         let outside = |sign: f64| {
             known.iter().zip(dv_known).any(|(&vr, &d)| {
                 let var = &self.info.variables[vr as usize];
-                let x = self.values.real(vr) + sign * eps * d;
+                let x = self.values.real(vr) + sign * eps * (d / dnorm);
                 var.min.map(|lo| x < lo).unwrap_or(false) || var.max.map(|hi| x > hi).unwrap_or(false)
             })
         };
@@ -741,15 +797,20 @@ impl Instance {
         let mut plus = self.values.clone();
         let mut minus = self.values.clone();
         for (&vr, &d) in known.iter().zip(dv_known) {
-            plus.reals[vr as usize] += a * eps * d;
-            minus.reals[vr as usize] += b * eps * d;
+            plus.reals[vr as usize] += a * eps * (d / dnorm);
+            minus.reals[vr as usize] += b * eps * (d / dnorm);
         }
         let r = model.evaluate_outputs(self.time, &mut plus).and_then(|_| model.evaluate_outputs(self.time, &mut minus));
         if let Err(e) = r {
             return self.fail(F, &e);
         }
         for (o, &vr) in dv_unknown.iter_mut().zip(unknown) {
-            *o = (plus.real(vr) - minus.real(vr)) / ((a - b) * eps);
+            let x = (plus.real(vr) - minus.real(vr)) / ((a - b) * eps) * dnorm;
+            if !x.is_finite() {
+                let name = self.info.variables[vr as usize].name;
+                return self.fail(F, &format!("derivative of {} along the seed (largest component {}) is not representable ({})", name, super::vars::fmt_num(dnorm), x));
+            }
+            *o = x;
         }
         Status::Ok
     }
@@ -832,9 +893,79 @@ impl Instance {
         }
     }
 
-    /// Check a serialized state without applying it.
+    /// Check a serialized state without applying it: the same checks as
+    /// `fmi2SetFMUstate` (format, checksum, and every value as if it were set), including
+    /// building the model from it.
     pub fn validate_state(&self, bytes: &[u8]) -> Result<(), String> {
-        self.parse_state(bytes).map(|_| ())
+        let s = self.parse_state(bytes)?;
+        self.build_restored(&s).map(|_| ())
+    }
+
+    /// The model of a parsed state, built from its values and restored to its saved states.
+    fn build_restored(&self, s: &ParsedState) -> Result<Option<Box<dyn Model>>, String> {
+        match &s.model {
+            Some(st) => {
+                let mut m = (self.info.create)(&s.values)?;
+                m.restore_state(st)?;
+                Ok(Some(m))
+            }
+            None => Ok(None),
+        }
+    }
+
+    /// Every restored value passes the checks a set value passes (a state whose fields were
+    /// edited and whose checksum was recomputed is refused): the mode is one a state can be
+    /// saved in, times are finite and ordered, parameters and inputs are inside their ranges,
+    /// everything else is finite (outputs of a discarded step excepted).
+    fn check_restored(&self, p: &ParsedState) -> Result<(), String> {
+        const W: &str = "restored state: ";
+        if p.mode == Mode::Fatal {
+            return Err(format!("{}mode {:?} cannot be restored (only fmi2FreeInstance is allowed after fmi2Fatal)", W, p.mode));
+        }
+        for (what, x) in [("time", p.time), ("last successful time", p.last), ("start time", p.start)] {
+            if !x.is_finite() {
+                return Err(format!("{}{} = {} is not a finite number", W, what, x));
+            }
+        }
+        let tol = Self::time_tolerance(p.time);
+        // the FMU's time and its last successful time are always equal (a completed step and a
+        // discarded one set both), and not before the start time
+        if p.time + tol < p.start || (p.last - p.time).abs() > tol {
+            return Err(format!("{}times are inconsistent: start {}, last successful {}, current {}", W, p.start, p.last, p.time));
+        }
+        if let Some(stop) = p.stop {
+            if !stop.is_finite() || stop < p.start || p.time > stop + Self::time_tolerance(stop) {
+                return Err(format!("{}stop time {} is not finite or not after start {} and current time {}", W, stop, p.start, p.time));
+            }
+        }
+        if p.values.input_derivatives.iter().any(|d| !d.is_finite()) {
+            return Err(format!("{}an input derivative is not finite", W));
+        }
+        for v in self.info.variables {
+            let i = v.vr as usize;
+            match v.kind {
+                Kind::Real => {
+                    let x = p.values.reals[i];
+                    match v.causality {
+                        Causality::Parameter | Causality::Input => match v.check_value(x) {
+                            Ok((_, false)) => {}
+                            Ok((_, true)) => return Err(format!("{}{} = {} is outside its range {}", W, v.name, super::vars::fmt_num(x), v.range_text())),
+                            Err(e) => return Err(format!("{}{}", W, e)),
+                        },
+                        // a state saved after a discarded step may hold the non-finite
+                        // outputs the model left there (fmi2GetReal refuses to hand them out)
+                        _ if !x.is_finite() && !matches!(p.mode, Mode::StepFailed | Mode::Error) => return Err(format!("{}{} = {} is not a finite number", W, v.name, x)),
+                        _ => {}
+                    }
+                }
+                Kind::Integer if matches!(v.causality, Causality::Parameter | Causality::Input) => {
+                    v.check_value(p.values.ints[i] as f64).map_err(|e| format!("{}{}", W, e))?;
+                }
+                _ => {}
+            }
+        }
+        // The model's own states are checked by its `restore_state` (some use NaN as "not set").
+        Ok(())
     }
 
     fn parse_state(&self, bytes: &[u8]) -> Result<ParsedState, String> {
@@ -894,19 +1025,15 @@ impl Instance {
         if r.p != body.len() {
             return Err("state has trailing bytes".into());
         }
-        Ok(ParsedState { mode, init_dirty, time, last, start, stop: if has_stop { Some(stop) } else { None }, values, model })
+        let p = ParsedState { mode, init_dirty, time, last, start, stop: if has_stop { Some(stop) } else { None }, values, model };
+        self.check_restored(&p)?;
+        Ok(p)
     }
 
     fn restore_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        // Everything is checked and the model built before anything of the instance changes.
         let s = self.parse_state(bytes)?;
-        let model = match &s.model {
-            Some(st) => {
-                let mut m = (self.info.create)(&s.values)?;
-                m.restore_state(st)?;
-                Some(m)
-            }
-            None => None,
-        };
+        let model = self.build_restored(&s)?;
         self.model = model;
         self.values = s.values;
         self.derivatives_set = true;

@@ -171,8 +171,16 @@ impl ModelInfo {
                 (Kind::Real, Start::Real(x)) => {
                     v.check_value(x).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
                 }
-                (Kind::Integer, Start::Integer(_)) | (Kind::Boolean, Start::Boolean(_)) | (Kind::String, Start::String(_)) => {}
+                (Kind::Integer, Start::Integer(x)) => {
+                    v.check_value(x as f64).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
+                }
+                (Kind::Boolean, Start::Boolean(_)) | (Kind::String, Start::String(_)) => {}
                 _ => return Err(format!("{}: variable {} start has the wrong type", self.model_name, v.name)),
+            }
+            if let (Some(lo), Some(hi)) = (v.min, v.max) {
+                if !(lo <= hi) {
+                    return Err(format!("{}: variable {} has min {} > max {}", self.model_name, v.name, lo, hi));
+                }
             }
             for d in v.depends_on {
                 let ok = self.variables.get(*d as usize).map(|x| x.causality == Causality::Input).unwrap_or(false);

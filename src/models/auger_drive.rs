@@ -151,7 +151,7 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::Q_CAP, "cylinder.cap_flow", "m3/s", "Flow into the cap chamber (= check valve flow)").display("L/min"),
     Var::param(vr::OPEN_TIME, "valve.open_time", 2.0, "s", "Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)").min(0.0),
     Var::output(vr::FORCE_RATE, "cylinder.force_rate", "N/s", "dF/dt with the inputs held: A_cap*p3' - A_ann*p4' (mode 0), Zc/(Zc + r_f) times that (mode 1); its directional derivative by cylinder.velocity is minus the hydraulic stiffness").depends(RATE),
-    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.velocity; tlm.wave_to_drive is ignored), 1 = TLM delay line (input tlm.wave_to_drive, piston velocity from the line; cylinder.velocity is ignored)"),
+    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.velocity; tlm.wave_to_drive is ignored), 1 = TLM delay line (input tlm.wave_to_drive, piston velocity from the line; cylinder.velocity is ignored)").range(0.0, 1.0),
     Var::param(vr::TLM_ZC, "tlm.impedance", 3e6, "N.s/m", "Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the mechanics'").positive(),
     Var::input(vr::WAVE_IN, "tlm.wave_to_drive", 0.0, "N", "TLM wave c_d = F_m - Zc*v_m sent by the mechanics, delayed by the master (used in interface.mode = 1)").display("kN"),
     Var::output(vr::WAVE_OUT, "tlm.wave_to_mechanics", "N", "TLM wave a = F_d + Zc*v_d sent towards the mechanics (v_d: interface.velocity)").display("kN").depends(P),

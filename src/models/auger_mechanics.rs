@@ -92,7 +92,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::ANGLE0, "boom.initial_angle", 0.0, "rad", "Boom angle at the start (0 = resting on the transport rest, solved for static equilibrium)").display("deg").range(0.0, 1.7),
     Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
     Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Boom angular acceleration").depends(F),
-    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.force; tlm.wave_to_mechanics is ignored), 1 = TLM delay line (input tlm.wave_to_mechanics, force = wave - Zc*velocity; cylinder.force is ignored)"),
+    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.force; tlm.wave_to_mechanics is ignored), 1 = TLM delay line (input tlm.wave_to_mechanics, force = wave - Zc*velocity; cylinder.force is ignored)").range(0.0, 1.0),
     Var::param(vr::TLM_ZC, "tlm.impedance", 3e6, "N.s/m", "Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the drive's").positive(),
     Var::input(vr::WAVE_IN, "tlm.wave_to_mechanics", 0.0, "N", "TLM wave c_m = F_d + Zc*v_d sent by the drive, delayed by the master (used in interface.mode = 1)").display("kN"),
     Var::output(vr::WAVE_OUT, "tlm.wave_to_drive", "N", "TLM wave b = F_m - Zc*v_m sent towards the drive (F_m: interface.force)").display("kN").depends(F),

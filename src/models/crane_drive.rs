@@ -106,7 +106,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::Z_V, "valve.damping_ratio", 0.7, "", "Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)").positive(),
     Var::bool_param(vr::ENABLED, "controller.enabled", true, "true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)"),
     Var::tunable(vr::KP, "controller.gain", 0.15, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.15 m/rad: gain margin about 2 (6 dB) on the lightly damped 1.06 Hz hydraulic-boom mode at 55-60 deg with the default leakage and boom damping (docs/seed000.md)").min(0.0).max(100.0),
-    Var::tunable(vr::TP, "controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive(),
+    Var::tunable(vr::TP, "controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive().min(1e-3),
     Var::param(vr::PR1, "relief_valve_1.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)").display("MPa").positive(),
     Var::param(vr::PR2, "relief_valve_2.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa").display("MPa").positive(),
     Var::param(vr::R_RELIEF, "relief_valve.resistance", 5.4e8, "Pa.s/m3", "Pressure rise per flow above the setting of s1 and s2 (1/Kr, Kr = 1.85e-9 m3/(s*Pa) from seed 002)").positive(),

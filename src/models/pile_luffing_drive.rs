@@ -121,7 +121,7 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::QP, "supply.flow", "m3/s", "Flow delivered by the load-sensing supply (sum of the meter-in flows)").display("L/min").depends(BOTH),
     Var::bool_output(vr::DONE, "luffing.done", "Both pairs have completed their retraction"),
     Var::output(vr::TFIN, "luffing.finish_time", "s", "Time at which luffing completed (0 while running)"),
-    Var::int_param(vr::STRAT, "strategy", 2, "Retraction strategy: 1 rear pair fully first, then front; 2 front first, then rear; 3 both at once; 0 external valve commands front.command / rear.command"),
+    Var::int_param(vr::STRAT, "strategy", 2, "Retraction strategy: 1 rear pair fully first, then front; 2 front first, then rear; 3 both at once; 0 external valve commands front.command / rear.command").range(0.0, 3.0),
     Var::param(vr::T0, "start_delay", 1.0, "s", "Time after the start at which the first valve section opens").min(0.0),
     Var::param(vr::TAU, "ramp_time", 2.0, "s", "Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed 2 s: about 4 periods of the 2.3 Hz mast-on-oil mode, which keeps the start impact near the seed's few per cent)").positive(),
     Var::param(vr::VS1, "front.speed", 0.0468, "m/s", "Uniform retraction speed v1 of the front pair (seed, Section 5.1)").positive(),

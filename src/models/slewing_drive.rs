@@ -141,7 +141,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::DK, "regulator.damping", 42.272, "N.s/m", "Regulator damping dk (Table 2: 0.042272 N s/mm)").min(0.0),
     Var::param(vr::EOL, "oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus Eol (Table 2: 16000 bar)").display("bar").positive(),
     Var::tunable(vr::KP, "controller.kp", 5.0, "N", "Proportional gain Kp: fR per unit of error xd (seed rotary 1/2/3: 5, 10, 25)").min(0.0),
-    Var::tunable(vr::TP, "controller.tp", 0.10, "s", "Integral time constant Tp (seed rotary 1/2/3: 0.10, 0.12, 0.128 s)").positive(),
+    Var::tunable(vr::TP, "controller.tp", 0.10, "s", "Integral time constant Tp (seed rotary 1/2/3: 0.10, 0.12, 0.128 s)").positive().min(1e-3),
     Var::tunable(vr::TV, "controller.tv", 0.4, "s", "Derivative time constant Tv (seed: 0.4 s)").min(0.0),
     Var::param(vr::KERR, "controller.error_gain", 57.295_779_513_082_32, "s/rad", "Error gain k: xd = k (w - Omega). The seed does not state the unit of xd; seed preset 180/pi (error in deg/s), 60/(2 pi) = 9.549 reads it in rpm").positive(),
     Var::param(vr::TF, "controller.filter_time", 0.01, "s", "Time constant of the derivative filter (assumption: the drive sees only the motor speed, so its rate is a filtered difference)").positive(),

@@ -142,7 +142,7 @@ pub static VARIABLES: &[Var] = &[
     Var::param(vr::BOOM_AS, "boom.shear_area", 0.0032, "m2", "Reduced shear area for lateral bending (seed 002, Table 1: about zz)").positive(),
     Var::param(vr::BOOM_E, "boom.youngs_modulus", 1.08e11, "Pa", "Young's modulus of the boom (seed 002, Table 1)").display("MPa").positive(),
     Var::param(vr::BOOM_G, "boom.shear_modulus", 4.153_846_153_846_154e10, "Pa", "Shear modulus (assumption: G = E/2.6, steel with nu = 0.3)").display("MPa").positive(),
-    Var::int_param(vr::ELEMENTS, "boom.elements", 8, "Number of Timoshenko elements of the boom (seed: 8; 1..64); the state has 4n+8 components"),
+    Var::int_param(vr::ELEMENTS, "boom.elements", 8, "Number of Timoshenko elements of the boom (seed: 8; 1..64); the state has 4n+8 components").range(1.0, 64.0),
     Var::param(vr::FOOT_R, "boom.foot_radius", 1.5, "m", "Horizontal distance of the boom foot from the slewing axis (assumption, not in the seed)").min(0.0),
     Var::param(vr::FOOT_H, "boom.foot_height", 2.5, "m", "Height of the boom foot (assumption; sets only the load height output)"),
     Var::param(vr::LOAD_RADIUS, "load.radius", 12.0, "m", "Load radius = horizontal distance of the boom tip from the slewing axis (seed 002, Table 1); sets the boom angle").positive(),

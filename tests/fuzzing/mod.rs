@@ -119,7 +119,7 @@ impl<'a> Bytes<'a> {
     }
 }
 
-const SPECIAL: [f64; 20] = [
+const SPECIAL: [f64; 22] = [
     0.0,
     -0.0,
     1.0,
@@ -140,6 +140,8 @@ const SPECIAL: [f64; 20] = [
     f64::MAX,
     -2.0,
     1.5,
+    1e17,
+    1e-300,
 ];
 
 /// A real value for `var`: mostly inside or near its range / start, sometimes special or raw.
@@ -503,16 +505,38 @@ impl Run {
         (n, real, null)
     }
 
+    /// Read every real variable after a step (or after fmi2Discard) and apply the value oracle.
+    /// After a completed step the read must succeed (fmi2OK, or fmi2Warning for an output out of
+    /// its range); after a discarded step it may also be refused (a non-finite value is).
     fn all_reals_finite(&mut self) {
+        self.read_all_reals(false);
+    }
+
+    fn read_all_reals(&mut self, may_refuse: bool) {
         let vrs: Vec<u32> = self.info.variables.iter().filter(|v| v.kind == Kind::Real).map(|v| v.vr).collect();
         let mut y = vec![0.0; vrs.len()];
+        let log0 = log_len();
         let st = unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), y.as_mut_ptr()) };
-        self.stats.calls += 1;
-        if st != OK {
-            self.fail(&format!("fmi2GetReal of all reals after an fmi2OK step answered {}", st));
+        let ctx = if may_refuse { "after fmi2Discard" } else { "after an fmi2OK step" };
+        if !(st == OK || st == WARNING || (may_refuse && st == ERROR)) {
+            self.fail(&format!("fmi2GetReal of all reals {} answered {}", ctx, st));
         }
-        if let Some((v, x)) = vrs.iter().zip(&y).find(|(_, x)| !x.is_finite()) {
-            self.fail(&format!("after an fmi2OK step {} = {}", self.info.variables[*v as usize].name, x));
+        self.check("fmi2GetReal", F::Get, st, false, true, log0);
+        if st == OK {
+            self.value_oracle(&vrs, &y, ctx);
+        }
+    }
+
+    /// fmi2OK values are finite, and outputs lie inside their declared physical range.
+    fn value_oracle(&self, vrs: &[u32], y: &[f64], ctx: &str) {
+        for (&vr, &x) in vrs.iter().zip(y) {
+            let Some(v) = self.info.variables.get(vr as usize) else { continue };
+            if !x.is_finite() {
+                self.fail(&format!("fmi2GetReal {} answered fmi2OK with {} = {}", ctx, v.name, x));
+            }
+            if v.causality == Causality::Output && !v.in_range(x) {
+                self.fail(&format!("fmi2GetReal {} answered fmi2OK with {} = {} outside {}", ctx, v.name, x, v.range_text()));
+            }
         }
     }
 
@@ -546,6 +570,8 @@ impl Run {
                 self.fail(&format!("after fmi2Discard, fmi2LastSuccessfulTime answered {} with {} (step {} + {})", s2, lst, t_before, h));
             }
             self.t = lst;
+            // GetReal after Discard: never fmi2OK with a non-finite or out-of-range value
+            self.read_all_reals(true);
         }
     }
 
@@ -663,7 +689,7 @@ impl Run {
                 }
                 5..=7 => {
                     let (c, live) = self.target(r);
-                    const H: [f64; 16] = [1e-3, 1e-3, 1e-3, 1e-3, 2e-3, 5e-3, 1e-4, 1e-2, 0.0, -1e-3, f64::NAN, f64::INFINITY, 1e-9, 0.05, -0.0, f64::NEG_INFINITY];
+                    const H: [f64; 18] = [1e-3, 1e-3, 1e-3, 1e-3, 2e-3, 5e-3, 1e-4, 1e-2, 0.0, -1e-3, f64::NAN, f64::INFINITY, 1e-9, 0.05, -0.0, f64::NEG_INFINITY, 1e-300, 5e-324];
                     let h = if r.chance(4) { real_value(r, None).min(0.2) } else { H[r.below(H.len())] };
                     let tc = match r.u8() % 16 {
                         0 => self.t + 0.5,
@@ -676,7 +702,9 @@ impl Run {
                     let t_before = self.t;
                     let mismatch = !tc.is_finite() || (tc - self.t).abs() > 1e-6 * self.t.abs().max(1.0);
                     let past_stop = self.stop.map(|s| self.t + h > s + 1e-6 * s.abs().max(1.0)).unwrap_or(false);
-                    let bad = !(h.is_finite() && h > 0.0) || mismatch || past_stop;
+                    // a step below the time resolution at t (t + h == t) must be refused
+                    let no_advance = h.is_finite() && h > 0.0 && self.t + h == self.t;
+                    let bad = !(h.is_finite() && h > 0.0) || mismatch || past_stop || no_advance;
                     let st = fmi2DoStep(c, tc, h, r.u8() as i32 % 2);
                     self.check("fmi2DoStep", F::DoStep, st, bad, live, log0);
                     if live {
@@ -762,9 +790,7 @@ impl Run {
                     let st = fmi2GetReal(c, pv, n, po);
                     self.check("fmi2GetReal", F::Get, st, bad, live, log0);
                     if st == OK {
-                        if let Some(x) = out.iter().find(|x| !x.is_finite()) {
-                            self.fail(&format!("fmi2GetReal answered fmi2OK with {}", x));
-                        }
+                        self.value_oracle(&vrs, &out, "");
                     }
                 }
                 13 | 14 | 15 => {
@@ -936,7 +962,14 @@ impl Run {
                     let x = r.u8();
                     let mut data: Vec<u8>;
                     let mut rec = None;
-                    match x % 8 {
+                    match x % 10 {
+                        7 | 8 if !self.blobs.is_empty() => {
+                            // edited and re-checksummed: a field set to a value that a set would
+                            // refuse; the restore checks must refuse it as well
+                            let k = r.below(self.blobs.len());
+                            data = self.blobs[k].0.clone();
+                            edit_state(&mut data, self.info, r);
+                        }
                         0..=2 if !self.blobs.is_empty() => {
                             let k = r.below(self.blobs.len());
                             data = self.blobs[k].0.clone();
@@ -982,9 +1015,15 @@ impl Run {
                     let all: [*const c_char; 5] = [c"logAll".as_ptr(), c"logEvents".as_ptr(), c"nonsense".as_ptr(), bad_utf8.as_ptr() as *const c_char, std::ptr::null()];
                     let n = r.u8() as usize % 3;
                     let cats: Vec<*const c_char> = (0..n).map(|_| all[r.below(5)]).collect();
-                    let bad = cats.iter().any(|&p| p != all[0] && p != all[1]);
+                    // a null or non-UTF-8 category is an invalid argument; an unknown one is
+                    // ignored with a warning and the instance stays usable
+                    let bad = cats.iter().any(|&p| p == all[3] || p == all[4]);
+                    let unknown = cats.iter().any(|&p| p == all[2]);
                     let st = fmi2SetDebugLogging(c, r.u8() as i32 % 2, n, cats.as_ptr());
                     self.check("fmi2SetDebugLogging", F::SetDebugLogging, st, bad, live, log0);
+                    if live && !bad && self.s.map(|s| s != Error).unwrap_or(false) && st != (if unknown { WARNING } else { OK }) {
+                        self.fail(&format!("fmi2SetDebugLogging answered {} (unknown category: {})", st, unknown));
+                    }
                 }
                 22 => {
                     let (c, live) = self.target(r);
@@ -1062,6 +1101,54 @@ impl Run {
             }
         }
     }
+}
+
+/// Edit one field of a serialized state to a value that must be refused, and recompute the
+/// checksum (what a forger or a buggy tool does): a real parameter/input outside its range or
+/// NaN, an integer parameter outside its range, a non-finite or absurd time, or the Fatal mode.
+/// The layout is that of `Instance::serialize`.
+fn edit_state(data: &mut Vec<u8>, info: &ModelInfo, r: &mut Bytes) {
+    let rd = |d: &[u8], p: usize| u32::from_le_bytes(d[p..p + 4].try_into().unwrap()) as usize;
+    let mode = 12 + rd(data, 8);
+    let time = mode + 2;
+    let n = rd(data, time + 33);
+    let reals = time + 37;
+    let ints = reals + 8 * n;
+    let settable: Vec<&Var> = info.variables.iter().filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input) && (v.kind == Kind::Real || (v.kind == Kind::Integer && v.max.is_some()))).collect();
+    match r.u8() % 8 {
+        0 => data[mode] = 6, // Fatal
+        1 if r.u8() % 2 == 0 => {
+            let x = [f64::NAN, -1e300, 1e300, f64::INFINITY][r.below(4)];
+            data[time..time + 8].copy_from_slice(&x.to_le_bytes()); // current time
+        }
+        1 => {
+            let x = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][r.below(3)];
+            data[time + 16..time + 24].copy_from_slice(&x.to_le_bytes()); // start time
+        }
+        _ if !settable.is_empty() => {
+            let v = settable[r.below(settable.len())];
+            if v.kind == Kind::Integer {
+                let x = v.max.unwrap() as i32 + 1 + r.u8() as i32;
+                let p = ints + 4 * v.vr as usize;
+                data[p..p + 4].copy_from_slice(&x.to_le_bytes());
+            } else {
+                let x = match (r.u8() % 4, v.min, v.max) {
+                    (0, _, _) => f64::NAN,
+                    (1, Some(lo), _) => if lo > 0.0 { -1e4 } else { lo - 1.0 - lo.abs() },
+                    (2, _, Some(hi)) => hi + 1.0 + hi.abs(),
+                    _ => f64::NEG_INFINITY,
+                };
+                let p = reals + 8 * v.vr as usize;
+                data[p..p + 8].copy_from_slice(&x.to_le_bytes());
+            }
+        }
+        _ => data[mode] = 6,
+    }
+    let body = data.len() - 16;
+    let mut h = crane_fmu::fmi::model::Fnv128::new();
+    h.write(&data[..body]);
+    data.truncate(body);
+    data.extend_from_slice(&h.finish().to_le_bytes());
 }
 
 /// Run one fuzz input. Panics (with the call trace) when a check fails.

@@ -64,6 +64,7 @@ PROTOTYPES = {
     "fmi2SerializedFMUstateSize": (fmi2Status, [fmi2Component, C.c_void_p, C.POINTER(C.c_size_t)]),
     "fmi2SerializeFMUstate": (fmi2Status, [fmi2Component, C.c_void_p, C.c_char_p, C.c_size_t]),
     "fmi2DeSerializeFMUstate": (fmi2Status, [fmi2Component, C.c_char_p, C.c_size_t, P_STATE]),
+    "fmi2GetDirectionalDerivative": (fmi2Status, [fmi2Component, P_VR, C.c_size_t, P_VR, C.c_size_t, P_REAL, P_REAL]),
     "fmi2DoStep": (fmi2Status, [fmi2Component, C.c_double, C.c_double, C.c_int]),
     "fmi2CancelStep": (fmi2Status, [fmi2Component]),
     "fmi2GetStatus": (fmi2Status, [fmi2Component, C.c_int, P_INT]),

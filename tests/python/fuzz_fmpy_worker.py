@@ -9,7 +9,12 @@ raise FMICallException for fmi2Discard and worse) and, for what the wrappers can
 objects fmpy loaded. Every answer is checked against the FMI 2.0 co-simulation state machine:
 an illegal call or an argument invalid on its face must give fmi2Error, never fmi2Fatal; an
 fmi2Error of a live instance is logged with a readable message naming the function; fmi2OK reads
-are finite and all real outputs are finite after every fmi2OK step. Finally a valid 20-step run on
+are finite and every output lies inside its declared min/max (the physical-range oracle), after
+every completed step and after fmi2Discard too. Extra cases (issue 17): serialized states whose
+fields were edited and whose checksum was recomputed (must be refused), steps below the time
+resolution (start time 1e17, h = 1e-300: refused), directional derivatives with extreme seeds
+(fmi2OK only with finite values), unknown log categories (fmi2Warning, the instance stays
+usable). Finally a valid 20-step run on
 a new instance is printed (as hex of the float bits) so that the caller can compare it with a
 fresh process. Prints one JSON line: {"sequences", "calls", "errors", "steps_ok", "final"}.
 """
@@ -38,7 +43,52 @@ ALLOWED = {
     "set": {INST, INIT, STEPC}, "state": {INST, INIT, STEPC, STEPF, TERM, ERR}, "step": {STEPC},
     "cancel": set(), "status": {STEPC, STEPF, TERM},
 }
-SPECIAL = [0.0, -0.0, 1.0, -1.0, math.nan, math.inf, -math.inf, 1e300, -1e300, 5e-324, 1e6, -2.0, 1.5]
+SPECIAL = [0.0, -0.0, 1.0, -1.0, math.nan, math.inf, -math.inf, 1e300, -1e300, 5e-324, 1e6, -2.0, 1.5, 1e-300]
+
+
+def fnv128(data: bytes) -> bytes:
+    """The FMU-state checksum (FNV-1a, 128 bit), to forge an edited state."""
+    h, prime, mask = 0x6C62272E07BB014262B821756295C58D, 0x0000000001000000000000000000013B, (1 << 128) - 1
+    for b in data:
+        h = ((h ^ b) * prime) & mask
+    return h.to_bytes(16, "little")
+
+
+def edit_state(data: bytes, md, rng) -> tuple[bytes, str]:
+    """Set one field of a serialized state (layout of Instance::serialize) to a value that a set
+    would refuse, recompute the checksum."""
+    import struct
+    b = bytearray(data)
+    guid_len = struct.unpack_from("<I", b, 8)[0]
+    mode = 12 + guid_len
+    time = mode + 2
+    n = struct.unpack_from("<I", b, time + 33)[0]
+    reals = time + 37
+    ints = reals + 8 * n
+    cands = [v for v in md.modelVariables if v.causality in ("parameter", "input")
+             and (v.type == "Real" or (v.type == "Integer" and v.max is not None))]
+    r = rng.randrange(6)
+    if r == 0:
+        b[mode] = 6
+        what = "mode = Fatal"
+    elif r == 1:
+        x = rng.choice([math.nan, -1e300, 1e300])
+        struct.pack_into("<d", b, time, x)
+        what = f"time = {x}"
+    else:
+        v = rng.choice(cands)
+        if v.type == "Integer":
+            x = int(v.max) + 1 + rng.randrange(100)
+            struct.pack_into("<i", b, ints + 4 * v.valueReference, x)
+        else:
+            lo = float(v.min) if v.min is not None else None
+            hi = float(v.max) if v.max is not None else None
+            x = rng.choice([math.nan] + ([(-1e4 if lo > 0 else lo - 1 - abs(lo))] if lo is not None else [])
+                           + ([hi + 1 + abs(hi)] if hi is not None else []))
+            struct.pack_into("<d", b, reals + 8 * v.valueReference, x)
+        what = f"{v.name} = {x}"
+    body = bytes(b[:-16])
+    return body + fnv128(body), what
 
 
 class Failure(Exception):
@@ -55,6 +105,8 @@ class Fuzzer:
         self.vars = list(self.md.modelVariables)
         self.reals = [v for v in self.vars if v.type == "Real"]
         self.outputs = [v.valueReference for v in self.vars if v.type == "Real" and v.causality == "output"]
+        self.inputs = [v.valueReference for v in self.vars if v.type == "Real" and v.causality == "input"]
+        self.by_vr = {v.valueReference: v for v in self.reals}
         self.log: list[tuple[int, str]] = []
 
         def logger(_env, _name, status, _cat, message):
@@ -127,12 +179,27 @@ class Fuzzer:
             self.s = ERR
         return status
 
-    def check_outputs(self):
-        y = self.fmu.getReal(self.outputs)
-        self.calls += 1
-        bad = [(v, x) for v, x in zip(self.outputs, y) if not math.isfinite(x)]
-        if bad:
-            raise Failure(f"fmi2OK step left non-finite outputs {bad}")
+    def oracle(self, vrs, y, context):
+        """fmi2OK values: finite, and every output inside its declared physical range."""
+        for vr, x in zip(vrs, y):
+            v = self.by_vr.get(vr)
+            if not math.isfinite(x):
+                raise Failure(f"{context}: fmi2GetReal fmi2OK with {v.name if v else vr} = {x}")
+            if v is not None and v.causality == "output":
+                lo = float(v.min) if v.min is not None else -math.inf
+                hi = float(v.max) if v.max is not None else math.inf
+                if not lo <= x <= hi:
+                    raise Failure(f"{context}: fmi2GetReal fmi2OK with {v.name} = {x} outside [{lo}, {hi}]")
+
+    def check_outputs(self, context="after a completed step", may_refuse=False):
+        """Read all outputs through the raw function (fmpy's wrapper hides fmi2Warning)."""
+        n = len(self.outputs)
+        vr, y = (C.c_uint * n)(*self.outputs), (C.c_double * n)()
+        st = self.call("fmi2GetReal", "get", lambda: self.raw["fmi2GetReal"](self.c, vr, n, y))
+        if st == OK:
+            self.oracle(self.outputs, list(y), context)
+        elif st != WARNING and not (may_refuse and st == ERROR):
+            raise Failure(f"{context}: fmi2GetReal of all outputs answered {st}")
 
     def value(self, v):
         r = self.rng.random()
@@ -183,9 +250,9 @@ class Fuzzer:
                 if self.call("fmi2Reset", "reset", f.reset) == OK:
                     self.s, self.t, self.stop = INST, 0.0, None
             return
-        k = self.rng.randrange(16)
+        k = self.rng.randrange(18)
         if k == 0:
-            start = self.rng.choice([0.0, 0.0, 1.0, math.nan, -5.0])
+            start = self.rng.choice([0.0, 0.0, 1.0, math.nan, -5.0, 1e17])
             stop = self.rng.choice([None, 10.0, start - 1.0, math.inf])
             tol = self.rng.choice([None, 1e-6, 0.0, -1.0, math.nan])
             bad = not math.isfinite(start) or (stop is not None and not (math.isfinite(stop) and stop >= start)) \
@@ -193,7 +260,7 @@ class Fuzzer:
             if self.call("fmi2SetupExperiment", "setup", lambda: f.setupExperiment(tol, start, stop), bad) == OK:
                 self.t, self.stop = start, stop
         elif k == 1:
-            h = self.rng.choice([1e-3, 1e-3, 2e-3, 0.0, -1e-3, math.nan, math.inf, 1e-2])
+            h = self.rng.choice([1e-3, 1e-3, 2e-3, 0.0, -1e-3, math.nan, math.inf, 1e-2, 1e-300])
             t = self.rng.choice([self.t, self.t, self.t, self.t + 0.5, math.nan, self.t - 1e-3])
             self.step(t, h)
         elif k == 2:
@@ -226,9 +293,10 @@ class Fuzzer:
         elif k == 7:
             vr = [v.valueReference for v in self.vars if v.type == "Real"]
             y = []
-            st = self.call("fmi2GetReal", "get", lambda: y.extend(f.getReal(vr)))
-            if st == OK and not all(math.isfinite(x) for x in y):
-                raise Failure("fmi2GetReal answered fmi2OK with non-finite values")
+            out = (C.c_double * len(vr))()
+            st = self.call("fmi2GetReal", "get", lambda: raw["fmi2GetReal"](c, (C.c_uint * len(vr))(*vr), len(vr), out))
+            if st == OK:
+                self.oracle(vr, list(out), "random get")
         elif k == 8:
             box = []
             if self.call("fmi2GetFMUstate", "state", lambda: box.append(f.getFMUstate())) == OK:
@@ -271,17 +339,41 @@ class Fuzzer:
         elif k == 14:
             if self.call("fmi2Reset", "reset", f.reset) == OK:
                 self.s, self.t, self.stop = INST, 0.0, None
-        else:
-            cats = self.rng.choice([[], ["logAll"], ["noSuchCategory"]])
-            self.call("fmi2SetDebugLogging", "state", lambda: f.setDebugLogging(self.rng.random() < 0.5, cats),
-                      cats == ["noSuchCategory"])
+        elif k == 15:
+            # raw, so that fmi2Warning is seen: an unknown category is ignored with a warning
+            cats = self.rng.choice([[], ["logAll"], ["noSuchCategory"], ["logEvents", "logDynamicStateSelection"]])
+            arr = (C.c_char_p * max(1, len(cats)))(*[x.encode() for x in cats])
+            unknown = any(x not in ("logAll", "logEvents") for x in cats)
+            s0 = self.s
+            st = self.call("fmi2SetDebugLogging", "state", lambda: raw["fmi2SetDebugLogging"](c, int(self.rng.random() < 0.5), len(cats), arr))
+            if s0 != ERR and st != (WARNING if unknown else OK):
+                raise Failure(f"fmi2SetDebugLogging {cats} answered {st}")
+        elif k == 16:
+            # directional derivatives with extreme seeds: fmi2OK only with finite values
+            if not self.inputs or not self.outputs:
+                return
+            known = self.rng.choice(self.inputs)
+            seed = self.rng.choice([1e300, -1e300, 1.7976931348623157e308, 5e-324, 1e-300, 1.0])
+            box = []
+            provides = bool(self.md.coSimulation.providesDirectionalDerivative)
+            st = self.call("fmi2GetDirectionalDerivative", "get",
+                           lambda: box.extend(f.getDirectionalDerivative(self.outputs, [known], [seed])),
+                           not provides)
+            if st == OK and not all(math.isfinite(x) for x in box):
+                raise Failure(f"directional derivative with seed {seed} answered fmi2OK with {box}")
+        elif self.blobs:
+            # an edited state with a recomputed checksum must be refused
+            data, what = edit_state(self.rng.choice(self.blobs)[0], self.md, self.rng)
+            self.trace.append(f"edited state: {what}")
+            self.call("fmi2DeSerializeFMUstate", "state", lambda: f.deSerializeFMUstate(data), True)
 
     def step(self, t, h):
         bad = not (math.isfinite(h) and h > 0) or not math.isfinite(t) or abs(t - self.t) > 1e-6 * max(1.0, abs(self.t)) \
-            or (self.stop is not None and self.t + h > self.stop + 1e-6)
+            or (self.stop is not None and self.t + h > self.stop + 1e-6) \
+            or (math.isfinite(h) and h > 0 and self.t + h == self.t)  # below the time resolution
         s0, t0 = self.s, self.t
         st = self.call("fmi2DoStep", "step", lambda: self.fmu.doStep(t, h), bad)
-        if s0 == STEPC and st == OK:
+        if s0 == STEPC and st in (OK, WARNING):
             self.t = t0 + h
             self.steps_ok += 1
             self.check_outputs()
@@ -291,6 +383,8 @@ class Fuzzer:
             if not (t0 <= lst <= t0 + h):
                 raise Failure(f"fmi2LastSuccessfulTime {lst} outside the step {t0} + {h}")
             self.t = lst
+            # GetReal after Discard: never fmi2OK with a non-finite or out-of-range value
+            self.check_outputs("after fmi2Discard", may_refuse=True)
 
     def sequence(self, max_calls):
         self.new_instance()

@@ -4,14 +4,23 @@ FMU from the values of the last communication point (Jacobi)."""
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
 import cranemaster
 
 
+def under_ci() -> bool:
+    """CI=true (GitHub Actions, GitLab CI and most others set it)."""
+    return os.environ.get("CI", "").strip().lower() in ("true", "1", "yes")
+
+
 def import_libcosim():
-    """The libcosimpy modules, or pytest.skip with the reason (printed in the summary with -rs)."""
+    """The libcosimpy modules. Without them: pytest.skip with the reason (printed in the summary
+    with -rs) on a developer machine, but a failure under CI=true, where a missing third-party tool
+    must not leave the run green."""
     try:
         from libcosimpy.CosimEnums import CosimVariableType
         from libcosimpy.CosimExecution import CosimExecution
@@ -20,6 +29,8 @@ def import_libcosim():
         from libcosimpy.CosimSlave import CosimLocalSlave
     except Exception as e:  # ImportError, or its bundled libcosimc failing to load on this platform
         msg = f"libcosimpy (libcosim co-simulation engine) cannot be imported here: {type(e).__name__}: {e}"
+        if under_ci():
+            pytest.fail(msg + " (CI=true: a missing third-party tool fails the run; scripts/setup.sh installs it)")
         print("SKIP: " + msg)
         pytest.skip(msg)
     log_output_level(CosimLogLevel.ERROR)

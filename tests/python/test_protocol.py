@@ -1,6 +1,7 @@
 """FMI 2.0 protocol behaviour of the seed-003 FMUs, through ctypes on the shared libraries
 extracted from the FMUs (fmi2_ctypes.py) and, for the state round trip, through fmpy FMU2Slave
-(roundtrip_helper.py)."""
+(roundtrip_helper.py). The last section replays the defects of issue 17 on every FMU the crate
+builds (one per modelDescription/*.xml), and runs fmpy.validate_fmu on each."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 import roundtrip_helper as rt
-from conftest import DRIVE, MECH, fmu_path
+from conftest import DRIVE, MECH, ROOT, fmu_path
 from fmi2_ctypes import VR, Instance, Library, Recorder, fmi2ModelExchange, make_callbacks
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
@@ -294,7 +295,7 @@ def test_percent_in_instance_name_guid_and_categories(make, lib):
     i = make(lib, name=evil, logging_on=True)
     assert i.ok
     n = (C.c_char_p * 1)(b"cat%s%n%s%n")
-    assert lib.fmi2SetDebugLogging(i.c, 1, 1, n) == ERROR
+    assert lib.fmi2SetDebugLogging(i.c, 1, 1, n) == WARNING  # unknown category: ignored with a warning
     rec = [r for r in i.log.records if "cat%s%n%s%n" in r.message]
     assert rec, i.log.text()
     assert all(r.fmt == b"%s" for r in i.log.records)
@@ -519,3 +520,115 @@ def test_state_round_trip_across_processes(tmp_path):
     # the bytes do not depend on the process either
     mb2, db2, _, _ = rt.reference(5.0, 5.0)
     assert (mb2, db2) == (mb, db)
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 17, on every FMU the crate builds (the packaged shared libraries, through ctypes)
+
+ALL_FMUS = sorted(p.stem for p in (ROOT / "modelDescription").glob("*.xml"))
+
+
+@pytest.fixture(scope="module")
+def every_lib(fmus):
+    return {name: Library(fmu_path(name)) for name in ALL_FMUS}
+
+
+def test_there_are_nine_fmus():
+    assert len(ALL_FMUS) == 9, ALL_FMUS
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_fmpy_validate_fmu_on_every_fmu(fmus, name):
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(fmu_path(name))) == [], name
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_unknown_log_category_is_a_warning_on_every_fmu(make, every_lib, name):
+    """Issue 17 item 1: fmi2SetDebugLogging(["logDynamicStateSelection"]) used to break the instance."""
+    lib = every_lib[name]
+    i = initialized(make, lib)
+    cats = (C.c_char_p * 2)(b"logEvents", b"logDynamicStateSelection")
+    assert lib.fmi2SetDebugLogging(i.c, 1, 2, cats) == WARNING
+    assert any('unknown log category "logDynamicStateSelection" ignored' in m for m in i.log.messages(WARNING)), i.log.text()
+    assert i.step(0.0, H) <= WARNING, i.log.text()
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_step_below_the_time_resolution_is_refused_on_every_fmu(make, every_lib, name):
+    """Issue 17 item 6: t = 0.001, h = 1e-300, and start 1e17, h = 1e-3, used to answer fmi2OK."""
+    lib = every_lib[name]
+    i = initialized(make, lib)
+    assert i.step(0.0, H) <= WARNING
+    assert i.step(H, 1e-300) == ERROR
+    assert any("below the time resolution" in m for m in i.log.messages(ERROR)), i.log.text()
+    j = make(lib)
+    assert j.init(1e17) <= WARNING
+    assert j.step(1e17, H) == ERROR
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_integer_ranges_are_in_the_xml_and_refused_in_the_set(make, every_lib, name):
+    """Issue 17 item 7: boom.elements 65, strategy 4, interface.mode 2 used to pass fmi2SetInteger."""
+    lib = every_lib[name]
+    ints = [v for v in lib.md.modelVariables if v.type == "Integer" and v.causality == "parameter"]
+    for v in ints:
+        assert v.min is not None and v.max is not None, (name, v.name)
+        i = make(lib)
+        assert i.setup() == OK
+        for x in (int(v.min) - 1, int(v.max) + 1):
+            s = lib.fmi2SetInteger(i.c, (VR * 1)(v.valueReference), 1, (C.c_int * 1)(x))
+            assert s == ERROR, (name, v.name, x)
+            assert i.reset() == OK
+    named = {"SlewingCraneMechanics": ("boom.elements", 1, 64), "PileLuffingDrive": ("strategy", 0, 3),
+             "AugerLuffingMechanics": ("interface.mode", 0, 1)}
+    if name in named:
+        var, lo, hi = named[name]
+        v = lib.var[var]
+        assert (int(v.min), int(v.max)) == (lo, hi)
+
+
+def _edit_and_rechecksum(data: bytes, field: str, value, vr: int = 0) -> bytes:
+    import struct
+    from fuzz_fmpy_worker import fnv128
+    b = bytearray(data)
+    mode = 12 + struct.unpack_from("<I", b, 8)[0]
+    time = mode + 2
+    reals = time + 37
+    if field == "mode":
+        b[mode] = value
+    elif field == "time":
+        struct.pack_into("<d", b, time, value)
+    else:
+        struct.pack_into("<d", b, reals + 8 * vr, value)
+    body = bytes(b[:-16])
+    return body + fnv128(body)
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_edited_and_rechecksummed_states_are_refused_on_every_fmu(make, every_lib, name):
+    """Issue 17 item 2: a mass of -1e4 kg, a bulk modulus of -1, a time of -1e300 or NaN, or the
+    Fatal mode, written into a serialized state with its checksum recomputed, used to be restored."""
+    lib = every_lib[name]
+    i = initialized(make, lib)
+    for k in range(5):
+        assert i.step(k * H, H) <= WARNING
+    s, st = i.get_state()
+    s, data = i.serialize(st)
+    assert s == OK
+    edits = [("mode", 6, 0), ("time", -1e300, 0), ("time", math.nan, 0)]
+    for v in lib.md.modelVariables:
+        if v.type == "Real" and v.causality == "parameter" and v.min is not None and float(v.min) > 0:
+            edits.append(("real", -1e4, v.valueReference))
+    for field, x, vr in edits:
+        j = make(lib)
+        assert j.init() <= WARNING
+        j.log.clear()
+        s, _ = j.deserialize(_edit_and_rechecksum(data, field, x, vr))
+        assert s == ERROR, (name, field, x, vr)
+        assert any("restored state" in m for m in j.log.messages(ERROR)), j.log.text()
+    # the unedited state still restores
+    j = make(lib)
+    assert j.init() <= WARNING
+    s, st2 = j.deserialize(data)
+    assert s == OK and j.set_state(st2) == OK

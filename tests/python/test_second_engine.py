@@ -4,7 +4,8 @@ runs; the numbers are compared with the fmpy reference runs of conftest (Gauss-S
 with the hand-built Jacobi master (libcosim's fixed-step algorithm is Jacobi).
 
 If libcosimpy cannot be installed or loaded, every test here is skipped with the reason
-(pytest -rs prints it); nothing passes silently."""
+(pytest -rs prints it) on a developer machine, and fails under CI=true (libcosim_helpers); nothing
+passes silently."""
 
 from __future__ import annotations
 
