@@ -451,7 +451,7 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
             (ERROR, _) => S::Error,
             (OK | WARNING, 1) => S::Init,
             (OK, 19) => S::Instantiated,
-            (OK, 2) => S::StepComplete,
+            (OK | WARNING, 2) => S::StepComplete, // fmi2Warning: an initial output out of its range
             (DISCARD, 3..=5) => S::StepFailed,
             (OK, 13) => S::Terminated,
             (OK, 14) => S::Instantiated,
@@ -478,12 +478,23 @@ fn fuzz_one(info: &'static ModelInfo, seed: u64, stats: &mut Stats) {
 fn random_call_sequences_never_crash_and_follow_the_state_machine() {
     setup_logger();
     let n: usize = std::env::var("CRANE_FUZZ_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(4000);
+    // Long runs split over processes: CRANE_FUZZ_SEED_OFFSET shifts the seeds (distinct
+    // sequences per run), CRANE_FUZZ_FMUS=Name1,Name2 restricts the FMUs.
+    let offset: u64 = std::env::var("CRANE_FUZZ_SEED_OFFSET").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let only: Option<Vec<String>> = std::env::var("CRANE_FUZZ_FMUS").ok().map(|s| s.split(',').map(|x| x.trim().to_string()).collect());
     for (k, info) in ALL.iter().enumerate() {
+        if only.as_ref().map(|o| !o.iter().any(|x| x == info.model_name)).unwrap_or(false) {
+            continue;
+        }
         let reference = reference_run(info);
+        let t0 = std::time::Instant::now();
         let mut stats = Stats { sequences: 0, calls: 0, errors: 0, range_warnings: 0, edited_states_refused: 0 };
         for i in 0..n {
             clear_log();
-            fuzz_one(info, 0x9E37_79B9_7F4A_7C15 ^ ((k as u64) << 40) ^ i as u64, &mut stats);
+            fuzz_one(info, 0x9E37_79B9_7F4A_7C15 ^ ((k as u64) << 40) ^ (i as u64 + offset), &mut stats);
+            if n >= 100_000 && (i + 1) % (n / 10) == 0 {
+                println!("  {}: {} of {} sequences, {:.0} s", info.model_name, i + 1, n, t0.elapsed().as_secs_f64());
+            }
         }
         // After all that, a valid run on a new instance is exactly the fresh-process result.
         assert_eq!(reference_run(info), reference, "{}: results changed after fuzzing", info.model_name);

@@ -8,7 +8,7 @@
 //! (FMI 2.0, section 4.2.4). A rejected call changes no value ("nothing lost").
 
 use super::model::{Fnv128, ModelInfo, Model, StepOutcome, Values};
-use super::vars::{Causality, Kind, Var, Variability};
+use super::vars::{fmt_num, Causality, Kind, Var, Variability};
 use std::ffi::CString;
 
 /// FMI status codes (same numbers as `fmi2Status`).
@@ -445,7 +445,7 @@ impl Instance {
         }
         if let Some(var) = outside {
             let x = self.values.real(var.vr);
-            self.log(Status::Warning, 0, &format!("fmi2GetReal: {} = {} {} is outside its physical range {} at t = {}", var.name, super::vars::fmt_num(x), var.unit, var.range_text(), self.time));
+            self.log(Status::Warning, 0, &format!("fmi2GetReal: {} = {} {} is outside its physical range {} at t = {}", var.name, fmt_num(x), var.unit, var.range_text(), fmt_num(self.time)));
             return Status::Warning;
         }
         Status::Ok
@@ -458,7 +458,7 @@ impl Instance {
             let v = &self.info.variables[vr as usize];
             let x = self.values.reals[vr as usize];
             if !v.in_range(x) {
-                bad.push(format!("{} = {} {} (range {})", v.name, super::vars::fmt_num(x), v.unit, v.range_text()));
+                bad.push(format!("{} = {} {} (range {})", v.name, fmt_num(x), v.unit, v.range_text()));
             }
         }
         if bad.is_empty() {
@@ -466,7 +466,7 @@ impl Instance {
         }
         let more = if bad.len() > 3 { format!(" and {} more", bad.len() - 3) } else { String::new() };
         bad.truncate(3);
-        self.log(Status::Warning, 0, &format!("{}: output outside its physical range at t = {}: {}{}", function, self.time, bad.join(", "), more));
+        self.log(Status::Warning, 0, &format!("{}: output outside its physical range at t = {}: {}{}", function, fmt_num(self.time), bad.join(", "), more));
         Status::Warning
     }
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
@@ -623,7 +623,7 @@ impl Instance {
             return self.fail(F, &format!("communicationStepSize = {} must be finite and > 0", h));
         }
         if self.time + h == self.time {
-            return self.fail(F, &format!("communicationStepSize = {} is below the time resolution at t = {} (the step would not advance time)", super::vars::fmt_num(h), self.time));
+            return self.fail(F, &format!("communicationStepSize = {} is below the time resolution at t = {} (the step would not advance time)", fmt_num(h), fmt_num(self.time)));
         }
         if (t - self.time).abs() > Self::time_tolerance(self.time) {
             return self.fail(F, &format!("currentCommunicationPoint = {} does not match the FMU's time {} (the previous step ended there)", t, self.time));
@@ -808,7 +808,7 @@ impl Instance {
             let x = (plus.real(vr) - minus.real(vr)) / ((a - b) * eps) * dnorm;
             if !x.is_finite() {
                 let name = self.info.variables[vr as usize].name;
-                return self.fail(F, &format!("derivative of {} along the seed (largest component {}) is not representable ({})", name, super::vars::fmt_num(dnorm), x));
+                return self.fail(F, &format!("derivative of {} along the seed (largest component {}) is not representable ({})", name, fmt_num(dnorm), x));
             }
             *o = x;
         }
@@ -931,11 +931,11 @@ impl Instance {
         // the FMU's time and its last successful time are always equal (a completed step and a
         // discarded one set both), and not before the start time
         if p.time + tol < p.start || (p.last - p.time).abs() > tol {
-            return Err(format!("{}times are inconsistent: start {}, last successful {}, current {}", W, p.start, p.last, p.time));
+            return Err(format!("{}times are inconsistent: start {}, last successful {}, current {}", W, fmt_num(p.start), fmt_num(p.last), fmt_num(p.time)));
         }
         if let Some(stop) = p.stop {
             if !stop.is_finite() || stop < p.start || p.time > stop + Self::time_tolerance(stop) {
-                return Err(format!("{}stop time {} is not finite or not after start {} and current time {}", W, stop, p.start, p.time));
+                return Err(format!("{}stop time {} is not finite or not after start {} and current time {}", W, fmt_num(stop), fmt_num(p.start), fmt_num(p.time)));
             }
         }
         if p.values.input_derivatives.iter().any(|d| !d.is_finite()) {
@@ -949,7 +949,7 @@ impl Instance {
                     match v.causality {
                         Causality::Parameter | Causality::Input => match v.check_value(x) {
                             Ok((_, false)) => {}
-                            Ok((_, true)) => return Err(format!("{}{} = {} is outside its range {}", W, v.name, super::vars::fmt_num(x), v.range_text())),
+                            Ok((_, true)) => return Err(format!("{}{} = {} is outside its range {}", W, v.name, fmt_num(x), v.range_text())),
                             Err(e) => return Err(format!("{}{}", W, e)),
                         },
                         // a state saved after a discarded step may hold the non-finite

@@ -682,7 +682,8 @@ impl Run {
                     let (c, live) = self.target(r);
                     let st = fmi2ExitInitializationMode(c);
                     self.check("fmi2ExitInitializationMode", F::ExitInit, st, false, live, log0);
-                    if st == OK && live {
+                    // fmi2Warning: an initial output is outside its physical range
+                    if (st == OK || st == WARNING) && live {
                         self.s = Some(StepComplete);
                         self.all_reals_finite();
                     }
