@@ -503,6 +503,11 @@ struct Panicky {
 }
 impl Model for Panicky {
     fn initialize(&mut self, _t: f64, v: &mut Values) -> Result<(), String> {
+        if self.at == 5 {
+            // a failed initialisation that leaves a non-finite output behind
+            v.reals[2] = f64::INFINITY;
+            return Err("injected initialisation failure".into());
+        }
         v.reals[2] = 1.0;
         Ok(())
     }
@@ -535,7 +540,7 @@ impl Drop for Panicky {
 }
 static PANICKY_VARS: [Var; 3] = [
     Var::time(0),
-    Var::int_param(1, "panic.where", 0, "Where the model panics: 1 do_step, 2 save_state, 3 drop, 4 discard with NaN").range(0.0, 4.0),
+    Var::int_param(1, "panic.where", 0, "Where the model panics: 1 do_step, 2 save_state, 3 drop; 4 discard with NaN, 5 failed init with inf").range(0.0, 5.0),
     Var::output(2, "y", "", "An output"),
 ];
 static PANICKY: ModelInfo = ModelInfo {
@@ -619,6 +624,23 @@ fn item03_get_real_refuses_a_non_finite_value_left_by_a_discarded_step() {
         let mut y = 0.0;
         assert_eq!(fmi2GetReal(c, &2, 1, &mut y), ERROR);
         assert_eq!(last_message(log::Level::Error), "fmi2GetReal: y = NaN is not a finite number (the last step was discarded)");
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn item03_get_real_refuses_a_non_finite_value_left_by_a_failed_initialisation() {
+    unsafe {
+        let cb = Box::new(callbacks());
+        let c = instantiate_model_for_tests(&PANICKY, "panicky", &*cb);
+        assert_eq!(fmi2SetInteger(c, &1, 1, &5), OK);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), ERROR);
+        assert_eq!(last_message(log::Level::Error), "fmi2ExitInitializationMode: injected initialisation failure");
+        let mut y = 0.0;
+        assert_eq!(fmi2GetReal(c, &2, 1, &mut y), ERROR);
+        assert_eq!(last_message(log::Level::Error), "fmi2GetReal: y = inf is not a finite number (the instance is in the error state)");
         fmi2FreeInstance(c);
     }
 }
