@@ -66,7 +66,7 @@
     <Category name="logStatusFatal" description="Calls answered fmi2Fatal"/>
     <Category name="logAll" description="Everything, including every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="10.0" tolerance="1e-6" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="300.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
@@ -221,7 +221,7 @@
       <Real unit="Pa" displayUnit="MPa" min="0.001" max="1000000000000000.0" start="3500000.0"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve (assumption)" causality="parameter" variability="fixed">
+    <ScalarVariable name="counterbalance_valve.pilot_ratio" valueReference="38" description="Pilot area ratio of the counterbalance valve, piloted from pipe 2 (the supply line upstream of the check valve; assumption: the seed gives no pilot line or ratio)" causality="parameter" variability="fixed">
       <Real min="0.0" max="1000000000000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 40 -->
@@ -269,7 +269,7 @@
       <Real unit="m" displayUnit="mm" min="1e-9" max="1000000.0" start="0.125"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="cylinder.stroke" valueReference="50" description="Usable stroke (assumption; same as in the mechanics FMU)" causality="parameter" variability="fixed">
+    <ScalarVariable name="cylinder.stroke" valueReference="50" description="Usable stroke: set it to the mechanics FMU&apos;s calculated cylinder.stroke (the masters and the SSP parameter sets copy it by name; 2.25 m with seed 003&apos;s Table 1)" causality="parameter" variability="fixed">
       <Real unit="m" min="1e-9" max="1000000.0" start="2.25"/>
     </ScalarVariable>
     <!-- index 52 -->

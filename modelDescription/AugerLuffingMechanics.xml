@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{836db1eb-6727-bee1-642e-799ed8eac245}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AugerLuffingMechanics" guid="{6241a30e-17e8-be4f-f333-dedf820102e2}" description="Seed 003 auger driller: rigid boom luffed about joint A by a cylinder between C and P; input cylinder force, outputs piston motion, boom angle and joint forces" author="crane_fmu" version="0.1.0" generationTool="crane_fmu 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="auger_luffing_mechanics" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -62,7 +62,7 @@
     <Category name="logStatusFatal" description="Calls answered fmi2Fatal"/>
     <Category name="logAll" description="Everything, including every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="10.0" tolerance="1e-6" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="300.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
@@ -157,16 +157,16 @@
       <Real unit="m" min="1e-9" max="1000000.0" start="5.8"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="boom.cg_y" valueReference="23" description="Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing)" causality="parameter" variability="fixed">
-      <Real unit="m" min="-1000000.0" max="1000000.0" start="0.175"/>
+    <ScalarVariable name="boom.cg_y" valueReference="23" description="Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing, with the mass-conserving cavitation of the drive)" causality="parameter" variability="fixed">
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="0.196"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="gravity" valueReference="24" description="Gravitational acceleration" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="1e-6" max="10000.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="cylinder.stroke" valueReference="25" description="Usable stroke from the horizontal boom to the end stop (assumption)" causality="parameter" variability="fixed">
-      <Real unit="m" min="1e-9" max="1000000.0" start="2.25"/>
+    <ScalarVariable name="cylinder.stroke" valueReference="25" description="Usable stroke from the horizontal boom to the end stop: the stroke to the vertical boom from r1, r3, r4 plus cylinder.stroke_margin (2.25 m with Table 1); the drive&apos;s cylinder.stroke takes this value" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="cylinder.end_stop_stiffness" valueReference="26" description="Stiffness of the cylinder end stop at full stroke" causality="parameter" variability="fixed">
@@ -216,6 +216,10 @@
     <ScalarVariable name="interface.force" valueReference="37" description="Cylinder force the boom is actually driven with: cylinder.force (mode 0) or tlm.wave_to_mechanics - Zc*cylinder.velocity (mode 1)" causality="output" variability="continuous">
       <Real unit="N" displayUnit="kN" min="-10000000000.0" max="10000000000.0"/>
     </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="cylinder.stroke_margin" valueReference="38" description="Stroke beyond the vertical boom before the end stop (assumption: 2.25 m usable stroke with Table 1, whose stroke to vertical is 2.210 m)" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="mm" min="0.0" max="0.5" start="0.04011542681620739"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -253,6 +257,7 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="20"/>
+      <Unknown index="26"/>
       <Unknown index="33"/>
       <Unknown index="37"/>
       <Unknown index="38"/>
