@@ -533,10 +533,10 @@ fn drive_at_default_tolerance_matches_a_tight_solution_without_resolving_the_spo
 fn tangential_swing_on_the_compliant_boom_matches_the_pendulum_in_series_with_the_tip() {
     // Hand model (docs/seed002.md): the load (m = 60.5 t) on the pendulum spring m g / l in
     // series with the boom tip's lateral stiffness k_b = 3 E I / L^3 (2.44e4 N/m), the boom as
-    // its cantilever tip mass 33/140 mu L; superstructure held (counterweight made immovable,
-    // as the hydraulic drive holds it). 2-DOF eigenproblem: T1 = 19.88 s, f2 = 0.259 Hz. The
+    // its cantilever tip mass 33/140 mu L; superstructure held (a 1e5 m radius of gyration makes
+    // it immovable, as the hydraulic drive holds it). 2-DOF eigenproblem: T1 = 19.88 s, f2 = 0.259 Hz. The
     // bare pendulum 2 pi sqrt(l/g) = 17.08 s (the doc's former figure) is 14 % off.
-    let mut m = init(&slewing_mechanics::INFO, P { reals: &[("load.initial_offset_tangential", 0.5), ("counterweight.mass", 1e12)], ..Default::default() });
+    let mut m = init(&slewing_mechanics::INFO, P { reals: &[("load.initial_offset_tangential", 0.5), ("superstructure.radius_of_gyration", 1e5)], ..Default::default() });
     let l = get(&mut m, "load.pendulum_length");
     let (e, i, len, mu, mass, g) = (1.08e11, 0.0665, 96.0, 550.0, 55e3 + 5526.0, 9.81);
     let (kb, mt, kp) = (3.0 * e * i / (len * len * len), 33.0 / 140.0 * mu * len, mass * g / l);
