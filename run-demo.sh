@@ -26,6 +26,5 @@ python3 scripts/demo_seed003.py "$@"
 echo "== seed-003 joint-position study (r1, r3, r4 at +-10 %, Figs. 15-17) on a local Dask cluster"
 cargo build --release --bin study_worker --bin ssp
 cargo run --release --bin ssp >/dev/null
-rm -rf results/studies/seed003_joint_positions
-python3 -m cranefmu run studies/seed003_joint_positions.toml --out results/studies/seed003_joint_positions
+python3 -m cranefmu run studies/seed003_joint_positions.toml --out results/studies/seed003_joint_positions --overwrite
 python3 -m cranefmu report results/studies/seed003_joint_positions --out results/studies

@@ -27,7 +27,6 @@ done
 for f in "${files[@]}"; do
     name=$(basename "$f" .toml)
     echo "== $name"
-    rm -rf "results/studies/$name"
-    python3 -m cranefmu run "$f" --out "results/studies/$name" || [ $? = 3 ]   # 3: some cases failed (recorded)
+    python3 -m cranefmu run "$f" --out "results/studies/$name" --overwrite || [ $? = 3 ]   # 3: some cases failed (recorded)
     python3 -m cranefmu report "results/studies/$name" --out "$pages"
 done

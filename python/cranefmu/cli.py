@@ -22,6 +22,7 @@ def _parser():
     r.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://HOST:8786 (default: a local cluster)")
     r.add_argument("--workers", type=int, help="worker processes of the local cluster (default: one per core)")
     r.add_argument("--resume", action="store_true", help="continue an interrupted study: skip the cases already saved in --out")
+    r.add_argument("--overwrite", action="store_true", help="delete the results of an earlier run in --out first")
     r.add_argument("--path", choices=["native", "fmpy"], help="run path (default: the study file's [master] path)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     c = sub.add_parser("check", help="read and check a study file and list its cases; runs nothing")
@@ -46,6 +47,11 @@ def main(argv=None) -> int:
         if a.cmd == "run":
             s = load_study(a.study)
             out = a.out or os.path.join("results", "studies", s.name)
+            if a.overwrite and a.resume:
+                raise StudyError("--overwrite and --resume exclude each other")
+            if a.overwrite:
+                from .studies import clear_results
+                clear_results(out)
             path = run_study(s, out, scheduler=a.scheduler, n_workers=a.workers, resume=a.resume, progress=not a.no_progress, path=a.path)
             import pyarrow.parquet as pq
             t = pq.read_table(path)

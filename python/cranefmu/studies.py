@@ -742,6 +742,19 @@ def _copy_study(study: Study, out_dir: str):
         f.write(study.text)
 
 
+def clear_results(out_dir: str):
+    """Delete what ``run_study`` wrote into ``out_dir`` (and nothing else: a folder with other
+    files is refused)."""
+    import shutil
+    if not os.path.isdir(out_dir):
+        return
+    ours = {"cases", "traces", "results.parquet", "sobol.parquet", "study.toml"}
+    other = [n for n in os.listdir(out_dir) if n not in ours]
+    if other:
+        raise StudyError(f"{out_dir} holds files that are not study results ({', '.join(sorted(other)[:5])}): not deleted")
+    shutil.rmtree(out_dir)
+
+
 def make_client(scheduler: str | None = None, n_workers: int | None = None):
     """A Dask client: to ``scheduler`` (tcp://HOST:PORT), or a local cluster of one
     single-threaded worker process per core."""

@@ -144,15 +144,18 @@ def test_diverging_jacobi_20ms(paths, start):
     assert a["message"].startswith("cylinder.cap_pressure = ") and "at t = " in a["message"]
     assert a["data"]["cylinder.cap_pressure"][-1] > lim >= a["data"]["cylinder.cap_pressure"][:-1].max()
     assert 0.0 < a["time"][-1] < 2.0
-    # without the limit nothing fails: the FMUs cannot tell a blown-up coupling
+    # without the limit the FMUs only warn (outputs outside their declared range) until the
+    # mechanics refuses a force beyond its input range: far later, at an absurd pressure
     free = w.run(case(scheme="jacobi", step=0.02, stop_time=3.0, record_every=0.02, record=["cylinder.cap_pressure"]))
-    assert free["status"] == "ok" and free["data"]["cylinder.cap_pressure"].max() > 2 * lim
+    assert free["status"] == "error" and "outside its physical range" in free["message"], free["message"]
+    assert free["data"]["cylinder.cap_pressure"].max() > 2 * lim
 
 
 def test_discard_keeps_rows_up_to_the_failing_step(paths):
-    """An oil 1e7 x stiffer than oil makes the drive's integrator give up: fmi2Discard."""
+    """An oil 1e6 x stiffer than oil (the top of the declared range) makes the drive's integrator
+    give up: fmi2Discard."""
     w, f = paths
-    c = case(stop_time=1.0, drive={"oil.bulk_modulus": 1e16})
+    c = case(stop_time=1.0, drive={"oil.bulk_modulus": 1e15})
     a, b = w.run(c), f.run(c)
     assert_same(a, b, "discard")
     assert a["message"].startswith("drive: fmi2DoStep returned discard at t = ")

@@ -105,7 +105,14 @@ def test_archives_validate_and_carry_our_fmus(ssps):
     names = sorted(n for n in zipfile.ZipFile(ssps["AugerLuffingSystem"]).namelist() if n.endswith(".ssv") and n.count("/") == 1)
     assert names == sorted(f"resources/{n}.ssv" for n in S003)
     r4m = by_component(parameter_set(ssps["AugerLuffingSystem"], "r4_minus10"))
-    assert r4m == {"mechanics": {"geometry.r4": pytest.approx(0.9 * 1.4, rel=1e-12)}}
+    # the drive's stroke follows the geometry: by hand l(90°) − l(0) with C = (r1, −r4), P = r3(cos, sin),
+    # plus the margin that gives 2.25 m with Table 1
+    r1, r3 = 1.05, 3.7
+    def to_vertical(r4):
+        return math.hypot(r1, r3 + r4) - math.hypot(r3 - r1, r4)
+    stroke = to_vertical(0.9 * 1.4) + (2.25 - to_vertical(1.4))
+    assert r4m == {"mechanics": {"geometry.r4": pytest.approx(0.9 * 1.4, rel=1e-12)},
+                   "drive": {"cylinder.stroke": pytest.approx(stroke, rel=1e-12)}}
 
 
 def _hand_built(system, params, stop, step, scheme="jacobi", start="zero"):
@@ -190,17 +197,13 @@ def test_seed003_r4_variant_trend(seed003_loads, ssps):
             d.free()
         th, t = r["boom.angle"], r.time
         final[name] = (t, th)
-        if name == "r4_plus10":
-            continue
+        # every variant reaches vertical: its stroke follows its geometry (issue 14)
         assert th[-1] >= math.pi / 2, f"{name}: the boom never reached the vertical"
         t90[name] = t[-2] + (math.pi / 2 - th[-2]) / (th[-1] - th[-2]) * (t[-1] - t[-2])
     print("\n[seed 003 parameter sets] time to vertical: " + ", ".join(f"{n} {x:.2f} s" for n, x in t90.items()))
     print("[seed 003 SSP loads] peak cap pressure: " + ", ".join(f"{n} {p / 1e6:.3f} MPa" for n, p in peak.items()))
-    t, th = final["r4_plus10"]
-    k = int(np.searchsorted(t, t90["nominal"]))
-    print(f"[seed 003 r4_plus10] {math.degrees(th[k]):.2f} deg when nominal reaches 90 deg; stops at {math.degrees(th[-1]):.2f} deg (stroke end)")
-    assert t90["r4_minus10"] < t90["nominal"]
-    assert th[k] < math.pi / 2 and th[-1] < math.pi / 2 and t[-1] >= 259.9
+    # seed 003 Fig. 15: with r4 growing the time to vertical grows, the maximum cap pressure falls
+    assert t90["r4_minus10"] < t90["nominal"] < t90["r4_plus10"]
     assert peak["r4_minus10"] > peak["nominal"] > peak["r4_plus10"]
     # Oracle: the monolithic reference (docs/seed003.md rows, checked against src/reference.rs by
     # `cargo test --test reference calibrated_versus_predicted`), within the coupling error of
@@ -208,7 +211,7 @@ def test_seed003_r4_variant_trend(seed003_loads, ssps):
     # 0.005 s resolution + the stroke the table lets follow the geometry (rod-side volume): 0.05 s.
     # A 2 % change of the meter-in area moves these times by about 4.5 s.
     from test_seed003_scenario import seed003_table
-    for name, row in (("nominal", "t_vertical"), ("r4_minus10", "r4.minus10.t_vertical")):
+    for name, row in (("nominal", "t_vertical"), ("r4_minus10", "r4.minus10.t_vertical"), ("r4_plus10", "r4.plus10.t_vertical")):
         ref = seed003_table(row)
         assert abs(t90[name] - ref) < 0.05, f"monolithic reference: {name} time to vertical {t90[name]:.3f} s vs {ref:.2f} s"
     assert t90["nominal"] / t90["r4_minus10"] - 1 > 0.01  # a real difference, not round-off

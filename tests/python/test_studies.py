@@ -326,3 +326,17 @@ def test_every_shipped_study_file_loads():
     for f in files:
         s = S.load_study(str(f))
         assert s.cases, f.name
+
+
+def test_overwrite_replaces_an_earlier_run_and_nothing_else(tmp_path):
+    p = short_study(tmp_path, "over")
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "cranefmu", "run", str(p), "--out", str(out), "--workers", "1", "--no-progress"]
+    assert subprocess.run(cmd, env=ENV, capture_output=True, timeout=300).returncode == 0
+    first = (out / "results.parquet").stat().st_mtime_ns
+    r = subprocess.run(cmd + ["--overwrite"], env=ENV, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert (out / "results.parquet").stat().st_mtime_ns != first and len(table(out / "results.parquet")) == 7
+    (out / "notes.txt").write_text("mine")
+    r = subprocess.run(cmd + ["--overwrite"], env=ENV, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "notes.txt" in r.stderr and (out / "notes.txt").exists()
