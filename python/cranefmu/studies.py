@@ -765,7 +765,7 @@ def make_client(scheduler: str | None = None, n_workers: int | None = None):
         return Client(scheduler, timeout="30s")
     n = n_workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=logging.ERROR)
+                           silence_logs=logging.CRITICAL)  # shutdown races of heartbeats are not results
     return Client(cluster)
 
 
