@@ -11,10 +11,11 @@ USAGE
         exit 0 ;;
 esac
 CRANE_SETUP_TESTS=1 source "$(dirname "$0")/scripts/setup.sh"
+echo "== building the library and the tools (the packaging tests package the built library)"
+cargo build --release
 echo "== cargo test"
 cargo test --release
-echo "== packaging the FMUs (and the study worker)"
-cargo build --release --bins
+echo "== packaging the FMUs"
 cargo run --release --bin package
 echo "== SSP packages"
 cargo run --release --bin ssp

@@ -38,6 +38,9 @@ fn unknown_arguments_are_errors() {
 
 #[test]
 fn update_xml_reports_only_the_files_it_changed() {
+    // packages the library that `cargo build --release` built (run-tests.sh builds it first)
+    let lib = std::path::Path::new(env!("CARGO_BIN_EXE_package")).with_file_name(format!("{}crane_fmu.{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_EXTENSION));
+    assert!(lib.exists(), "{} is missing: run `cargo build --release` before this test (./run-tests.sh does)", lib.display());
     let dir = scratch("xml");
     let run = || {
         let o = Command::new(env!("CARGO_BIN_EXE_package")).args(["--host-only", "--no-build", "--update-xml", "--out", "dist"]).current_dir(&dir).output().unwrap();
