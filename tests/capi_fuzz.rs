@@ -16,48 +16,23 @@ use crane_fmu::fmi::model::Fnv128;
 use crane_fmu::fmi::vars::{Causality, Kind};
 use crane_fmu::models::ALL;
 use fmi::fmi2::binding as b;
-use std::cell::RefCell;
 use std::ffi::{c_void, CString};
 
-thread_local! {
-    static LOG: RefCell<Vec<(log::Level, String)>> = const { RefCell::new(Vec::new()) };
-}
-
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        LOG.with(|l| l.borrow_mut().push((r.level(), r.args().to_string())));
-    }
-    fn flush(&self) {}
-}
-static CAPTURE: Capture = Capture;
+#[path = "common/host_log.rs"]
+mod host_log;
+use host_log::callbacks;
 
 fn setup_logger() {
-    let _ = log::set_logger(&CAPTURE);
-    log::set_max_level(log::LevelFilter::Trace);
+    host_log::install();
 }
-
 fn n_errors_logged() -> usize {
-    LOG.with(|l| l.borrow().iter().filter(|(lv, _)| *lv == log::Level::Error).count())
+    host_log::count(log::Level::Error)
 }
 fn last_log() -> String {
-    LOG.with(|l| l.borrow().last().map(|x| x.1.clone()).unwrap_or_default())
+    host_log::last()
 }
 fn clear_log() {
-    LOG.with(|l| l.borrow_mut().clear());
-}
-
-fn callbacks() -> b::fmi2CallbackFunctions {
-    b::fmi2CallbackFunctions {
-        logger: Some(b::logger::callback_logger_handler),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    }
+    host_log::clear();
 }
 
 /// xorshift64*: deterministic and dependency-free.

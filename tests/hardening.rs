@@ -15,29 +15,17 @@ use crane_fmu::fmi::vars::{Causality, Kind, Var, Variability};
 use crane_fmu::fmi::xml::model_description;
 use crane_fmu::models::ALL;
 use fmi::fmi2::binding as b;
-use std::cell::RefCell;
 use std::ffi::{c_char, CString};
 
 // ------------------------------------------------------------------ host harness
 
-thread_local! {
-    static LOG: RefCell<Vec<(log::Level, String)>> = const { RefCell::new(Vec::new()) };
-}
-struct Capture;
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, r: &log::Record) {
-        LOG.with(|l| l.borrow_mut().push((r.level(), r.args().to_string())));
-    }
-    fn flush(&self) {}
-}
-static CAPTURE: Capture = Capture;
+#[path = "common/host_log.rs"]
+mod host_log;
+use host_log::callbacks;
 
 /// Messages logged since the last call (fmi-sys's trampoline: Error/Fatal → Error, Warning → Warn).
 fn take_log() -> Vec<(log::Level, String)> {
-    LOG.with(|l| std::mem::take(&mut *l.borrow_mut()))
+    host_log::take()
 }
 fn last_message(level: log::Level) -> String {
     take_log().into_iter().rev().find(|(l, _)| *l == level).map(|x| x.1).unwrap_or_default()
@@ -49,11 +37,6 @@ const DISCARD: u32 = b::fmi2Status_fmi2Discard;
 const ERROR: u32 = b::fmi2Status_fmi2Error;
 const FATAL: u32 = b::fmi2Status_fmi2Fatal;
 
-fn callbacks() -> b::fmi2CallbackFunctions {
-    let _ = log::set_logger(&CAPTURE);
-    log::set_max_level(log::LevelFilter::Trace);
-    b::fmi2CallbackFunctions { logger: Some(b::logger::callback_logger_handler), allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() }
-}
 
 /// One instance of an FMU behind the C API.
 struct Fmu {
