@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from .master import Slave, cosimulate, fmu_path
+from .profiles import trapezoid  # noqa: F401  (the seed-000 desired-angle profile)
 
 G = 9.81
 
@@ -23,34 +24,6 @@ def calculated(params: dict) -> dict:
     finally:
         s.free()
     return out
-
-
-def trapezoid(th0: float, th1: float, rate: float, ta: float, t0: float = 1.0):
-    """Desired angle w(t) [rad] from th0 to th1 with a trapezoidal rate profile: constant
-    acceleration rate/ta for ta seconds, constant rate, symmetric braking; starts at t0."""
-    d = th1 - th0
-    sgn = math.copysign(1.0, d)
-    if abs(d) < rate * ta:  # triangular profile: peak rate not reached
-        rate = math.sqrt(abs(d) * rate / ta)
-        ta = abs(d) / rate
-    acc = rate / ta
-    total = abs(d) / rate + ta
-
-    def w(t: float) -> float:
-        s = t - t0
-        if s <= 0.0:
-            return th0
-        if s >= total:
-            return th1
-        if s < ta:
-            return th0 + sgn * 0.5 * acc * s * s
-        if s < total - ta:
-            return th0 + sgn * (0.5 * rate * ta + rate * (s - ta))
-        r = total - s
-        return th1 - sgn * 0.5 * acc * r * r
-
-    w.end_time = t0 + total
-    return w
 
 
 def cantilever_tip_deflection(th, force, boom_mass=8000.0, length=30.0, ei=8.4e8, payload=5300.0,

@@ -466,17 +466,12 @@ def trapezoid_table(spec: dict, where: str = "") -> list[list[float]]:
     t0, dt = float(spec.get("start", 0.0)), float(spec.get("dt", 0.01))
     if not (rate > 0 and ta > 0 and dt > 0 and t0 >= 0) or set(spec) - {"from", "to", "rate", "ramp", "start", "dt"}:
         raise StudyError(f"{where}: trapezoid needs rate > 0, ramp > 0, dt > 0, start >= 0 and no other keys")
-    d = x1 - x0
-    sgn = math.copysign(1.0, d)
-    if abs(d) < rate * ta:  # triangular
-        rate = math.sqrt(abs(d) * rate / ta)
-        ta = abs(d) / rate
-    acc, total = rate / ta, abs(d) / rate + ta
-    n = max(1, int(math.ceil(ta / dt)))
-    s = np.linspace(0.0, ta, n + 1)
-    rows = [[0.0, x0]] if t0 > 0 else []
-    rows += [[t0 + si, x0 + sgn * 0.5 * acc * si * si] for si in s]
-    rows += [[t0 + total - ta + si, x1 - sgn * 0.5 * acc * (ta - si) ** 2] for si in s]
+    from .profiles import trapezoid
+    w = trapezoid(x0, x1, rate, ta, t0)
+    n = max(1, int(math.ceil(w.ramp / dt)))
+    s = np.linspace(0.0, w.ramp, n + 1)
+    knots = ([0.0] if t0 > 0 else []) + [t0 + si for si in s] + [w.end_time - w.ramp + si for si in s]
+    rows = [[t, w(t)] for t in knots]
     return [r for k, r in enumerate(rows) if k == 0 or r[0] > rows[k - 1][0]]
 
 
