@@ -106,9 +106,16 @@ def seed003_study(tmp_path_factory):
 def test_seed003_every_variant_reaches_vertical(seed003_study):
     rows, _ = seed003_study
     assert sorted(rows) == sorted(["nominal"] + [f"r{i}_{s}10" for i in (1, 3, 4) for s in ("plus", "minus")])
+    # Oracle: the monolithic reference (docs/seed003.md, checked against src/reference.rs by
+    # `cargo test --test reference calibrated_versus_predicted`), within the table's 0.005 s
+    # resolution plus the Gauss-Seidel coupling error on this time (a few ms at 10-20 ms,
+    # docs/coupling_study.md): 0.05 s. A 2 % change of the meter-in area moves it by about 4.5 s.
+    from test_seed003_scenario import seed003_table
     for name, r in rows.items():
         assert r["status"] == "ok", f"{name}: {r['status']} {r['message']}"
-        assert 200 < r["time_to_vertical"] < 280, name
+        row = "t_vertical" if name == "nominal" else name.replace("_plus", ".plus").replace("_minus", ".minus") + ".t_vertical"
+        ref = seed003_table(row)
+        assert abs(r["time_to_vertical"] - ref) < 0.05, f"monolithic reference: {name} reaches vertical at {r['time_to_vertical']:.3f} s, reference {ref:.2f} s"
 
 
 def test_seed003_trend_signs_of_figs_15_to_17(seed003_study):
