@@ -8,11 +8,9 @@ hold of the exchanged values. Used by the demo, the tests and the coupling study
 
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import sys
-import tempfile
 import weakref
 from dataclasses import dataclass, field
 

@@ -35,7 +35,6 @@ import json
 import math
 import os
 import platform
-import re
 import subprocess
 import sys
 import time
@@ -832,8 +831,3 @@ def run_study(study: Study | str, out_dir: str, scheduler: str | None = None, n_
         if bar:
             bar.close()
     return write_results(study, out_dir, done)
-
-
-def run_plain(study: Study, progress: bool = False) -> list[dict]:
-    """Every case in one plain loop in this process (the benchmark's baseline, and tests)."""
-    return [run_case(c) for c in study.cases]

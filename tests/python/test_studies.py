@@ -20,7 +20,6 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
@@ -30,19 +29,13 @@ SEED003 = STUDIES / "seed003_joint_positions.toml"
 
 from cranefmu import studies as S  # noqa: E402
 
-try:  # the native run path (target/release/study_worker) is the studies' default
-    import cranefmu.native  # noqa: F401
-    PATH_OVERRIDE = {}
-except ImportError:
-    PATH_OVERRIDE = {'path = "native"': 'path = "fmpy"'}
-
 ENV = {**os.environ, "PYTHONPATH": str(ROOT / "python") + os.pathsep + os.environ.get("PYTHONPATH", "")}
 
 
 def variant(tmp_path: Path, name: str, replace: dict[str, str], base: Path = SEED003) -> Path:
     """A copy of a study file with some lines replaced (exact text -> new text)."""
     text = base.read_text()
-    for old, new in {**PATH_OVERRIDE, **replace}.items():
+    for old, new in replace.items():
         assert old in text, f"{old!r} not in {base.name}"
         text = text.replace(old, new)
     p = tmp_path / f"{name}.toml"
@@ -270,8 +263,6 @@ def test_resume_after_ctrl_c_recomputes_nothing_saved(tmp_path):
 def test_a_diverging_case_is_recorded_and_the_others_complete(tmp_path):
     p = tmp_path / "diverge.toml"
     base = SEED003.read_text()
-    for old, new in PATH_OVERRIDE.items():
-        base = base.replace(old, new)
     p.write_text(base.split("[variations]")[0].replace("stop_time = 300.0", "stop_time = 20.0")
                  .replace('record_every = 0.01', 'record_every = 0.02').replace('step = 0.01', 'step = 0.02')
                  .replace(SEED003.read_text()[SEED003.read_text().index("metrics = ["):SEED003.read_text().index("]", SEED003.read_text().index("metrics = [")) + 1],
