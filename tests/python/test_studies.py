@@ -59,6 +59,18 @@ def short_study(tmp_path: Path, name="short", extra=None) -> Path:
     return variant(tmp_path, name, rep)
 
 
+def slow_study(tmp_path: Path, name: str) -> Path:
+    """19 whole luffings (300 s, Gauss-Seidel 20 ms) through fmpy, about a second each: long
+    enough that a worker can be killed, or the run interrupted, while cases are still pending."""
+    text = SEED003.read_text()
+    start = text.index("metrics = [")
+    end = text.index("]", start) + 1
+    return variant(tmp_path, name, {text[start:end]: 'metrics = ["cap_pressure_peak", "joint_a_force_liftoff"]',
+                                    'path = "native"': 'path = "fmpy"', 'step = 0.01': 'step = 0.02',
+                                    'record_every = 0.01': 'record_every = 0.02',
+                                    'relative = [-0.1, 0.1]': 'relative = [-0.1, -0.05, -0.02, 0.02, 0.05, 0.1]'})
+
+
 def table(path) -> list[dict]:
     t = pq.read_table(path).to_pylist()
     for r in t:
@@ -214,18 +226,18 @@ def test_same_table_on_1_and_2_workers_and_a_dask_cli_cluster(tmp_path, dask_clu
 
 def test_killing_a_worker_loses_no_case(tmp_path, dask_cluster):
     addr, workers = dask_cluster
-    p = short_study(tmp_path, "kill", {'relative = [-0.1, 0.1]': 'relative = [-0.1, -0.05, -0.02, 0.02, 0.05, 0.1]'})
+    p = slow_study(tmp_path, "kill")
     out = tmp_path / "out"
     result = {}
 
-    def run():
-        result["path"] = S.run_study(str(p), str(out), scheduler=addr, progress=False)
+    def run():  # one case per task, so that the killed worker holds pending ones
+        result["path"] = S.run_study(str(p), str(out), scheduler=addr, progress=False, batch=1)
 
     th = threading.Thread(target=run)
     th.start()
     deadline = time.time() + 300
     while len(S.saved_cases(str(out))) < 2 and time.time() < deadline:
-        time.sleep(0.2)
+        time.sleep(0.02)
     n_saved = len(S.saved_cases(str(out)))
     workers[0].send_signal(signal.SIGKILL)
     th.join(timeout=600)
@@ -236,7 +248,7 @@ def test_killing_a_worker_loses_no_case(tmp_path, dask_cluster):
 
 
 def test_resume_after_ctrl_c_recomputes_nothing_saved(tmp_path):
-    p = short_study(tmp_path, "resume", {'relative = [-0.1, 0.1]': 'relative = [-0.1, -0.05, -0.02, 0.02, 0.05, 0.1]'})
+    p = slow_study(tmp_path, "resume")
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "cranefmu", "run", str(p), "--out", str(out), "--workers", "1", "--no-progress"]
     proc = subprocess.Popen(cmd, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
