@@ -2,7 +2,7 @@
 //!
 //! Writes `dist/<modelName>.fmu` for every model in the crate. Each FMU carries
 //! `binaries/linux64/<id>.so` and `binaries/win64/<id>.dll`: the host's library is built with
-//! `cargo build --lib`, the Windows one cross-compiled with the `x86_64-pc-windows-gnu` target and
+//! `cargo build --lib`, the Windows one cross-compiled (as the cdylib alone, `cargo rustc --crate-type cdylib`) with the `x86_64-pc-windows-gnu` target and
 //! MinGW-w64 (`scripts/setup.sh` installs both). `--update-xml` also refreshes the committed
 //! `modelDescription/` files (a test fails when they are stale).
 
@@ -58,7 +58,14 @@ fn fail(msg: &str) -> ! {
 fn cargo_build(target: Option<&str>, release: bool) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.args(["build", "--lib"]);
+    // The cross build makes the cdylib alone (`cargo rustc --crate-type cdylib`): built together
+    // with the rlib, MinGW's linker keeps every public Rust item of the crate and its dependencies
+    // (the import side's zip, zstd, lzma, quick-xml), and the DLL is 5.1 MB instead of 1.7 MB.
+    if target.is_some() {
+        cmd.args(["rustc", "--lib", "--crate-type", "cdylib"]);
+    } else {
+        cmd.args(["build", "--lib"]);
+    }
     if release {
         cmd.arg("--release");
     }
@@ -74,7 +81,7 @@ fn cargo_build(target: Option<&str>, release: bool) -> Result<(), String> {
     }
     match cmd.status() {
         Ok(s) if s.success() => Ok(()),
-        Ok(s) => Err(format!("`cargo build --lib{}{}` failed ({})", if release { " --release" } else { "" }, target.map(|t| format!(" --target {}", t)).unwrap_or_default(), s)),
+        Ok(s) => Err(format!("`cargo {} --lib{}{}` failed ({})", if target.is_some() { "rustc" } else { "build" }, if release { " --release" } else { "" }, target.map(|t| format!(" --target {}", t)).unwrap_or_default(), s)),
         Err(e) => Err(format!("cannot run cargo: {}", e)),
     }
 }

@@ -168,3 +168,17 @@ def test_win64_dll_imports_only_system_dlls_and_exports_exactly_fmi2(wine, tmp_p
         assert exports == want, (n, exports ^ want)
         assert "debug" not in " ".join(re.findall(r"^\s*\d+ (\S+)", _run(["x86_64-w64-mingw32-objdump", "-h", str(dll)]).stdout, re.M))
     print(f"\n[win64 DLLs] imports: {sorted(imports)}; exports: the {len(want)} fmi2* functions")
+
+
+def test_every_fmu_is_at_most_1_5_MB_with_both_platforms(wine):
+    """The size budget of the first-hour issue: each .fmu with binaries/linux64 and binaries/win64
+    at most 1.5 MB (1.5e6 bytes). Shipped binaries carry no debug information, and the DLL is
+    linked as the cdylib alone: built together with the rlib, MinGW's linker keeps the whole
+    import side (zip, zstd, lzma) and the DLL alone is 5.1 MB, which this test catches."""
+    sizes = {n: fmu_path(n).stat().st_size for n in ALL_FMUS}
+    for n in ALL_FMUS:
+        with zipfile.ZipFile(fmu_path(n)) as z:
+            assert {i.filename.split("/")[1] for i in z.infolist() if i.filename.startswith("binaries/")} == {"linux64", "win64"}, n
+    big = {n: s for n, s in sizes.items() if s > 1.5e6}
+    assert not big, f"FMUs above 1.5 MB: {big}"
+    print(f"\n[FMU sizes] {min(sizes.values()) / 1e6:.2f}-{max(sizes.values()) / 1e6:.2f} MB for {len(sizes)} FMUs")
