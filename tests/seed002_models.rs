@@ -156,8 +156,22 @@ fn torque_impulse_equals_angular_momentum_and_work_equals_energy() {
     let de = get(&mut m, "mechanics.energy") - e0;
     // trapezoidal work and the small Rayleigh damping (first mode 0.07 %): within 1 %
     assert!(de <= work * 1.0001 && de > 0.99 * work, "dE {} vs work {}", de, work);
-    // rigid-load estimate of the speed after the first 4 s
-    assert!(get(&mut m, "slewing.total_inertia") > 1.7e7 && get(&mut m, "slewing.total_inertia") < 1.75e7);
+    // Total slewing inertia against hand calculations from the parameters (Table 1 values):
+    // J_s = m_s r_g^2 + m_cw r_cw^2 and load and hook at the tip radius (= load.radius), exactly;
+    // the boom at least mu * integral_0^L (r0 + s cos(beta))^2 ds of its unloaded straight axis
+    // (the static sag moves it outwards: measured +6 %; the sagged axis has no closed form, so the
+    // upper bound 2x only guards against gross errors).
+    let (l, mu, r0) = (get(&mut m, "boom.length"), get(&mut m, "boom.mass_per_length"), get(&mut m, "boom.foot_radius"));
+    let c = get(&mut m, "boom.angle").cos();
+    let radius = get(&mut m, "load.radius");
+    let lo = mu * (r0 * r0 * l + r0 * c * l * l + c * c * l * l * l / 3.0);
+    let j_boom = get(&mut m, "boom.slew_inertia");
+    assert!(lo < j_boom && j_boom < 2.0 * lo, "boom slew inertia {} vs the unloaded straight axis {}", j_boom, lo);
+    let j_super = 53e3 * 2.5f64.powi(2) + 150e3 * 6.0f64.powi(2);
+    assert!((get(&mut m, "superstructure.inertia") / j_super - 1.0).abs() < 1e-12, "hand J_s");
+    let j = get(&mut m, "slewing.total_inertia");
+    let hand = j_super + j_boom + (55e3 + 5526.0) * radius * radius;
+    assert!((j / hand - 1.0).abs() < 1e-12, "slewing inertia {} vs the sum of its parts {}", j, hand);
 }
 
 #[test]

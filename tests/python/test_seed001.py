@@ -143,7 +143,13 @@ def test_whole_luffing_at_7_5_ms_and_the_frame_on_oil_mode_that_limits_10_ms(run
         assert got["max86_C"][0] == pytest.approx(ref["max86_C"][0], rel=2e-2)
     fin, onset = stab.run(3, 10e-3, "gauss-seidel-interpolated")
     assert fin is None and onset is not None, "10 ms now finishes S3: update docs/seed001.md"
-    assert 55.0 < onset["t"] < 75.0 and onset["growth_per_step"] > 1.05
+    # The window comes from the stable 5 ms run, not from a 10 ms run: the mode can only go
+    # unstable once the rear pair has locked in (rear position < 2 mm) and before the luffing ends.
+    r3 = runs[3]
+    t_rear_in = float(r3.time[np.argmax(r3["rear.position"] < 2e-3)])
+    t_end = float(r3["luffing.finish_time"][-1])
+    assert t_rear_in < onset["t"] < t_end, ("onset outside the rear-locked phase of the 5 ms run", onset["t"], t_rear_in, t_end)
+    assert onset["growth_per_step"] > 1.05
     assert onset["rear_pos"] < 2e-3 and onset["front_pos"] < 1.1  # rear locked in, front cap nearly empty
     m = stab.mode_analysis(onset["front_pos"], max(onset["rear_pos"], 1e-4))
     g = m["G"]

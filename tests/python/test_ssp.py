@@ -279,8 +279,9 @@ def _gauss_seidel_reference(system, params, stop, step):
 def test_seed002_ssp_loads_agree_with_the_hand_built_master(ssps):
     """Rotary 1 and 3 from their parameter sets, 0-2 s at the 2 ms step (setpoint: its start value
     0.5 rpm, not a connector). Against the hand-built Jacobi master to round-off, and against the
-    recommended Gauss-Seidel master (rotary 1 within 1 % of the setpoint; rotary 3 within 8 % (measured 5.1 %):
-    Jacobi is the wrong master for it); rotary 3 accelerates faster."""
+    recommended Gauss-Seidel master: rotary 1 within 1 % of the setpoint (docs/tools.md: Jacobi
+    is fine for rotary 1 at 2 ms); rotary 3 (Kp = 25) more than 1 % apart, the reason docs/tools.md
+    recommends Gauss-Seidel for rotary 2/3. Rotary 3 accelerates faster."""
     ssp = ssps["SlewingCraneSystem"]
     window, step = 2.0, 2e-3
     speed = {}
@@ -301,8 +302,12 @@ def test_seed002_ssp_loads_agree_with_the_hand_built_master(ssps):
               f"{d_gs * 100:.3f} % of 0.5 rpm")
         assert worst < 1e-6, (name, where, worst)
         # Jacobi vs Gauss-Seidel: rotary 1 within 1 %; the stiff rotary 3 (Kp = 25) rings in the
-        # torque under Jacobi (one extra step of delay in the speed loop) and differs by about 5 %
-        assert d_gs < (0.01 if name == "rotary1" else 0.08)
+        # torque under Jacobi (one extra step of delay in the speed loop): the documented reason
+        # to prefer Gauss-Seidel, so it must show (no upper bound from our own run).
+        if name == "rotary1":
+            assert d_gs < 0.01, ("Jacobi vs Gauss-Seidel, rotary 1", d_gs)
+        else:
+            assert d_gs > 0.01, ("rotary 3: Jacobi no longer differs from Gauss-Seidel; update docs/tools.md", d_gs)
         assert params["drive"]["controller.kp"] == {"rotary1": 5.0, "rotary3": 25.0}[name]  # the set reached the drive
         speed[name] = res["mechanics.slewing.speed"]
         assert 2e6 < np.max(res["drive.loop.high_pressure"]) < 1.05 * 3e7  # capped by the 300 bar relief
