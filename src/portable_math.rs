@@ -109,21 +109,3 @@ impl PortableMath for f64 {
         libm::sincos(self)
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::PortableMath;
-
-    #[test]
-    fn libm_agrees_with_the_platform_to_an_ulp_or_two() {
-        for k in 0..200 {
-            let x = -7.0 + 0.0731 * k as f64;
-            let ulps = |a: f64, b: f64| ((a - b).abs() / (f64::EPSILON * a.abs().max(b.abs()).max(1e-300))).round();
-            assert!(ulps(x.libm_sin(), x.sin()) <= 2.0 && ulps(x.libm_cos(), x.cos()) <= 2.0, "{}", x);
-            assert!(ulps(x.libm_atan2(1.3), x.atan2(1.3)) <= 2.0 && ulps(x.libm_tanh(), x.tanh()) <= 2.0, "{}", x);
-            assert!(ulps(x.libm_exp(), x.exp()) <= 2.0 && ulps(x.abs().libm_powf(1.7), x.abs().powf(1.7)) <= 2.0, "{}", x);
-            let (s, c) = x.libm_sin_cos();
-            assert_eq!((s, c), (x.libm_sin(), x.libm_cos()));
-        }
-    }
-}

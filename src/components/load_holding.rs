@@ -34,14 +34,14 @@ pub struct LoadHolding {
 /// `g·(p − p_m) = k·p_m/√p_lam`; both lie left of the root because the regularised flow is
 /// below `k·√p_m` and below `k·p_m/√p_lam`. Converged to rounding; the result agrees with a bisection
 /// to machine precision (unit test below) at a few percent of its cost.
-fn series_to_tank(section: &LsValveSection, g: f64, area: f64, p: f64) -> f64 {
+pub fn series_to_tank(section: &LsValveSection, g: f64, area: f64, p: f64) -> f64 {
     series_to_tank_with_slopes(section, g, area, p).0
 }
 
 /// [`series_to_tank`] and its partial derivatives `(Q, ∂Q/∂p, ∂Q/∂g, ∂Q/∂area)` (implicit
 /// function theorem on `h(p_m; p, g, area) = 0`: with `D = g + ∂Q_o/∂p_m`,
 /// `∂Q/∂p = g·Q_o'/D`, `∂Q/∂g = (p − p_m)·Q_o'/D`, `∂Q/∂area = g·(Q_o/area)/D`).
-pub(crate) fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area: f64, p: f64) -> (f64, f64, f64, f64) {
+pub fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area: f64, p: f64) -> (f64, f64, f64, f64) {
     if p <= 0.0 || g <= 0.0 || area <= 0.0 {
         return (0.0, 0.0, 0.0, 0.0);
     }
@@ -130,76 +130,5 @@ impl LoadHolding {
             };
             ([[relieve(&self.cap, p_cap), 0.0], [0.0, relieve(&self.rod, p_rod)]], (0.0, 0.0))
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::components::orifice::Orifice;
-
-    fn section() -> LsValveSection {
-        LsValveSection {
-            nominal_flow_retract: 1e-3,
-            nominal_flow_extend: 1e-3,
-            meter_out_area_retract: 5e-5,
-            meter_out_area_extend: 2.5e-5,
-            orifice: Orifice { discharge_coefficient: 0.67, density: 870.0, laminar_pressure: 1e4 },
-            max_pressure: 3e7,
-            pressure_band: 5e5,
-        }
-    }
-
-    /// The straightforward solution: 60 bisections of the intermediate pressure on [0, p]
-    /// (p_m to 1e-18 p; Q from the better-conditioned side, as in `series_to_tank`).
-    fn bisection(s: &LsValveSection, g: f64, area: f64, p: f64) -> f64 {
-        let (mut lo, mut hi) = (0.0, p);
-        for _ in 0..60 {
-            let pm = 0.5 * (lo + hi);
-            if g * (p - pm) > s.orifice.flow(area, pm) {
-                lo = pm;
-            } else {
-                hi = pm;
-            }
-        }
-        let pm = 0.5 * (lo + hi);
-        if pm > 0.5 * p {
-            s.orifice.flow(area, pm)
-        } else {
-            g * (p - pm)
-        }
-    }
-
-    #[test]
-    fn newton_series_solution_matches_bisection_and_its_slopes_match_differences() {
-        let s = section();
-        let mut n = 0;
-        for &p in &[1.0, 50.0, 3e3, 1e4, 2e5, 1e6, 5e6, 2.4e7, 3.2e7] {
-            for &g in &[1e-14, 1e-12, 4e-11, 1e-9, 4e-9, 1e-7] {
-                for &area in &[1e-9, 1e-7, 5e-6, 5e-5] {
-                    let q = series_to_tank(&s, g, area, p);
-                    let b = bisection(&s, g, area, p);
-                    assert!((q - b).abs() <= 1e-12 * b.abs() + 1e-22, "p {} g {} area {}: Newton {:e} bisection {:e}", p, g, area, q, b);
-                    assert!(q > 0.0 && q <= g * p && q <= s.orifice.flow(area, p) * (1.0 + 1e-12));
-                    let (_, qp, qg, qa) = series_to_tank_with_slopes(&s, g, area, p);
-                    let c = |f: &dyn Fn(f64) -> f64, x: f64| {
-                        let d = 1e-5 * x;
-                        (f(x + d) - f(x - d)) / (2.0 * d)
-                    };
-                    let fp = c(&|x| series_to_tank(&s, g, area, x), p);
-                    let fg = c(&|x| series_to_tank(&s, x, area, p), g);
-                    let fa = c(&|x| series_to_tank(&s, g, x, p), area);
-                    // compared as changes per relative perturbation, with an allowance for the
-                    // rounding of q in the difference quotient (1e-9 q)
-                    for (a, f, x, w) in [(qp, fp, p, "dp"), (qg, fg, g, "dg"), (qa, fa, area, "darea")] {
-                        assert!((a - f).abs() * x <= 1e-6 * (f * x).abs() + 1e-9 * q, "{} at p {} g {} area {}: {:e} vs {:e}", w, p, g, area, a, f);
-                    }
-                    n += 1;
-                }
-            }
-        }
-        assert_eq!(n, 216);
-        assert_eq!(series_to_tank(&s, 1e-9, 5e-5, 0.0), 0.0);
-        assert_eq!(series_to_tank(&s, 0.0, 5e-5, 1e6), 0.0);
     }
 }

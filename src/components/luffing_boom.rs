@@ -115,36 +115,3 @@ impl RigidBoom {
         self.mass * a_g - force_at_p - Vector2::new(0.0, -self.mass * self.gravity)
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn seed003() -> LuffingGeometry {
-        LuffingGeometry { r1: 1.05, r3: 3.7, r4: 1.4 }
-    }
-
-    #[test]
-    fn table1_geometry_reproduces_r2_and_stroke() {
-        let g = seed003();
-        // seed 003, Table 1: r2 = CP = 2.997 m with the boom horizontal
-        assert!((g.cylinder(0.0).length - 2.997).abs() < 5e-4);
-        // 0 -> 90 deg needs 2.210 m of stroke; h(0) = 1.728 m
-        let l90 = g.cylinder(std::f64::consts::FRAC_PI_2).length;
-        assert!((l90 - g.cylinder(0.0).length - 2.210).abs() < 1e-3);
-        assert!((g.cylinder(0.0).lever_arm - 1.728).abs() < 1e-3);
-    }
-
-    #[test]
-    fn lever_arm_is_derivative_of_length_and_inverse_kinematics_holds() {
-        let g = seed003();
-        for k in 0..=18 {
-            let th = k as f64 * 5f64.to_radians();
-            let e = 1e-6;
-            let fd = (g.cylinder(th + e).length - g.cylinder(th - e).length) / (2.0 * e);
-            assert!((fd - g.cylinder(th).lever_arm).abs() < 1e-6);
-            let back = g.angle_for_length(g.cylinder(th).length);
-            assert!((back - th).abs() < 1e-9);
-        }
-    }
-}

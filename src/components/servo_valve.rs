@@ -47,22 +47,3 @@ impl ZeroLappedValve {
         ServoFlows { into_a: p_a - a_t, out_of_b: b_t - p_b, supply: p_a + p_b, tank: b_t + a_t }
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn turbulent_law_zero_lap_and_symmetry() {
-        let v = ZeroLappedValve { flow_coefficient: 1.919e-4, max_opening: 5e-3, laminar_pressure: 1e4 };
-        assert_eq!(v.flows(0.0, 25e6, 0.0, 10e6, 1e6).into_a, 0.0);
-        let q = v.flows(2e-3, 25e6, 0.0, 10e6, 1e6);
-        assert!((q.into_a / (1.919e-4 * 2e-3 * 15e6f64.sqrt()) - 1.0).abs() < 1e-6);
-        assert!((q.out_of_b / (1.919e-4 * 2e-3 * 1e6f64.sqrt()) - 1.0).abs() < 1e-4); // laminar regularisation: (p_lam/dp)²/4
-        let r = v.flows(-2e-3, 25e6, 0.0, 10e6, 1e6);
-        assert!((r.into_a + 1.919e-4 * 2e-3 * 10e6f64.sqrt()).abs() < 1e-6 * r.into_a.abs());
-        assert!((r.out_of_b + 1.919e-4 * 2e-3 * 24e6f64.sqrt()).abs() < 1e-6 * r.out_of_b.abs());
-        // saturation at the spool stroke
-        assert_eq!(v.flows(9e-3, 25e6, 0.0, 10e6, 1e6).into_a, v.flows(5e-3, 25e6, 0.0, 10e6, 1e6).into_a);
-    }
-}

@@ -164,30 +164,6 @@ impl TiedBoom {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn midspan_deflection_is_the_rigid_tilt_plus_the_simply_supported_bending() {
-        // Relative to the chord foot-tip the pinned, tip-supported beam bends like a simply
-        // supported one: v(L/2) = v_tip/2 + 5 p L^4/(384 E I) + p L^2/(8 G A_s), p = mu g cos(beta).
-        let e = 1.08e11;
-        let s = BeamSection { youngs_modulus: e, shear_modulus: e / 2.6, second_moment: 0.0838, shear_area: 0.0034, mass_per_length: 550.0 };
-        let cb = 10.5 / 96.0;
-        for n in [2, 4, 8] {
-            let b = TiedBoom::new(s, 96.0, n, cb, [1.5, 2.5], [-10.0, 30.0], 0.0084, e, 0.0443);
-            let st = b.static_state(9.81, [0.0, -6e5]).unwrap();
-            let p = 550.0 * 9.81 * cb;
-            let vt = st.x[b.tip_transverse()];
-            let hand = vt / 2.0 + 5.0 * p * 96f64.powi(4) / (384.0 * e * 0.0838) + p * 96f64.powi(2) / (8.0 * s.shear_modulus * 0.0034);
-            let mid = st.x[2 * (n / 2) - 1];
-            assert!((mid / hand - 1.0).abs() < 1e-9, "n = {}: {} vs {}", n, mid, hand);
-            assert!(st.tie_force > 0.0);
-        }
-    }
-}
-
 /// Global index of local DOF `a` of element `e` (element DOFs [v_e, θ_e, v_e+1, θ_e+1]; the
 /// foot deflection v_0 is pinned, so it has none).
 fn global_dof(e: usize, a: usize) -> Option<usize> {

@@ -73,39 +73,3 @@ impl TlmLine {
         force + self.impedance * velocity
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn steady_motion_passes_force_and_velocity_unchanged() {
-        let l = TlmLine { impedance: 3e6 };
-        let (f, v, rf) = (2.9e5, 0.008, 1.5e5);
-        let a = l.wave_from_drive(f, v);
-        assert!((l.mechanics_force(a, v) - f).abs() < 1e-9 * f);
-        let b = l.wave_from_mechanics(f, v);
-        // the drive's piston with chamber force F + r_f v against the wave b moves at v
-        let vd = l.drive_velocity(f + rf * v, rf, b);
-        assert!((vd - v).abs() < 1e-12);
-        assert!((b + l.impedance * vd - f).abs() < 1e-9 * f);
-    }
-
-    #[test]
-    fn power_balance_is_the_change_of_the_waves_in_flight() {
-        let l = TlmLine { impedance: 2e6 };
-        let (fd, vd, fm, vm) = (3.1e5, 0.011, 2.7e5, 0.004);
-        let (a_old, b_old) = (l.wave_from_drive(fd, vd), l.wave_from_mechanics(fm, vm));
-        // the other ends receive the old waves
-        let fd2_c = b_old; // c_d
-        let vd2 = 0.009;
-        let fd2 = fd2_c + l.impedance * vd2;
-        let vm2 = 0.006;
-        let fm2 = l.mechanics_force(a_old, vm2);
-        let a_new = l.wave_from_drive(fd2, vd2);
-        let b_new = l.wave_from_mechanics(fm2, vm2);
-        let lhs = fd2 * vd2 - fm2 * vm2;
-        let rhs = (a_new * a_new - a_old * a_old + b_new * b_new - b_old * b_old) / (4.0 * l.impedance);
-        assert!((lhs - rhs).abs() < 1e-9 * lhs.abs().max(1.0), "{} vs {}", lhs, rhs);
-    }
-}

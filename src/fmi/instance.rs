@@ -1101,7 +1101,7 @@ impl<'a> Reader<'a> {
 /// stay 0 exactly when all are finite; four independent sums without an early exit let the
 /// compiler keep them in SIMD registers (this runs after every doStep).
 #[inline]
-fn all_finite(xs: &[f64]) -> bool {
+pub fn all_finite(xs: &[f64]) -> bool {
     let mut acc = [0.0f64; 4];
     let chunks = xs.chunks_exact(4);
     let rest = chunks.remainder();
@@ -1114,22 +1114,4 @@ fn all_finite(xs: &[f64]) -> bool {
         acc[k] += x * 0.0;
     }
     (acc[0] + acc[1] + acc[2] + acc[3]) == 0.0
-}
-
-#[cfg(test)]
-mod finite_tests {
-    #[test]
-    fn all_finite_finds_every_non_finite_value_at_every_position() {
-        for n in 0..11 {
-            let base: Vec<f64> = (0..n).map(|i| (i as f64 - 4.0) * 1e300).collect();
-            assert!(super::all_finite(&base));
-            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                for i in 0..n {
-                    let mut v = base.clone();
-                    v[i] = bad;
-                    assert!(!super::all_finite(&v), "n = {} position {} value {}", n, i, bad);
-                }
-            }
-        }
-    }
 }
