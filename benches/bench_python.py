@@ -268,7 +268,9 @@ def fmt_tables(a, b, c):
     rust, ch = a["rust"], a["chosen"]
     g = a["agree"]
     L.append("### Agreement of the SciPy model with the crate's monolithic reference (both tight)\n")
-    L.append("SciPy Radau rtol 1e-8 vs `cargo run --release --bin reference -- --stop 300 --dt 0.01 --rtol 1e-9`, 0.01 s grid.\n")
+    L.append("SciPy Radau rtol 1e-8 vs `cargo run --release --bin reference -- --stop 300 --dt 0.01 --rtol 1e-9`, 0.01 s grid. "
+             "The post-closure rows (valve closed: t ≥ latch + valve.close_time) are decided by the drive's "
+             "mass-conserving cavitation: the trapped cap chamber holds a cavity at the cavitation limit.\n")
     L.append("| quantity | SciPy (Radau 1e-8) | Rust reference (1e-9) | difference |")
     L.append("|---|---|---|---|")
     L.append(f"| valve latch (boom reaches 90°) [s] | {g['latch']:.9f} | {g['latch_ref']:.9f} | {g['latch'] - g['latch_ref']:+.1e} |")
@@ -277,6 +279,10 @@ def fmt_tables(a, b, c):
     L.append(f"| final angle at 300 s [deg] | {math.degrees(g['final_angle']):.6f} | {math.degrees(g['final_angle_ref']):.6f} | {math.degrees(g['final_angle'] - g['final_angle_ref']):+.1e} |")
     L.append(f"| max \\|angle difference\\| over 0-300 s | | | {g['max_dangle']:.1e} rad ({math.degrees(g['max_dangle']):.1e}°) |")
     L.append(f"| max \\|cap pressure difference\\| over 0-300 s | | | {g['max_dp3'] / 1e6:.1e} MPa |")
+    L.append(f"| max \\|rod pressure difference\\| over 0-300 s | | | {g['max_dp4'] / 1e6:.1e} MPa |")
+    L.append(f"| rod-pressure peak after closing [MPa] | {g['rod_peak'] / 1e6:.6f} | {g['rod_peak_ref'] / 1e6:.6f} | {(g['rod_peak'] - g['rod_peak_ref']) / 1e6:+.1e} |")
+    L.append(f"| trapped cap pressure, last 20 s [MPa] | {g['cap_hold'] / 1e6:.6f} | {g['cap_hold_ref'] / 1e6:.6f} | {(g['cap_hold'] - g['cap_hold_ref']) / 1e6:+.1e} |")
+    L.append(f"| rod pressure, last 20 s [MPa] | {g['rod_hold'] / 1e6:.6f} | {g['rod_hold_ref'] / 1e6:.6f} | {(g['rod_hold'] - g['rod_hold_ref']) / 1e6:+.1e} |")
     L.append("")
     L.append("### (a) Monolithic seed-003 model, 0-300 s: SciPy vs the crate's reference at equal accuracy\n")
     L.append("Errors against the crate's tight reference (Rust Rosenbrock23, rtol 1e-9) on the 0.01 s "
@@ -367,7 +373,8 @@ def main():
         "from run to run; the figures that carry over are the ratios within this one run "
         "(SciPy vs Rust at equal accuracy, each FMU vs PassThrough). The seed-003 SciPy model is "
         "`benches/seed003_scipy.py` (same equations, parameters, initial state and valve latch as "
-        "`src/reference.rs`; the latch is a solve_ivp terminal event).",
+        "`src/reference.rs`, including the drive's mass-conserving cavitation and the mechanics' "
+        "calculated stroke; the latch is a solve_ivp terminal event).",
         "",
         "",
     ]

@@ -2,9 +2,10 @@
 """Seed-003 auger-driller luffing system as a monolithic Python/SciPy model.
 
 This is what a user would write instead of coupling the two FMUs (AugerLuffingMechanics +
-AugerLuffingDrive): one 8-state ODE y = [theta, omega, p1..p6] in plain Python, solved with
+AugerLuffingDrive): one 8-state ODE y = [theta, omega, psi1..psi6] in plain Python, solved with
 ``scipy.integrate.solve_ivp`` (Radau by default, LSODA optional). It implements the same
-equations and default parameters as the Rust crate:
+equations and default parameters as the Rust crate (the FMUs' start values,
+modelDescription/AugerLuffingMechanics.xml and AugerLuffingDrive.xml):
 
 * src/models/auger_mechanics.rs, src/components/luffing_boom.rs, end_stop.rs (mechanics);
 * src/models/auger_drive.rs, src/components/{pump, relief_valve, directional_valve, orifice,
@@ -12,7 +13,19 @@ equations and default parameters as the Rust crate:
   src/components/mod.rs (drive);
 * src/reference.rs (assembly into one ODE, initial state, valve latch).
 
-Initial state as in src/reference.rs: pressures at ``initial_pressure``, the boom settled on its
+Two points where the drive is more than the seed's eq. 16-23 as printed:
+
+* mass-conserving cavitation (src/components/volume.rs, ``Volume::state_rate``): each of the six
+  volumes integrates an oil state psi, which is its gauge pressure while the oil is liquid;
+  below the cavitation pressure p_cav = -1 bar gauge (absolute zero) the pressure stays at
+  p_cav and psi records the cavity volume, V_c = V_ref (p_cav - psi) / beta with
+  V_ref = 1 L, so inflow fills the cavity before the pressure rises again. Continuity holds in
+  both regimes (liquid d psi/dt = beta/V (sum Q - dV/dt), cavity dV_c/dt = -(sum Q - dV/dt)); the
+  two are blended over +-10 kPa of psi - p_cav with the same parabolic rounding as the valves;
+* the cylinder stroke is the mechanics' calculated ``cylinder.stroke``: l(90 deg) - l(0) from
+  r1, r3, r4 plus ``cylinder.stroke_margin``, handed to the drive as a master copies it.
+
+Initial state as in src/reference.rs: oil states at ``initial_pressure``, the boom settled on its
 transport rest under the initial cylinder force (static equilibrium, Newton refined), valve
 opening ramp ``valve.open_time`` from t = 0. The directional-valve latch (boom angle reaches
 ``valve.close_angle``) is located with a solve_ivp terminal event; integration then continues
@@ -24,7 +37,9 @@ Usage:
                                      [--dt 0.01] [--out /tmp/scipy.csv] [--compare /tmp/ref.csv]
 
 ``--compare`` reads a CSV of ``cargo run --release --bin reference`` (same column names) and
-prints the agreement (latch time, peak cap pressure, max angle / cap pressure difference).
+prints the agreement (latch time, peak cap pressure, max angle / cap / rod pressure difference,
+and the post-closure figures the cavitation decides: rod-pressure peak after closing, trapped
+cap pressure and rod pressure over the last 20 s).
 """
 
 from __future__ import annotations
@@ -42,9 +57,9 @@ from scipy.integrate import solve_ivp
 MECH = dict(
     r1=1.05, r3=3.7, r4=1.4,            # geometry [m]
     mass=9.5e3, inertia=2.74e4,         # boom mass [kg], inertia about G [kg m2]
-    cg_x=5.8, cg_y=0.175,               # centre of gravity in the boom frame [m]
+    cg_x=5.8, cg_y=0.196,               # centre of gravity in the boom frame [m]
     gravity=9.81,
-    stroke=2.25,                        # cylinder stroke [m]
+    stroke_margin=0.04011542681620739,  # stroke beyond the vertical boom [m] (2.25 m stroke)
     stop_k=1e9, stop_d=1e6,             # cylinder end stop [N/m], [N s/m]
     rest_k=1e10, rest_d=6e7,            # transport rest [N m/rad], [N m s/rad]
     angle0=0.0,
@@ -59,12 +74,14 @@ DRIVE = dict(
     cbv_crack=3.5e6, cbv_ratio=5.0, cbv_band=1e6, cbv_r=2.4e9,
     r_filter=2e8,
     v1=2e-3, v2=1e-3, v5=1e-3, v6=1e-3, v_cap=0.5e-3, v_rod=0.5e-3,
-    d_pis=0.18, d_rod=0.125, stroke=2.25, friction=1.5e5,
+    d_pis=0.18, d_rod=0.125, friction=1.5e5,   # stroke: the mechanics' calculated one
     p_init=0.0,
     command=1.0,
 )
 LAMINAR_PRESSURE = 1e4      # orifice regularisation [Pa]
 CAVITATION_PRESSURE = -1e5  # gauge [Pa]
+CAVITY_REF_VOLUME = 1e-3    # scale of the stored cavity in psi [m3]
+CAVITY_BAND = 1e4           # rounding of the liquid/cavity switch in psi [Pa]
 
 CSV_COLUMNS = ["time", "boom.angle", "boom.angular_velocity", "cylinder.force", "cylinder.velocity",
                "cylinder.position", "pump.pressure", "pipe2.pressure", "cylinder.cap_pressure",
@@ -77,6 +94,14 @@ def smooth_ramp(x, w):
     if x >= w:
         return x
     return (x + w) * (x + w) / (4.0 * w)
+
+
+def smooth_ramp_slope(x, w):
+    if x <= -w:
+        return 0.0
+    if x >= w:
+        return 1.0
+    return (x + w) / (2.0 * w)
 
 
 def smooth_unit(x, w):
@@ -96,7 +121,9 @@ class Seed003:
         self.cgx, self.cgy = m["cg_x"], m["cg_y"]
         self.inertia_a = m["inertia"] + m["mass"] * (m["cg_x"] ** 2 + m["cg_y"] ** 2)
         self.l_min = self.cylinder(0.0)[0]
-        self.l_max = self.l_min + m["stroke"]
+        # calculated cylinder.stroke: horizontal -> vertical boom, plus the margin to the stop
+        self.stroke = self.cylinder(math.pi / 2)[0] - self.l_min + m["stroke_margin"]
+        self.l_max = self.l_min + self.stroke
         # drive
         self.a_cap = math.pi / 4 * d["d_pis"] ** 2
         self.a_ann = math.pi / 4 * (d["d_pis"] ** 2 - d["d_rod"] ** 2)
@@ -147,14 +174,18 @@ class Seed003:
         d = self.d
         return smooth_ramp(p_in - p_out - d["cv_crack"], 1e3) / d["cv_r"]
 
-    def pressure_rate(self, p, v, q_net, dv_dt):
-        q = q_net - dv_dt
-        if q >= 0.0:
-            beta = self.d["beta"]
-        else:
-            s = min(max((p - CAVITATION_PRESSURE) / 1e5, 0.0), 1.0)
-            beta = self.d["beta"] * s * s * (3.0 - 2.0 * s)
-        return beta / v * q
+    # --- oil states (volume.rs, Volume::pressure / state_rate) ------------------------------
+    @staticmethod
+    def pressure(psi):
+        """Gauge pressure of oil state psi: psi while liquid, p_cav while a cavity is stored."""
+        return CAVITATION_PRESSURE + smooth_ramp(psi - CAVITATION_PRESSURE, CAVITY_BAND)
+
+    def oil_rate(self, psi, v, q_net, dv_dt):
+        """d psi/dt of a volume v with net inflow q_net and volume rate dv_dt. w = dp/dpsi is
+        the liquid share: liquid, psi is the pressure (beta/V); cavity, psi - p_cav =
+        -beta V_c / V_ref, so d psi/dt = beta/V_ref (q_net - dv_dt) is continuity for V_c."""
+        w = smooth_ramp_slope(psi - CAVITATION_PRESSURE, CAVITY_BAND)
+        return self.d["beta"] * (w / v + (1.0 - w) / CAVITY_REF_VOLUME) * (q_net - dv_dt)
 
     def close_factor(self, t):
         d = self.d
@@ -167,8 +198,9 @@ class Seed003:
     def force(self, p3, p4, v):
         return p3 * self.a_cap - p4 * self.a_ann - self.d["friction"] * v   # eq. 19
 
-    def drive_rhs(self, t, p1, p2, p3, p4, p5, p6, v, x):
+    def drive_rhs(self, t, psi, v, x):
         d = self.d
+        p1, p2, p3, p4, p5, p6 = (self.pressure(s) for s in psi)
         u = self.command
         opening = u * self.close_factor(t) if u > 0.0 else u
         up, un = max(opening, 0.0), max(-opening, 0.0)
@@ -182,43 +214,44 @@ class Seed003:
         x_cbv = smooth_unit((p4 + d["cbv_ratio"] * p2 - d["cbv_crack"]) / d["cbv_band"], 0.02)
         q_cbv = x_cbv * (p4 - p5) / d["cbv_r"] - self.check(p5, p4)
         q_fil = p6 / d["r_filter"]
-        xc = min(max(x, 0.0), d["stroke"])
+        xc = min(max(x, 0.0), self.stroke)
         v_cap = d["v_cap"] + self.a_cap * xc
-        v_rod = d["v_rod"] + self.a_ann * (d["stroke"] - xc)
-        pr = self.pressure_rate
+        v_rod = d["v_rod"] + self.a_ann * (self.stroke - xc)
+        r = self.oil_rate
         return (
-            pr(p1, d["v1"], self.q_pump - q_leak - q_relief - q_in - q_pb, 0.0),   # eq. 16
-            pr(p2, d["v2"], q_in - q_cv - q_at, 0.0),                              # eq. 17
-            pr(p3, v_cap, q_cv, self.a_cap * v),                                   # eq. 18
-            pr(p4, v_rod, -q_cbv, -self.a_ann * v),                                # eq. 20
-            pr(p5, d["v5"], q_cbv - q_out + q_pb, 0.0),                            # eq. 21
-            pr(p6, d["v6"], q_out + q_at - q_fil, 0.0),                            # eq. 22
+            r(psi[0], d["v1"], self.q_pump - q_leak - q_relief - q_in - q_pb, 0.0),   # eq. 16
+            r(psi[1], d["v2"], q_in - q_cv - q_at, 0.0),                              # eq. 17
+            r(psi[2], v_cap, q_cv, self.a_cap * v),                                   # eq. 18
+            r(psi[3], v_rod, -q_cbv, -self.a_ann * v),                                # eq. 20
+            r(psi[4], d["v5"], q_cbv - q_out + q_pb, 0.0),                            # eq. 21
+            r(psi[5], d["v6"], q_out + q_at - q_fil, 0.0),                            # eq. 22
         )
 
     # --- assembled ODE (reference.rs) -------------------------------------------------------
     def rhs(self, t, y):
-        theta, omega, p1, p2, p3, p4, p5, p6 = y
-        length, _, _, h = self.cylinder(theta)
-        v = h * omega
-        f = self.force(p3, p4, v)
-        alpha, _ = self.mechanics(theta, omega, f)
-        dp = self.drive_rhs(t, p1, p2, p3, p4, p5, p6, v, length - self.l_min)
-        return [omega, alpha, *dp]
-
-    def outputs(self, y):
-        """Row of CSV_COLUMNS[1:] at state y."""
         theta, omega = y[0], y[1]
         length, _, _, h = self.cylinder(theta)
         v = h * omega
-        f = self.force(y[4], y[5], v)
+        f = self.force(self.pressure(y[4]), self.pressure(y[5]), v)
+        alpha, _ = self.mechanics(theta, omega, f)
+        dpsi = self.drive_rhs(t, y[2:8], v, length - self.l_min)
+        return [omega, alpha, *dpsi]
+
+    def outputs(self, y):
+        """Row of CSV_COLUMNS[1:] at state y (pressures, not oil states)."""
+        theta, omega = y[0], y[1]
+        length, _, _, h = self.cylinder(theta)
+        v = h * omega
+        p = [self.pressure(s) for s in y[2:8]]
+        f = self.force(p[2], p[3], v)
         _, ja = self.mechanics(theta, omega, f)
-        return [theta, omega, f, v, length - self.l_min, *y[2:8], math.hypot(*ja)]
+        return [theta, omega, f, v, length - self.l_min, *p, math.hypot(*ja)]
 
     def initial_state(self):
         """Boom settled on its rest under the force at the initial pressures (mechanics
-        `settle_on_rest`), pressures at initial_pressure."""
+        `settle_on_rest`), oil states at initial_pressure (liquid: initial_pressure >= -1 bar)."""
         p0 = self.d["p_init"]
-        f0 = self.force(p0, p0, 0.0)
+        f0 = self.force(self.pressure(p0), self.pressure(p0), 0.0)
         th = self.m["angle0"]
         if th == 0.0:
             m0 = f0 * self.cylinder(0.0)[3] - self.mass * self.g * self.cgx
@@ -332,16 +365,34 @@ def time_to_vertical(t, angle, target=math.pi / 2):
     return t[i - 1] + (target - angle[i - 1]) / (angle[i] - angle[i - 1]) * (t[i] - t[i - 1])
 
 
+def post_closure(t, p3, p4, t_latch, close_time=DRIVE["close_time"], hold=20.0):
+    """(rod-pressure peak once the valve has closed, t >= latch + close_time; mean cap and rod
+    pressure over the last `hold` seconds) [Pa], the figures the cavitation law decides
+    (definitions as docs/seed003.md's p_rod_peak_closed, p_cap_hold, p_rod_hold)."""
+    if t_latch is None or not math.isfinite(t_latch):
+        return math.nan, math.nan, math.nan
+    closed = t >= t_latch + close_time
+    last = t >= t[-1] - hold
+    return float(np.max(p4[closed])), float(np.mean(p3[last])), float(np.mean(p4[last]))
+
+
 def compare(t, rows, latch, ref):
-    """Agreement with a reference CSV on the same grid: dict of figures."""
+    """Agreement with a reference CSV on the same grid: dict of figures (the reference's latch
+    is its grid crossing of 90 deg, which the CSV carries)."""
     n = min(len(t), len(ref["time"]))
     assert np.allclose(t[:n], ref["time"][:n], atol=1e-9), "different output grids"
-    ang, p3 = rows[:n, 0], rows[:n, 7]
-    ra, rp3 = ref["boom.angle"][:n], ref["cylinder.cap_pressure"][:n]
+    ang, p3, p4 = rows[:n, 0], rows[:n, 7], rows[:n, 8]
+    ra, rp3, rp4 = ref["boom.angle"][:n], ref["cylinder.cap_pressure"][:n], ref["cylinder.rod_pressure"][:n]
+    t_vert_ref = time_to_vertical(ref["time"][:n], ra)
+    rod_peak, cap_hold, rod_hold = post_closure(t[:n], p3, p4, latch)
+    rod_peak_ref, cap_hold_ref, rod_hold_ref = post_closure(t[:n], rp3, rp4, t_vert_ref)
     return dict(
+        rod_peak=rod_peak, rod_peak_ref=rod_peak_ref, cap_hold=cap_hold, cap_hold_ref=cap_hold_ref,
+        rod_hold=rod_hold, rod_hold_ref=rod_hold_ref,
+        max_dp4=float(np.max(np.abs(p4 - rp4))),
         latch=latch,
         t_vert=time_to_vertical(t[:n], ang),
-        t_vert_ref=time_to_vertical(ref["time"][:n], ra),
+        t_vert_ref=t_vert_ref,
         peak_p3=float(np.max(p3)), peak_p3_ref=float(np.max(rp3)),
         max_dangle=float(np.max(np.abs(ang - ra))),
         max_dp3=float(np.max(np.abs(p3 - rp3))),
@@ -376,6 +427,13 @@ def main():
         print(f"peak cap pressure: {c['peak_p3'] / 1e6:.6f} MPa (reference {c['peak_p3_ref'] / 1e6:.6f} MPa)")
         print(f"max |angle difference|: {c['max_dangle']:.3e} rad ({math.degrees(c['max_dangle']):.3e} deg)")
         print(f"max |cap pressure difference|: {c['max_dp3'] / 1e6:.3e} MPa")
+        print(f"max |rod pressure difference|: {c['max_dp4'] / 1e6:.3e} MPa")
+        print(f"rod-pressure peak after closing: {c['rod_peak'] / 1e6:.6f} MPa (reference "
+              f"{c['rod_peak_ref'] / 1e6:.6f} MPa, diff {(c['rod_peak'] - c['rod_peak_ref']) / 1e6:+.2e} MPa)")
+        print(f"trapped cap pressure, last 20 s: {c['cap_hold'] / 1e6:.6f} MPa (reference "
+              f"{c['cap_hold_ref'] / 1e6:.6f} MPa, diff {(c['cap_hold'] - c['cap_hold_ref']) / 1e6:+.2e} MPa)")
+        print(f"rod pressure, last 20 s: {c['rod_hold'] / 1e6:.6f} MPa (reference "
+              f"{c['rod_hold_ref'] / 1e6:.6f} MPa, diff {(c['rod_hold'] - c['rod_hold_ref']) / 1e6:+.2e} MPa)")
 
 
 if __name__ == "__main__":
