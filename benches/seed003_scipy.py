@@ -198,9 +198,10 @@ class Seed003:
     def force(self, p3, p4, v):
         return p3 * self.a_cap - p4 * self.a_ann - self.d["friction"] * v   # eq. 19
 
-    def drive_rhs(self, t, psi, v, x):
+    def drive_rhs(self, t, psi, p, v, x):
+        """Oil-state rates at oil states psi with their pressures p (eq. 16-22)."""
         d = self.d
-        p1, p2, p3, p4, p5, p6 = (self.pressure(s) for s in psi)
+        p1, p2, p3, p4, p5, p6 = p
         u = self.command
         opening = u * self.close_factor(t) if u > 0.0 else u
         up, un = max(opening, 0.0), max(-opening, 0.0)
@@ -229,12 +230,14 @@ class Seed003:
 
     # --- assembled ODE (reference.rs) -------------------------------------------------------
     def rhs(self, t, y):
+        y = y.tolist()  # Python floats: scalar arithmetic on NumPy scalars is several times slower
         theta, omega = y[0], y[1]
         length, _, _, h = self.cylinder(theta)
         v = h * omega
-        f = self.force(self.pressure(y[4]), self.pressure(y[5]), v)
+        p = [self.pressure(s) for s in y[2:8]]
+        f = self.force(p[2], p[3], v)
         alpha, _ = self.mechanics(theta, omega, f)
-        dpsi = self.drive_rhs(t, y[2:8], v, length - self.l_min)
+        dpsi = self.drive_rhs(t, y[2:8], p, v, length - self.l_min)
         return [omega, alpha, *dpsi]
 
     def outputs(self, y):
@@ -338,8 +341,8 @@ def simulate(rtol=1e-6, method="Radau", stop=300.0, dt=0.01, mech=None, drive=No
             continue
         ys = dense(t_grid[sel])
         # outputs(): the closing state does not enter them, so one Seed003 instance serves
-        for j, idx in enumerate(sel):
-            rows[idx] = sys.outputs(ys[:, j])
+        for idx, yk in zip(sel, ys.T.tolist()):
+            rows[idx] = sys.outputs(yk)
     return t_grid, rows, latch, stats
 
 
