@@ -1,11 +1,15 @@
 //! Every variable table is well formed, and the committed modelDescription files are current.
 
+use crane_fmu::fmi::declare::table_fault;
 use crane_fmu::fmi::xml::model_description;
 use crane_fmu::models::ALL;
 
 #[test]
 fn tables_are_well_formed() {
     for m in ALL {
+        // the structure is checked at compile time for tables made by `variables!`; this also
+        // holds a table written by hand
+        assert_eq!(table_fault(m.variables), None, "{}", m.model_name);
         m.check_table().unwrap();
     }
 }

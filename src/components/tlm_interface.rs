@@ -46,6 +46,16 @@ pub struct TlmLine {
 }
 
 impl TlmLine {
+    /// The coupling of `interface.mode`: 0 = force/velocity ports (no line), 1 = TLM ports
+    /// through a line of impedance `Zc`.
+    pub fn for_mode(mode: i32, impedance: f64) -> Result<Option<TlmLine>, String> {
+        match mode {
+            0 => Ok(None),
+            1 => Ok(Some(TlmLine { impedance })),
+            m => Err(format!("interface.mode = {} is not 0 (force/velocity) or 1 (TLM)", m)),
+        }
+    }
+
     /// Force of the line on the boom eye: `F_m = c_m − Zc·v_m` (the mechanics solves this
     /// together with its equation of motion, implicitly inside its step).
     #[inline]

@@ -3,6 +3,7 @@
 //! tables. It knows nothing about cranes.
 
 pub mod capi;
+pub mod declare;
 pub mod instance;
 pub mod model;
 pub mod units;

@@ -5,7 +5,7 @@
 //! restore its states as plain `f64`s (for `fmi2GetFMUstate` and serialisation). It knows nothing
 //! about C, the state machine or XML.
 
-use super::vars::{Causality, Kind, Start, Var};
+use super::vars::{Start, Var};
 
 /// Values of all variables of one instance, indexed by value reference (= table index).
 #[derive(Clone, Debug, PartialEq)]
@@ -151,42 +151,19 @@ pub struct ModelInfo {
 }
 
 impl ModelInfo {
-    /// The variable table must be well formed: value reference = index, unique names, start
-    /// values where FMI 2.0 requires them, dependencies pointing at inputs.
+    /// The run-time part of the table check: start values inside their ranges, units and
+    /// display units known. The structure (value reference = index, unique names, start
+    /// presence and type, `min <= max`, dependencies on inputs) is checked when the crate
+    /// compiles, by [`variables!`](crate::variables) ([`super::declare::table_fault`]).
     pub fn check_table(&self) -> Result<(), String> {
-        let mut names = std::collections::HashSet::new();
-        for (i, v) in self.variables.iter().enumerate() {
-            if v.vr as usize != i {
-                return Err(format!("{}: variable {} has vr {} at index {}", self.model_name, v.name, v.vr, i));
-            }
-            if !names.insert(v.name) {
-                return Err(format!("{}: duplicate variable name {}", self.model_name, v.name));
-            }
-            let needs_start = matches!(v.causality, Causality::Parameter | Causality::Input);
-            if needs_start == matches!(v.start, Start::None) {
-                return Err(format!("{}: variable {} start value presence is wrong for its causality", self.model_name, v.name));
-            }
-            match (v.kind, v.start) {
-                (_, Start::None) => {}
-                (Kind::Real, Start::Real(x)) => {
-                    v.check_value(x).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
-                }
-                (Kind::Integer, Start::Integer(x)) => {
-                    v.check_value(x as f64).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
-                }
-                (Kind::Boolean, Start::Boolean(_)) | (Kind::String, Start::String(_)) => {}
-                _ => return Err(format!("{}: variable {} start has the wrong type", self.model_name, v.name)),
-            }
-            if let (Some(lo), Some(hi)) = (v.min, v.max) {
-                if !(lo <= hi) {
-                    return Err(format!("{}: variable {} has min {} > max {}", self.model_name, v.name, lo, hi));
-                }
-            }
-            for d in v.depends_on {
-                let ok = self.variables.get(*d as usize).map(|x| x.causality == Causality::Input).unwrap_or(false);
-                if !ok || v.causality != Causality::Output {
-                    return Err(format!("{}: dependency of {} must be an input", self.model_name, v.name));
-                }
+        for v in self.variables {
+            let start = match v.start {
+                Start::Real(x) => Some(x),
+                Start::Integer(x) => Some(x as f64),
+                _ => None,
+            };
+            if let Some(x) = start {
+                v.check_value(x).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
             }
             if !v.unit.is_empty() && super::units::unit(v.unit).is_none() {
                 return Err(format!("{}: unknown unit {} of {}", self.model_name, v.unit, v.name));

@@ -1,9 +1,9 @@
 //! The variable table: the single source of truth of an FMU.
 //!
-//! Each model declares one `static` slice of [`Var`]. The C API (value-reference dispatch and
-//! range checks), the generated `modelDescription.xml`, the HTML documentation and the GUID are
-//! all derived from it. The value reference of a variable equals its index in the table, which
-//! [`ModelInfo::check_table`](super::model::ModelInfo::check_table) enforces.
+//! Each model declares one `static` slice of [`Var`] with [`variables!`](crate::variables). The C
+//! API (value-reference dispatch and range checks), the generated `modelDescription.xml`, the
+//! HTML documentation and the GUID are all derived from it. The value reference of a variable
+//! equals its index in the table, which the macro assigns and checks at compile time.
 
 /// Base type of a scalar variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -17,148 +17,79 @@ use crate::components::orifice::Orifice;
 use crate::components::pump::FixedPump;
 use crate::components::relief_valve::ReliefValve;
 use crate::components::tlm_interface::TlmLine;
+use crate::models::tlm_port;
 use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
 use crate::components::{smooth_ramp_slope, smooth_unit_slope};
 use nalgebra::{SMatrix, SVector};
-
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const VELOCITY: u32 = 1;
-    pub const POSITION: u32 = 2;
-    pub const ANGLE: u32 = 3;
-    pub const COMMAND: u32 = 4;
-    pub const FORCE: u32 = 5;
-    pub const P1: u32 = 6;
-    pub const P2: u32 = 7;
-    pub const P3: u32 = 8;
-    pub const P4: u32 = 9;
-    pub const P5: u32 = 10;
-    pub const P6: u32 = 11;
-    pub const Q_PUMP: u32 = 12;
-    pub const Q_LEAK: u32 = 13;
-    pub const Q_RELIEF: u32 = 14;
-    pub const Q_INLET: u32 = 15;
-    pub const Q_CHECK: u32 = 16;
-    pub const Q_CBV: u32 = 17;
-    pub const Q_OUTLET: u32 = 18;
-    pub const Q_FILTER: u32 = 19;
-    pub const OPENING: u32 = 20;
-    pub const CLOSED: u32 = 21;
-    pub const PUMP_SPEED: u32 = 22;
-    pub const PUMP_DISP: u32 = 23;
-    pub const PUMP_RLK: u32 = 24;
-    pub const PSET: u32 = 25;
-    pub const RRL: u32 = 26;
-    pub const BETA: u32 = 27;
-    pub const RHO: u32 = 28;
-    pub const CD: u32 = 29;
-    pub const A_IN: u32 = 30;
-    pub const A_OUT: u32 = 31;
-    pub const CLOSE_ANGLE: u32 = 32;
-    pub const CLOSE_TIME: u32 = 33;
-    pub const AUTO_CLOSE: u32 = 34;
-    pub const CV_CRACK: u32 = 35;
-    pub const CV_R: u32 = 36;
-    pub const CBV_CRACK: u32 = 37;
-    pub const CBV_RATIO: u32 = 38;
-    pub const CBV_BAND: u32 = 39;
-    pub const CBV_R: u32 = 40;
-    pub const R_FILTER: u32 = 41;
-    pub const V1: u32 = 42;
-    pub const V2: u32 = 43;
-    pub const V5: u32 = 44;
-    pub const V6: u32 = 45;
-    pub const V_CAP: u32 = 46;
-    pub const V_ROD: u32 = 47;
-    pub const D_PIS: u32 = 48;
-    pub const D_ROD: u32 = 49;
-    pub const STROKE: u32 = 50;
-    pub const FRICTION: u32 = 51;
-    pub const P_INIT: u32 = 52;
-    pub const RTOL: u32 = 53;
-    pub const Q_CAP: u32 = 54;
-    pub const OPEN_TIME: u32 = 55;
-    pub const FORCE_RATE: u32 = 56;
-    // TLM interface (src/components/tlm_interface.rs)
-    pub const MODE: u32 = 57;
-    pub const TLM_ZC: u32 = 58;
-    pub const WAVE_IN: u32 = 59;
-    pub const WAVE_OUT: u32 = 60;
-    pub const INTERFACE_VELOCITY: u32 = 61;
-}
 
 const P: &[u32] = &[vr::VELOCITY, vr::WAVE_IN];
 const U: &[u32] = &[vr::COMMAND];
 /// dF/dt follows the chamber flows: piston motion (velocity, volumes) and valve opening.
 const RATE: &[u32] = &[vr::VELOCITY, vr::POSITION, vr::COMMAND, vr::WAVE_IN];
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::VELOCITY, "cylinder.velocity", 0.0, "m/s", "Piston velocity, positive extending; from the mechanics FMU").display("mm/s"),
-    Var::input(vr::POSITION, "cylinder.position", 0.0, "m", "Piston stroke position, 0 = boom horizontal; from the mechanics FMU").display("mm"),
-    Var::input(vr::ANGLE, "boom.angle", 0.0, "rad", "Boom angle; the directional valve closes when it reaches valve.close_angle").display("deg"),
-    Var::input(vr::COMMAND, "valve.command", 1.0, "", "Directional valve command: +1 raise (P-A, B-T open), 0 closed, -1 P-B, A-T").range(-1.0, 1.0).saturating(),
-    Var::output(vr::FORCE, "cylinder.force", "N", "Force of the cylinder on its eyes, positive pushing: p3*A_cap - p4*A_ann - r_f*v (seed 003, eq. 19)").display("kN").depends(P),
-    Var::output(vr::P1, "pump.pressure", "Pa", "Pressure in pipe 1 (pump outlet)").display("MPa"),
-    Var::output(vr::P2, "pipe2.pressure", "Pa", "Pressure in pipe 2 (between directional and check valve; pilot of the counterbalance valve)").display("MPa"),
-    Var::output(vr::P3, "cylinder.cap_pressure", "Pa", "Pressure in pipe 3 and the piston (cap) chamber").display("MPa"),
-    Var::output(vr::P4, "cylinder.rod_pressure", "Pa", "Pressure in pipe 4 and the rod chamber").display("MPa"),
-    Var::output(vr::P5, "pipe5.pressure", "Pa", "Pressure in pipe 5 (between counterbalance and directional valve)").display("MPa"),
-    Var::output(vr::P6, "pipe6.pressure", "Pa", "Pressure in pipe 6 (before the filter)").display("MPa"),
-    Var::output(vr::Q_PUMP, "pump.flow", "m3/s", "Geometric pump flow omega*Dp").display("L/min"),
-    Var::output(vr::Q_LEAK, "pump.leakage_flow", "m3/s", "Pump leakage p1/R_lk").display("L/min"),
-    Var::output(vr::Q_RELIEF, "unloading_valve.flow", "m3/s", "Flow over the unloading valve to tank").display("L/min"),
-    Var::output(vr::Q_INLET, "valve.inlet_flow", "m3/s", "Flow through the directional valve P-A (meter-in)").display("L/min").depends(U),
-    Var::output(vr::Q_CHECK, "check_valve.flow", "m3/s", "Flow through the check valve into pipe 3").display("L/min"),
-    Var::output(vr::Q_CBV, "counterbalance_valve.flow", "m3/s", "Flow from the rod side through the counterbalance valve").display("L/min"),
-    Var::output(vr::Q_OUTLET, "valve.outlet_flow", "m3/s", "Flow through the directional valve B-T (meter-out)").display("L/min").depends(U),
-    Var::output(vr::Q_FILTER, "filter.flow", "m3/s", "Flow through the return filter to tank").display("L/min"),
-    Var::output(vr::OPENING, "valve.opening", "", "Effective directional valve opening (command times closing ramp)").depends(U),
-    Var::bool_output(vr::CLOSED, "valve.closed", "True once the boom reached valve.close_angle and the valve closed"),
-    Var::param(vr::PUMP_SPEED, "pump.speed", 151.843_644_923_506_8, "rad/s", "Pump shaft speed (seed 003, Table 1: 1450 rpm)").display("rpm").positive(),
-    Var::param(vr::PUMP_DISP, "pump.displacement", 1.702_958_8e-5, "m3/rad", "Pump displacement (seed 003, Table 1: 107 ml/rev)").display("ml/rev").positive(),
-    Var::param(vr::PUMP_RLK, "pump.leakage_resistance", 1e12, "Pa.s/m3", "Pump leakage resistance R_lk (assumption)").positive(),
-    Var::param(vr::PSET, "unloading_valve.set_pressure", 2.5e7, "Pa", "Setting of the unloading valve (seed 003, Table 1: 25 MPa)").display("MPa").positive(),
-    Var::param(vr::RRL, "unloading_valve.resistance", 1e8, "Pa.s/m3", "Resistance of the unloading valve above its setting R_rl (assumption)").positive(),
-    Var::param(vr::BETA, "oil.bulk_modulus", 7e8, "Pa", "Bulk modulus of the oil (seed 003, Table 1)").display("MPa").positive(),
-    Var::param(vr::RHO, "oil.density", 870.0, "kg/m3", "Oil density (assumption)").positive(),
-    Var::param(vr::CD, "valve.discharge_coefficient", 0.7, "", "Discharge coefficient of the directional valve orifices (assumption)").positive().max(1.0),
-    Var::param(vr::A_IN, "valve.inlet_area", 1.86e-6, "m2", "Meter-in opening P-A at full command (assumption: sets the 232 s luffing time)").display("mm2").positive(),
-    Var::param(vr::A_OUT, "valve.outlet_area", 8e-6, "m2", "Meter-out opening B-T at full command (assumption)").display("mm2").positive(),
-    Var::param(vr::CLOSE_ANGLE, "valve.close_angle", std::f64::consts::FRAC_PI_2, "rad", "Boom angle at which the directional valve closes (seed 003: vertical)").display("deg"),
-    Var::param(vr::CLOSE_TIME, "valve.close_time", 0.5, "s", "Closing ramp of the directional valve (assumption: the seed closes it 'immediately' but notes the real valve's operation delay; 0.5 s gives the measured cap pressure of about 0 after closing)").positive(),
-    Var::bool_param(vr::AUTO_CLOSE, "valve.auto_close", true, "Close the directional valve when boom.angle reaches valve.close_angle"),
-    Var::param(vr::CV_CRACK, "check_valve.cracking_pressure", 1e5, "Pa", "Cracking pressure of the check valve (assumption)").display("MPa").min(0.0),
-    Var::param(vr::CV_R, "check_valve.resistance", 3e8, "Pa.s/m3", "Resistance of the open check valve (assumption)").positive(),
-    Var::param(vr::CBV_CRACK, "counterbalance_valve.crack_pressure", 3.5e6, "Pa", "Spring setting of the counterbalance valve (assumption: about 1.7 x the 2 MPa holding pressure)").display("MPa").positive(),
-    Var::param(vr::CBV_RATIO, "counterbalance_valve.pilot_ratio", 5.0, "", "Pilot area ratio of the counterbalance valve, piloted from pipe 2 (the supply line upstream of the check valve; assumption: the seed gives no pilot line or ratio)").min(0.0),
-    Var::param(vr::CBV_BAND, "counterbalance_valve.opening_band", 1e6, "Pa", "Pressure rise from closed to fully open (assumption)").display("MPa").positive(),
-    Var::param(vr::CBV_R, "counterbalance_valve.resistance", 2.4e9, "Pa.s/m3", "Resistance of the open counterbalance valve (assumption: 0.3 MPa at 7.5 L/min)").positive(),
-    Var::param(vr::R_FILTER, "filter.resistance", 2e8, "Pa.s/m3", "Return filter resistance (assumption: 0.1 MPa at 30 L/min)").positive(),
-    Var::param(vr::V1, "pipe1.volume", 2e-3, "m3", "Volume of pipe 1 (assumption)").display("L").positive(),
-    Var::param(vr::V2, "pipe2.volume", 1e-3, "m3", "Volume of pipe 2 (assumption)").display("L").positive(),
-    Var::param(vr::V5, "pipe5.volume", 1e-3, "m3", "Volume of pipe 5 (assumption)").display("L").positive(),
-    Var::param(vr::V6, "pipe6.volume", 1e-3, "m3", "Volume of pipe 6 (assumption)").display("L").positive(),
-    Var::param(vr::V_CAP, "cylinder.cap_dead_volume", 0.5e-3, "m3", "Cap-side dead volume incl. pipe 3 (assumption)").display("L").positive(),
-    Var::param(vr::V_ROD, "cylinder.rod_dead_volume", 0.5e-3, "m3", "Rod-side dead volume incl. pipe 4 at full stroke (assumption)").display("L").positive(),
-    Var::param(vr::D_PIS, "cylinder.piston_diameter", 0.18, "m", "Piston diameter (seed 003, Table 1)").display("mm").positive(),
-    Var::param(vr::D_ROD, "cylinder.rod_diameter", 0.125, "m", "Rod diameter (seed 003, Table 1)").display("mm").positive(),
-    Var::param(vr::STROKE, "cylinder.stroke", 2.25, "m", "Usable stroke: set it to the mechanics FMU's calculated cylinder.stroke (the masters and the SSP parameter sets copy it by name; 2.25 m with seed 003's Table 1)").positive(),
-    Var::param(vr::FRICTION, "cylinder.friction", 1.5e5, "N.s/m", "Viscous piston friction r_f (seed 003, eq. 19; assumption: calibrated to the measured 30 s settling after closure)").min(0.0),
-    Var::param(vr::P_INIT, "initial_pressure", 0.0, "Pa", "Initial gauge pressure of all pipes and chambers").display("MPa").range(-1e5, 1e8),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::output(vr::Q_CAP, "cylinder.cap_flow", "m3/s", "Flow into the cap chamber (= check valve flow)").display("L/min"),
-    Var::param(vr::OPEN_TIME, "valve.open_time", 2.0, "s", "Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)").min(0.0),
-    Var::output(vr::FORCE_RATE, "cylinder.force_rate", "N/s", "dF/dt with the inputs held: A_cap*p3' - A_ann*p4' (mode 0), Zc/(Zc + r_f) times that (mode 1); its directional derivative by cylinder.velocity is minus the hydraulic stiffness").depends(RATE),
-    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.velocity; tlm.wave_to_drive is ignored), 1 = TLM delay line (input tlm.wave_to_drive, piston velocity from the line; cylinder.velocity is ignored)").range(0.0, 1.0),
-    Var::param(vr::TLM_ZC, "tlm.impedance", 3e6, "N.s/m", "Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the mechanics'").positive(),
-    Var::input(vr::WAVE_IN, "tlm.wave_to_drive", 0.0, "N", "TLM wave c_d = F_m - Zc*v_m sent by the mechanics, delayed by the master (used in interface.mode = 1)").display("kN"),
-    Var::output(vr::WAVE_OUT, "tlm.wave_to_mechanics", "N", "TLM wave a = F_d + Zc*v_d sent towards the mechanics (v_d: interface.velocity)").display("kN").depends(P),
-    Var::output(vr::INTERFACE_VELOCITY, "interface.velocity", "m/s", "Piston velocity the drive actually uses: cylinder.velocity (mode 0) or (A_cap*p3 - A_ann*p4 - tlm.wave_to_drive)/(Zc + r_f) (mode 1)").display("mm/s").depends(P),
-];
+crate::variables! {
+    TIME: time(),
+    VELOCITY: input("cylinder.velocity", 0.0, "m/s", "Piston velocity, positive extending; from the mechanics FMU").display("mm/s"),
+    POSITION: input("cylinder.position", 0.0, "m", "Piston stroke position, 0 = boom horizontal; from the mechanics FMU").display("mm"),
+    ANGLE: input("boom.angle", 0.0, "rad", "Boom angle; the directional valve closes when it reaches valve.close_angle").display("deg"),
+    COMMAND: input("valve.command", 1.0, "", "Directional valve command: +1 raise (P-A, B-T open), 0 closed, -1 P-B, A-T").range(-1.0, 1.0).saturating(),
+    FORCE: output("cylinder.force", "N", "Force of the cylinder on its eyes, positive pushing: p3*A_cap - p4*A_ann - r_f*v (seed 003, eq. 19)").display("kN").depends(P),
+    P1: output("pump.pressure", "Pa", "Pressure in pipe 1 (pump outlet)").display("MPa"),
+    P2: output("pipe2.pressure", "Pa", "Pressure in pipe 2 (between directional and check valve; pilot of the counterbalance valve)").display("MPa"),
+    P3: output("cylinder.cap_pressure", "Pa", "Pressure in pipe 3 and the piston (cap) chamber").display("MPa"),
+    P4: output("cylinder.rod_pressure", "Pa", "Pressure in pipe 4 and the rod chamber").display("MPa"),
+    P5: output("pipe5.pressure", "Pa", "Pressure in pipe 5 (between counterbalance and directional valve)").display("MPa"),
+    P6: output("pipe6.pressure", "Pa", "Pressure in pipe 6 (before the filter)").display("MPa"),
+    Q_PUMP: output("pump.flow", "m3/s", "Geometric pump flow omega*Dp").display("L/min"),
+    Q_LEAK: output("pump.leakage_flow", "m3/s", "Pump leakage p1/R_lk").display("L/min"),
+    Q_RELIEF: output("unloading_valve.flow", "m3/s", "Flow over the unloading valve to tank").display("L/min"),
+    Q_INLET: output("valve.inlet_flow", "m3/s", "Flow through the directional valve P-A (meter-in)").display("L/min").depends(U),
+    Q_CHECK: output("check_valve.flow", "m3/s", "Flow through the check valve into pipe 3").display("L/min"),
+    Q_CBV: output("counterbalance_valve.flow", "m3/s", "Flow from the rod side through the counterbalance valve").display("L/min"),
+    Q_OUTLET: output("valve.outlet_flow", "m3/s", "Flow through the directional valve B-T (meter-out)").display("L/min").depends(U),
+    Q_FILTER: output("filter.flow", "m3/s", "Flow through the return filter to tank").display("L/min"),
+    OPENING: output("valve.opening", "", "Effective directional valve opening (command times closing ramp)").depends(U),
+    CLOSED: bool_output("valve.closed", "True once the boom reached valve.close_angle and the valve closed"),
+    PUMP_SPEED: param("pump.speed", 151.843_644_923_506_8, "rad/s", "Pump shaft speed (seed 003, Table 1: 1450 rpm)").display("rpm").positive(),
+    PUMP_DISP: param("pump.displacement", 1.702_958_8e-5, "m3/rad", "Pump displacement (seed 003, Table 1: 107 ml/rev)").display("ml/rev").positive(),
+    PUMP_RLK: param("pump.leakage_resistance", 1e12, "Pa.s/m3", "Pump leakage resistance R_lk (assumption)").positive(),
+    PSET: param("unloading_valve.set_pressure", 2.5e7, "Pa", "Setting of the unloading valve (seed 003, Table 1: 25 MPa)").display("MPa").positive(),
+    RRL: param("unloading_valve.resistance", 1e8, "Pa.s/m3", "Resistance of the unloading valve above its setting R_rl (assumption)").positive(),
+    BETA: param("oil.bulk_modulus", 7e8, "Pa", "Bulk modulus of the oil (seed 003, Table 1)").display("MPa").positive(),
+    RHO: param("oil.density", 870.0, "kg/m3", "Oil density (assumption)").positive(),
+    CD: param("valve.discharge_coefficient", 0.7, "", "Discharge coefficient of the directional valve orifices (assumption)").positive().max(1.0),
+    A_IN: param("valve.inlet_area", 1.86e-6, "m2", "Meter-in opening P-A at full command (assumption: sets the 232 s luffing time)").display("mm2").positive(),
+    A_OUT: param("valve.outlet_area", 8e-6, "m2", "Meter-out opening B-T at full command (assumption)").display("mm2").positive(),
+    CLOSE_ANGLE: param("valve.close_angle", std::f64::consts::FRAC_PI_2, "rad", "Boom angle at which the directional valve closes (seed 003: vertical)").display("deg"),
+    CLOSE_TIME: param("valve.close_time", 0.5, "s", "Closing ramp of the directional valve (assumption: the seed closes it 'immediately' but notes the real valve's operation delay; 0.5 s gives the measured cap pressure of about 0 after closing)").positive(),
+    AUTO_CLOSE: bool_param("valve.auto_close", true, "Close the directional valve when boom.angle reaches valve.close_angle"),
+    CV_CRACK: param("check_valve.cracking_pressure", 1e5, "Pa", "Cracking pressure of the check valve (assumption)").display("MPa").min(0.0),
+    CV_R: param("check_valve.resistance", 3e8, "Pa.s/m3", "Resistance of the open check valve (assumption)").positive(),
+    CBV_CRACK: param("counterbalance_valve.crack_pressure", 3.5e6, "Pa", "Spring setting of the counterbalance valve (assumption: about 1.7 x the 2 MPa holding pressure)").display("MPa").positive(),
+    CBV_RATIO: param("counterbalance_valve.pilot_ratio", 5.0, "", "Pilot area ratio of the counterbalance valve, piloted from pipe 2 (the supply line upstream of the check valve; assumption: the seed gives no pilot line or ratio)").min(0.0),
+    CBV_BAND: param("counterbalance_valve.opening_band", 1e6, "Pa", "Pressure rise from closed to fully open (assumption)").display("MPa").positive(),
+    CBV_R: param("counterbalance_valve.resistance", 2.4e9, "Pa.s/m3", "Resistance of the open counterbalance valve (assumption: 0.3 MPa at 7.5 L/min)").positive(),
+    R_FILTER: param("filter.resistance", 2e8, "Pa.s/m3", "Return filter resistance (assumption: 0.1 MPa at 30 L/min)").positive(),
+    V1: param("pipe1.volume", 2e-3, "m3", "Volume of pipe 1 (assumption)").display("L").positive(),
+    V2: param("pipe2.volume", 1e-3, "m3", "Volume of pipe 2 (assumption)").display("L").positive(),
+    V5: param("pipe5.volume", 1e-3, "m3", "Volume of pipe 5 (assumption)").display("L").positive(),
+    V6: param("pipe6.volume", 1e-3, "m3", "Volume of pipe 6 (assumption)").display("L").positive(),
+    V_CAP: param("cylinder.cap_dead_volume", 0.5e-3, "m3", "Cap-side dead volume incl. pipe 3 (assumption)").display("L").positive(),
+    V_ROD: param("cylinder.rod_dead_volume", 0.5e-3, "m3", "Rod-side dead volume incl. pipe 4 at full stroke (assumption)").display("L").positive(),
+    D_PIS: param("cylinder.piston_diameter", 0.18, "m", "Piston diameter (seed 003, Table 1)").display("mm").positive(),
+    D_ROD: param("cylinder.rod_diameter", 0.125, "m", "Rod diameter (seed 003, Table 1)").display("mm").positive(),
+    STROKE: param("cylinder.stroke", 2.25, "m", "Usable stroke: set it to the mechanics FMU's calculated cylinder.stroke (the masters and the SSP parameter sets copy it by name; 2.25 m with seed 003's Table 1)").positive(),
+    FRICTION: param("cylinder.friction", 1.5e5, "N.s/m", "Viscous piston friction r_f (seed 003, eq. 19; assumption: calibrated to the measured 30 s settling after closure)").min(0.0),
+    P_INIT: param("initial_pressure", 0.0, "Pa", "Initial gauge pressure of all pipes and chambers").display("MPa").range(-1e5, 1e8),
+    RTOL: param("solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    Q_CAP: output("cylinder.cap_flow", "m3/s", "Flow into the cap chamber (= check valve flow)").display("L/min"),
+    OPEN_TIME: param("valve.open_time", 2.0, "s", "Opening ramp of the directional valve at the start of the run (assumption: operator / proportional valve; the measured pressures show no start-up spike)").min(0.0),
+    FORCE_RATE: output("cylinder.force_rate", "N/s", "dF/dt with the inputs held: A_cap*p3' - A_ann*p4' (mode 0), Zc/(Zc + r_f) times that (mode 1); its directional derivative by cylinder.velocity is minus the hydraulic stiffness").depends(RATE),
+    // TLM interface (src/components/tlm_interface.rs)
+    [MODE, TLM_ZC, WAVE_IN, WAVE_OUT, INTERFACE_VELOCITY]: tlm_port::drive(P),
+}
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "AugerLuffingDrive",
@@ -262,11 +193,7 @@ impl AugerDrive {
         let orifice = Orifice { discharge_coefficient: v.real(vr::CD), density: v.real(vr::RHO), laminar_pressure: 1e4 };
         let rtol = v.real(vr::RTOL);
         let p0 = v.real(vr::P_INIT);
-        let tlm = match v.integer(vr::MODE) {
-            0 => None,
-            1 => Some(TlmLine { impedance: v.real(vr::TLM_ZC) }),
-            m => return Err(format!("interface.mode = {} is not 0 (force/velocity) or 1 (TLM)", m)),
-        };
+        let tlm = TlmLine::for_mode(v.integer(vr::MODE), v.real(vr::TLM_ZC))?;
         Ok(AugerDrive {
             pump: FixedPump { displacement: v.real(vr::PUMP_DISP), speed: v.real(vr::PUMP_SPEED), leakage_resistance: v.real(vr::PUMP_RLK) },
             unloading: ReliefValve { set_pressure: v.real(vr::PSET), resistance: v.real(vr::RRL) },

@@ -9,97 +9,51 @@
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_boom::{CylinderKinematics, LuffingGeometry, RigidBoom};
 use crate::components::tlm_interface::TlmLine;
+use crate::models::tlm_port;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::{LastEval, Rosenbrock23, Tolerances};
 use nalgebra::{SMatrix, SVector, Vector2};
 
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const FORCE: u32 = 1;
-    pub const VELOCITY: u32 = 2;
-    pub const POSITION: u32 = 3;
-    pub const LENGTH: u32 = 4;
-    pub const ANGLE: u32 = 5;
-    pub const ANGULAR_VELOCITY: u32 = 6;
-    pub const LEVER_ARM: u32 = 7;
-    pub const JOINT_A_X: u32 = 8;
-    pub const JOINT_A_Y: u32 = 9;
-    pub const JOINT_A: u32 = 10;
-    pub const JOINT_C_X: u32 = 11;
-    pub const JOINT_C_Y: u32 = 12;
-    pub const JOINT_C: u32 = 13;
-    pub const GRAVITY_MOMENT: u32 = 14;
-    pub const STOP_MOMENT: u32 = 15;
-    pub const R1: u32 = 16;
-    pub const R3: u32 = 17;
-    pub const R4: u32 = 18;
-    pub const R2: u32 = 19;
-    pub const MASS: u32 = 20;
-    pub const INERTIA: u32 = 21;
-    pub const CG_X: u32 = 22;
-    pub const CG_Y: u32 = 23;
-    pub const GRAVITY: u32 = 24;
-    pub const STROKE: u32 = 25;
-    pub const STOP_K: u32 = 26;
-    pub const STOP_D: u32 = 27;
-    pub const REST_K: u32 = 28;
-    pub const REST_D: u32 = 29;
-    pub const ANGLE0: u32 = 30;
-    pub const RTOL: u32 = 31;
-    pub const ANGULAR_ACCELERATION: u32 = 32;
-    // TLM interface (src/components/tlm_interface.rs)
-    pub const MODE: u32 = 33;
-    pub const TLM_ZC: u32 = 34;
-    pub const WAVE_IN: u32 = 35;
-    pub const WAVE_OUT: u32 = 36;
-    pub const INTERFACE_FORCE: u32 = 37;
-    pub const STROKE_MARGIN: u32 = 38;
-}
-
 const F: &[u32] = &[vr::FORCE, vr::WAVE_IN];
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::FORCE, "cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
-    Var::output(vr::VELOCITY, "cylinder.velocity", "m/s", "Piston velocity = rate of the pin-to-pin length C-P, positive extending").display("mm/s"),
-    Var::output(vr::POSITION, "cylinder.position", "m", "Piston stroke position, 0 with the boom horizontal").display("mm"),
-    Var::output(vr::LENGTH, "cylinder.length", "m", "Cylinder pin-to-pin length C-P"),
-    Var::output(vr::ANGLE, "boom.angle", "rad", "Boom angle above horizontal (luffing angle)").display("deg"),
-    Var::output(vr::ANGULAR_VELOCITY, "boom.angular_velocity", "rad/s", "Boom angular velocity").display("deg/s"),
-    Var::output(vr::LEVER_ARM, "cylinder.lever_arm", "m", "Moment arm h of the cylinder force about joint A (h = dl/dtheta)"),
-    Var::output(vr::JOINT_A_X, "jointA.force_x", "N", "Force of joint A on the boom, horizontal component").display("kN").depends(F),
-    Var::output(vr::JOINT_A_Y, "jointA.force_y", "N", "Force of joint A on the boom, vertical component").display("kN").depends(F),
-    Var::output(vr::JOINT_A, "jointA.force", "N", "Magnitude of the constraint force of joint A").display("kN").depends(F),
-    Var::output(vr::JOINT_C_X, "jointC.force_x", "N", "Force of joint C on the cylinder, horizontal component").display("kN").depends(F),
-    Var::output(vr::JOINT_C_Y, "jointC.force_y", "N", "Force of joint C on the cylinder, vertical component").display("kN").depends(F),
-    Var::output(vr::JOINT_C, "jointC.force", "N", "Magnitude of the constraint force of joint C").display("kN").depends(F),
-    Var::output(vr::GRAVITY_MOMENT, "boom.gravity_moment", "N.m", "Moment of the boom weight about A (positive raising)").display("kN.m"),
-    Var::output(vr::STOP_MOMENT, "boom.stop_moment", "N.m", "Moment of the transport rest and the cylinder end stop about A").display("kN.m"),
-    Var::param(vr::R1, "geometry.r1", 1.05, "m", "Distance B-C (seed 003, Table 1; B lies under A)").positive(),
-    Var::param(vr::R3, "geometry.r3", 3.7, "m", "Distance A-P (seed 003, Table 1)").positive(),
-    Var::param(vr::R4, "geometry.r4", 1.4, "m", "Distance A-B (seed 003, Table 1)").positive(),
-    Var::calculated(vr::R2, "geometry.r2", "m", "Distance C-P with the boom horizontal (seed 003, Table 1: 2.997 m)"),
-    Var::param(vr::MASS, "boom.mass", 9.5e3, "kg", "Boom mass M_L (seed 003, Table 1)").positive(),
-    Var::param(vr::INERTIA, "boom.inertia", 2.74e4, "kg.m2", "Boom moment of inertia J_L about its centre of gravity (seed 003, Table 1)").positive(),
-    Var::param(vr::CG_X, "boom.cg_x", 5.8, "m", "Centre of gravity along A-P (assumption: calibrated to the 12.3 MPa peak cap pressure)").positive(),
-    Var::param(vr::CG_Y, "boom.cg_y", 0.196, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing, with the mass-conserving cavitation of the drive)"),
-    Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
-    Var::calculated(vr::STROKE, "cylinder.stroke", "m", "Usable stroke from the horizontal boom to the end stop: the stroke to the vertical boom from r1, r3, r4 plus cylinder.stroke_margin (2.25 m with Table 1); the drive's cylinder.stroke takes this value"),
-    Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stop at full stroke").positive(),
-    Var::param(vr::STOP_D, "cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stop").min(0.0),
-    Var::param(vr::REST_K, "rest.stiffness", 1e10, "N.m/rad", "Angular stiffness of the transport rest under the horizontal boom").positive(),
-    Var::param(vr::REST_D, "rest.damping", 6e7, "N.m.s/rad", "Angular damping of the transport rest").min(0.0),
-    Var::param(vr::ANGLE0, "boom.initial_angle", 0.0, "rad", "Boom angle at the start (0 = resting on the transport rest, solved for static equilibrium)").display("deg").range(0.0, 1.7),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Boom angular acceleration").depends(F),
-    Var::int_param(vr::MODE, "interface.mode", 0, "Coupling ports: 0 = force/velocity (input cylinder.force; tlm.wave_to_mechanics is ignored), 1 = TLM delay line (input tlm.wave_to_mechanics, force = wave - Zc*velocity; cylinder.force is ignored)").range(0.0, 1.0),
-    Var::param(vr::TLM_ZC, "tlm.impedance", 3e6, "N.s/m", "Characteristic impedance Zc of the TLM line (interface.mode = 1); must equal the drive's").positive(),
-    Var::input(vr::WAVE_IN, "tlm.wave_to_mechanics", 0.0, "N", "TLM wave c_m = F_d + Zc*v_d sent by the drive, delayed by the master (used in interface.mode = 1)").display("kN"),
-    Var::output(vr::WAVE_OUT, "tlm.wave_to_drive", "N", "TLM wave b = F_m - Zc*v_m sent towards the drive (F_m: interface.force)").display("kN").depends(F),
-    Var::output(vr::INTERFACE_FORCE, "interface.force", "N", "Cylinder force the boom is actually driven with: cylinder.force (mode 0) or tlm.wave_to_mechanics - Zc*cylinder.velocity (mode 1)").display("kN").depends(F),
-    Var::param(vr::STROKE_MARGIN, "cylinder.stroke_margin", STROKE_MARGIN_TABLE1, "m", "Stroke beyond the vertical boom before the end stop (assumption: 2.25 m usable stroke with Table 1, whose stroke to vertical is 2.210 m)").display("mm").range(0.0, 0.5),
-];
+crate::variables! {
+    TIME: time(),
+    FORCE: input("cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
+    VELOCITY: output("cylinder.velocity", "m/s", "Piston velocity = rate of the pin-to-pin length C-P, positive extending").display("mm/s"),
+    POSITION: output("cylinder.position", "m", "Piston stroke position, 0 with the boom horizontal").display("mm"),
+    LENGTH: output("cylinder.length", "m", "Cylinder pin-to-pin length C-P"),
+    ANGLE: output("boom.angle", "rad", "Boom angle above horizontal (luffing angle)").display("deg"),
+    ANGULAR_VELOCITY: output("boom.angular_velocity", "rad/s", "Boom angular velocity").display("deg/s"),
+    LEVER_ARM: output("cylinder.lever_arm", "m", "Moment arm h of the cylinder force about joint A (h = dl/dtheta)"),
+    JOINT_A_X: output("jointA.force_x", "N", "Force of joint A on the boom, horizontal component").display("kN").depends(F),
+    JOINT_A_Y: output("jointA.force_y", "N", "Force of joint A on the boom, vertical component").display("kN").depends(F),
+    JOINT_A: output("jointA.force", "N", "Magnitude of the constraint force of joint A").display("kN").depends(F),
+    JOINT_C_X: output("jointC.force_x", "N", "Force of joint C on the cylinder, horizontal component").display("kN").depends(F),
+    JOINT_C_Y: output("jointC.force_y", "N", "Force of joint C on the cylinder, vertical component").display("kN").depends(F),
+    JOINT_C: output("jointC.force", "N", "Magnitude of the constraint force of joint C").display("kN").depends(F),
+    GRAVITY_MOMENT: output("boom.gravity_moment", "N.m", "Moment of the boom weight about A (positive raising)").display("kN.m"),
+    STOP_MOMENT: output("boom.stop_moment", "N.m", "Moment of the transport rest and the cylinder end stop about A").display("kN.m"),
+    R1: param("geometry.r1", 1.05, "m", "Distance B-C (seed 003, Table 1; B lies under A)").positive(),
+    R3: param("geometry.r3", 3.7, "m", "Distance A-P (seed 003, Table 1)").positive(),
+    R4: param("geometry.r4", 1.4, "m", "Distance A-B (seed 003, Table 1)").positive(),
+    R2: calculated("geometry.r2", "m", "Distance C-P with the boom horizontal (seed 003, Table 1: 2.997 m)"),
+    MASS: param("boom.mass", 9.5e3, "kg", "Boom mass M_L (seed 003, Table 1)").positive(),
+    INERTIA: param("boom.inertia", 2.74e4, "kg.m2", "Boom moment of inertia J_L about its centre of gravity (seed 003, Table 1)").positive(),
+    CG_X: param("boom.cg_x", 5.8, "m", "Centre of gravity along A-P (assumption: calibrated to the 12.3 MPa peak cap pressure)").positive(),
+    CG_Y: param("boom.cg_y", 0.196, "m", "Centre of gravity normal to A-P, upper side (assumption: calibrated so that the rod pressure settles at the measured 2 MPa after closing, with the mass-conserving cavitation of the drive)"),
+    GRAVITY: param("gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    STROKE: calculated("cylinder.stroke", "m", "Usable stroke from the horizontal boom to the end stop: the stroke to the vertical boom from r1, r3, r4 plus cylinder.stroke_margin (2.25 m with Table 1); the drive's cylinder.stroke takes this value"),
+    STOP_K: param("cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stop at full stroke").positive(),
+    STOP_D: param("cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stop").min(0.0),
+    REST_K: param("rest.stiffness", 1e10, "N.m/rad", "Angular stiffness of the transport rest under the horizontal boom").positive(),
+    REST_D: param("rest.damping", 6e7, "N.m.s/rad", "Angular damping of the transport rest").min(0.0),
+    ANGLE0: param("boom.initial_angle", 0.0, "rad", "Boom angle at the start (0 = resting on the transport rest, solved for static equilibrium)").display("deg").range(0.0, 1.7),
+    RTOL: param("solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    ANGULAR_ACCELERATION: output("boom.angular_acceleration", "rad/s2", "Boom angular acceleration").depends(F),
+    // TLM interface (src/components/tlm_interface.rs)
+    [MODE, TLM_ZC, WAVE_IN, WAVE_OUT, INTERFACE_FORCE]: tlm_port::mechanics(F),
+    STROKE_MARGIN: param("cylinder.stroke_margin", STROKE_MARGIN_TABLE1, "m", "Stroke beyond the vertical boom before the end stop (assumption: 2.25 m usable stroke with Table 1, whose stroke to vertical is 2.210 m)").display("mm").range(0.0, 0.5),
+}
 
 /// Margin that gives the 2.25 m stroke with the Table 1 geometry: 2.25 m − (l(90°) − l(0)).
 const STROKE_MARGIN_TABLE1: f64 = 0.040_115_426_816_207_39;
@@ -168,11 +122,7 @@ impl AugerMechanics {
         if geo.cylinder(theta0).length > l_max {
             return Err(format!("boom.initial_angle = {} rad is beyond the cylinder's full stroke", theta0));
         }
-        let tlm = match v.integer(vr::MODE) {
-            0 => None,
-            1 => Some(TlmLine { impedance: v.real(vr::TLM_ZC) }),
-            m => return Err(format!("interface.mode = {} is not 0 (force/velocity) or 1 (TLM)", m)),
-        };
+        let tlm = TlmLine::for_mode(v.integer(vr::MODE), v.real(vr::TLM_ZC))?;
         Ok(AugerMechanics {
             geo,
             boom,

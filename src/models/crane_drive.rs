@@ -20,111 +20,61 @@ use crate::components::servo_valve::ZeroLappedValve;
 use crate::components::spool_actuator::SpoolActuator;
 use crate::components::volume::Volume;
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
 use nalgebra::SVector;
-
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const VELOCITY: u32 = 1;
-    pub const POSITION: u32 = 2;
-    pub const ANGLE: u32 = 3;
-    pub const DESIRED: u32 = 4;
-    pub const COMMAND: u32 = 5;
-    pub const FORCE: u32 = 6;
-    pub const PA: u32 = 7;
-    pub const PB: u32 = 8;
-    pub const QA: u32 = 9;
-    pub const QB: u32 = 10;
-    pub const QR1: u32 = 11;
-    pub const QR2: u32 = 12;
-    pub const XV: u32 = 13;
-    pub const UV: u32 = 14;
-    pub const VY: u32 = 15;
-    pub const ERROR: u32 = 16;
-    pub const Q_SUPPLY: u32 = 17;
-    pub const ENERGY: u32 = 18;
-    pub const PS: u32 = 19;
-    pub const PT: u32 = 20;
-    pub const Q_NOM: u32 = 21;
-    pub const DP_NOM: u32 = 22;
-    pub const XV_MAX: u32 = 23;
-    pub const P_LAM: u32 = 24;
-    pub const W_V: u32 = 25;
-    pub const Z_V: u32 = 26;
-    pub const ENABLED: u32 = 27;
-    pub const KP: u32 = 28;
-    pub const TP: u32 = 29;
-    pub const PR1: u32 = 30;
-    pub const PR2: u32 = 31;
-    pub const R_RELIEF: u32 = 32;
-    pub const BETA: u32 = 33;
-    pub const D_PIS: u32 = 34;
-    pub const D_ROD: u32 = 35;
-    pub const STROKE: u32 = 36;
-    pub const VA0: u32 = 37;
-    pub const VB0: u32 = 38;
-    pub const DAMPING: u32 = 39;
-    pub const F0: u32 = 40;
-    pub const PB0: u32 = 41;
-    pub const RTOL: u32 = 42;
-    pub const BV: u32 = 43;
-    pub const LEAK: u32 = 44;
-    pub const Q_LEAK: u32 = 45;
-}
 
 const V: &[u32] = &[vr::VELOCITY];
 const X: &[u32] = &[vr::POSITION];
 const CTRL: &[u32] = &[vr::ANGLE, vr::DESIRED, vr::COMMAND];
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::VELOCITY, "cylinder.velocity", 0.0, "m/s", "Piston velocity, positive extending; from the mechanics FMU").display("mm/s"),
-    Var::input(vr::POSITION, "cylinder.position", 0.457, "m", "Piston stroke position (0 = retracted); sets the chamber volumes; from the mechanics FMU").display("mm"),
-    Var::input(vr::ANGLE, "boom.angle", 0.174_532_925_199_432_95, "rad", "Measured boom angle (feedback of the PI controller); from the mechanics FMU").display("deg"),
-    Var::input(vr::DESIRED, "boom.desired_angle", 0.174_532_925_199_432_95, "rad", "Desired boom angle w(t) of the PI controller (seed 000, eq. 21); used when controller.enabled").display("deg"),
-    Var::input(vr::COMMAND, "valve.command", 0.0, "", "External spool command, normalised: +1 = full opening P-a, b-T (raising), -1 = P-b, a-T; used only when controller.enabled = false (third-party controller)").range(-1.0, 1.0).saturating(),
-    Var::output(vr::FORCE, "cylinder.force", "N", "Cylinder force Fk = pa*Aa - pb*Ab - c*v, positive pushing (seed 000, eq. 27)").display("kN").depends(V),
-    Var::output(vr::PA, "cylinder.pressure_a", "Pa", "Pressure in chamber a (piston side) and its line").display("MPa"),
-    Var::output(vr::PB, "cylinder.pressure_b", "Pa", "Pressure in chamber b (rod side) and its line").display("MPa"),
-    Var::output(vr::QA, "valve.flow_a", "m3/s", "Valve flow Qa into chamber a (seed 000, eq. 19)").display("L/min"),
-    Var::output(vr::QB, "valve.flow_b", "m3/s", "Valve flow Qb out of chamber b (seed 000, eq. 20)").display("L/min"),
-    Var::output(vr::QR1, "relief_valve_1.flow", "m3/s", "Flow Qr1 of cross-port relief valve s1 from line a into line b (opens when pa - pb exceeds its setting)").display("L/min"),
-    Var::output(vr::QR2, "relief_valve_2.flow", "m3/s", "Flow Qr2 of cross-port relief valve s2 from line b into line a (opens when pb - pa exceeds its setting)").display("L/min"),
-    Var::output(vr::XV, "valve.spool_position", "m", "Spool position xv (positive: P-a, b-T open)").display("mm"),
-    Var::output(vr::UV, "valve.spool_velocity", "m/s", "Spool velocity uv (seed 000, eq. 23)").display("mm/s"),
-    Var::output(vr::VY, "controller.command", "m", "Spool command vy after the stroke limit (PI output, eq. 21-22, or the external command)").display("mm").depends(CTRL),
-    Var::output(vr::ERROR, "controller.error", "rad", "Angle error xd = w - theta").display("deg").depends(CTRL),
-    Var::output(vr::Q_SUPPLY, "supply.flow", "m3/s", "Flow drawn from the constant-pressure supply").display("L/min"),
-    Var::output(vr::ENERGY, "oil.energy", "J", "Energy stored in the compressed oil of both chambers, V*E*(exp(p/E) - 1 - p/E) each (exact for the chamber law with constant E)").display("kJ").depends(X),
-    Var::param(vr::PS, "supply.pressure", 25e6, "Pa", "Constant supply pressure ps (assumption; seed-models.md 1)").display("MPa").positive(),
-    Var::param(vr::PT, "tank.pressure", 0.0, "Pa", "Tank pressure pT (gauge)").display("MPa").range(0.0, 1e6),
-    Var::param(vr::Q_NOM, "valve.nominal_flow", 1.795e-3, "m3/s", "Flow of one metering edge at full opening and valve.nominal_pressure_drop; Bv = Q_N/(xv_max*sqrt(dp_N)) = 1.919e-4 m2/(s*sqrt(Pa)) (assumption, seed 002's valve)").display("L/min").positive(),
-    Var::param(vr::DP_NOM, "valve.nominal_pressure_drop", 3.5e6, "Pa", "Pressure drop per metering edge at which valve.nominal_flow is rated").display("MPa").positive(),
-    Var::param(vr::XV_MAX, "valve.max_opening", 5e-3, "m", "Spool stroke xv_max (assumption)").display("mm").positive(),
-    Var::param(vr::P_LAM, "valve.laminar_pressure", 1e5, "Pa", "Pressure drop below which the valve flow is regularised to laminar (numerical assumption)").display("MPa").positive(),
-    Var::param(vr::W_V, "valve.natural_frequency", 125.7, "rad/s", "Natural frequency of the spool dynamics sqrt(cv/mv) (assumption: mv = 0.1 kg, cv = 1.58 kN/m)").positive(),
-    Var::param(vr::Z_V, "valve.damping_ratio", 0.7, "", "Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)").positive(),
-    Var::bool_param(vr::ENABLED, "controller.enabled", true, "true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)"),
-    Var::tunable(vr::KP, "controller.gain", 0.15, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.15 m/rad: gain margin about 2 (6 dB) on the lightly damped 1.06 Hz hydraulic-boom mode at 55-60 deg with the default leakage and boom damping (docs/seed000.md)").min(0.0).max(100.0),
-    Var::tunable(vr::TP, "controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive().min(1e-3),
-    Var::param(vr::PR1, "relief_valve_1.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)").display("MPa").positive(),
-    Var::param(vr::PR2, "relief_valve_2.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa").display("MPa").positive(),
-    Var::param(vr::R_RELIEF, "relief_valve.resistance", 5.4e8, "Pa.s/m3", "Pressure rise per flow above the setting of s1 and s2 (1/Kr, Kr = 1.85e-9 m3/(s*Pa) from seed 002)").positive(),
-    Var::param(vr::BETA, "oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus E of oil and hoses (assumption, seed 002)").display("MPa").positive(),
-    Var::param(vr::D_PIS, "cylinder.piston_diameter", 0.32, "m", "Bore (assumption: Aa = 0.0804 m2)").display("mm").positive(),
-    Var::param(vr::D_ROD, "cylinder.rod_diameter", 0.22, "m", "Rod diameter (Ab = 0.0424 m2)").display("mm").positive(),
-    Var::param(vr::STROKE, "cylinder.stroke", 2.8, "m", "Stroke (same as in the mechanics FMU)").positive(),
-    Var::param(vr::VA0, "cylinder.dead_volume_a", 5e-3, "m3", "Oil volume of chamber a at position 0, including its line (assumption)").display("L").positive(),
-    Var::param(vr::VB0, "cylinder.dead_volume_b", 5e-3, "m3", "Oil volume of chamber b at full stroke, including its line (assumption)").display("L").positive(),
-    Var::param(vr::DAMPING, "cylinder.damping", 5e4, "N.s/m", "Viscous damping coefficient c of the cylinder (seed 000, eq. 27; assumption)").min(0.0),
-    Var::param(vr::F0, "cylinder.initial_force", 1.116e6, "N", "Cylinder force at the start (static holding force; take the mechanics FMU's calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa, or with leakage and the PI on, the valve bridge's rest state pa0 + pb0 = ps + pT").display("kN"),
-    Var::param(vr::PB0, "cylinder.initial_pressure_b", 1e6, "Pa", "Pressure in chamber b at the start when the circuit is leak-free or the controller is off (assumption: 1 MPa preload); otherwise the rest state follows from the valve bridge").display("MPa").min(0.0),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::calculated(vr::BV, "valve.flow_coefficient", "", "Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)"),
-    Var::param(vr::LEAK, "cylinder.leakage_coefficient", 1e-11, "m3/(s.Pa)", "Laminar internal leakage between the chambers (piston seal, valve null leakage and cross-port bleed lumped), a to b: Q_L = C_L*(pa - pb). Assumption: 1e-11 = 6 L/min at 10 MPa; the only hydraulic damping of a zero-lapped valve at null, needed for a stable angle loop (docs/seed000.md); 0 = leak-free (seed assumption (3))").display("cm3/(s.bar)").min(0.0).max(1e-8),
-    Var::output(vr::Q_LEAK, "cylinder.leakage_flow", "m3/s", "Internal leakage flow across the piston from chamber a to chamber b").display("L/min"),
-];
+crate::variables! {
+    TIME: time(),
+    VELOCITY: input("cylinder.velocity", 0.0, "m/s", "Piston velocity, positive extending; from the mechanics FMU").display("mm/s"),
+    POSITION: input("cylinder.position", 0.457, "m", "Piston stroke position (0 = retracted); sets the chamber volumes; from the mechanics FMU").display("mm"),
+    ANGLE: input("boom.angle", 0.174_532_925_199_432_95, "rad", "Measured boom angle (feedback of the PI controller); from the mechanics FMU").display("deg"),
+    DESIRED: input("boom.desired_angle", 0.174_532_925_199_432_95, "rad", "Desired boom angle w(t) of the PI controller (seed 000, eq. 21); used when controller.enabled").display("deg"),
+    COMMAND: input("valve.command", 0.0, "", "External spool command, normalised: +1 = full opening P-a, b-T (raising), -1 = P-b, a-T; used only when controller.enabled = false (third-party controller)").range(-1.0, 1.0).saturating(),
+    FORCE: output("cylinder.force", "N", "Cylinder force Fk = pa*Aa - pb*Ab - c*v, positive pushing (seed 000, eq. 27)").display("kN").depends(V),
+    PA: output("cylinder.pressure_a", "Pa", "Pressure in chamber a (piston side) and its line").display("MPa"),
+    PB: output("cylinder.pressure_b", "Pa", "Pressure in chamber b (rod side) and its line").display("MPa"),
+    QA: output("valve.flow_a", "m3/s", "Valve flow Qa into chamber a (seed 000, eq. 19)").display("L/min"),
+    QB: output("valve.flow_b", "m3/s", "Valve flow Qb out of chamber b (seed 000, eq. 20)").display("L/min"),
+    QR1: output("relief_valve_1.flow", "m3/s", "Flow Qr1 of cross-port relief valve s1 from line a into line b (opens when pa - pb exceeds its setting)").display("L/min"),
+    QR2: output("relief_valve_2.flow", "m3/s", "Flow Qr2 of cross-port relief valve s2 from line b into line a (opens when pb - pa exceeds its setting)").display("L/min"),
+    XV: output("valve.spool_position", "m", "Spool position xv (positive: P-a, b-T open)").display("mm"),
+    UV: output("valve.spool_velocity", "m/s", "Spool velocity uv (seed 000, eq. 23)").display("mm/s"),
+    VY: output("controller.command", "m", "Spool command vy after the stroke limit (PI output, eq. 21-22, or the external command)").display("mm").depends(CTRL),
+    ERROR: output("controller.error", "rad", "Angle error xd = w - theta").display("deg").depends(CTRL),
+    Q_SUPPLY: output("supply.flow", "m3/s", "Flow drawn from the constant-pressure supply").display("L/min"),
+    ENERGY: output("oil.energy", "J", "Energy stored in the compressed oil of both chambers, V*E*(exp(p/E) - 1 - p/E) each (exact for the chamber law with constant E)").display("kJ").depends(X),
+    PS: param("supply.pressure", 25e6, "Pa", "Constant supply pressure ps (assumption; seed-models.md 1)").display("MPa").positive(),
+    PT: param("tank.pressure", 0.0, "Pa", "Tank pressure pT (gauge)").display("MPa").range(0.0, 1e6),
+    Q_NOM: param("valve.nominal_flow", 1.795e-3, "m3/s", "Flow of one metering edge at full opening and valve.nominal_pressure_drop; Bv = Q_N/(xv_max*sqrt(dp_N)) = 1.919e-4 m2/(s*sqrt(Pa)) (assumption, seed 002's valve)").display("L/min").positive(),
+    DP_NOM: param("valve.nominal_pressure_drop", 3.5e6, "Pa", "Pressure drop per metering edge at which valve.nominal_flow is rated").display("MPa").positive(),
+    XV_MAX: param("valve.max_opening", 5e-3, "m", "Spool stroke xv_max (assumption)").display("mm").positive(),
+    P_LAM: param("valve.laminar_pressure", 1e5, "Pa", "Pressure drop below which the valve flow is regularised to laminar (numerical assumption)").display("MPa").positive(),
+    W_V: param("valve.natural_frequency", 125.7, "rad/s", "Natural frequency of the spool dynamics sqrt(cv/mv) (assumption: mv = 0.1 kg, cv = 1.58 kN/m)").positive(),
+    Z_V: param("valve.damping_ratio", 0.7, "", "Damping ratio of the spool dynamics dv/(2*sqrt(cv*mv)) (assumption)").positive(),
+    ENABLED: bool_param("controller.enabled", true, "true: PI angle control on boom.desired_angle; false: the spool follows valve.command (third-party controller)"),
+    KP: tunable("controller.gain", 0.15, "m/rad", "Proportional gain Kp: spool travel per radian of angle error (seed 000, eq. 21). Default 0.15 m/rad: gain margin about 2 (6 dB) on the lightly damped 1.06 Hz hydraulic-boom mode at 55-60 deg with the default leakage and boom damping (docs/seed000.md)").min(0.0).max(100.0),
+    TP: tunable("controller.reset_time", 5.0, "s", "Integral time constant Tp (seed 000, eq. 21)").positive().min(1e-3),
+    PR1: param("relief_valve_1.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s1 (a to b): opening pressure difference pa - pb (assumption: above the supply pressure)").display("MPa").positive(),
+    PR2: param("relief_valve_2.set_pressure", 28e6, "Pa", "Setting of cross-port relief valve s2 (b to a): opening pressure difference pb - pa").display("MPa").positive(),
+    R_RELIEF: param("relief_valve.resistance", 5.4e8, "Pa.s/m3", "Pressure rise per flow above the setting of s1 and s2 (1/Kr, Kr = 1.85e-9 m3/(s*Pa) from seed 002)").positive(),
+    BETA: param("oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus E of oil and hoses (assumption, seed 002)").display("MPa").positive(),
+    D_PIS: param("cylinder.piston_diameter", 0.32, "m", "Bore (assumption: Aa = 0.0804 m2)").display("mm").positive(),
+    D_ROD: param("cylinder.rod_diameter", 0.22, "m", "Rod diameter (Ab = 0.0424 m2)").display("mm").positive(),
+    STROKE: param("cylinder.stroke", 2.8, "m", "Stroke (same as in the mechanics FMU)").positive(),
+    VA0: param("cylinder.dead_volume_a", 5e-3, "m3", "Oil volume of chamber a at position 0, including its line (assumption)").display("L").positive(),
+    VB0: param("cylinder.dead_volume_b", 5e-3, "m3", "Oil volume of chamber b at full stroke, including its line (assumption)").display("L").positive(),
+    DAMPING: param("cylinder.damping", 5e4, "N.s/m", "Viscous damping coefficient c of the cylinder (seed 000, eq. 27; assumption)").min(0.0),
+    F0: param("cylinder.initial_force", 1.116e6, "N", "Cylinder force at the start (static holding force; take the mechanics FMU's calculated parameter of the same name): pa0 = (F0 + pb0*Ab)/Aa, or with leakage and the PI on, the valve bridge's rest state pa0 + pb0 = ps + pT").display("kN"),
+    PB0: param("cylinder.initial_pressure_b", 1e6, "Pa", "Pressure in chamber b at the start when the circuit is leak-free or the controller is off (assumption: 1 MPa preload); otherwise the rest state follows from the valve bridge").display("MPa").min(0.0),
+    RTOL: param("solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    BV: calculated("valve.flow_coefficient", "", "Flow coefficient Bv of eq. 19-20 in m2/(s*sqrt(Pa)) (no FMI unit for square roots)"),
+    LEAK: param("cylinder.leakage_coefficient", 1e-11, "m3/(s.Pa)", "Laminar internal leakage between the chambers (piston seal, valve null leakage and cross-port bleed lumped), a to b: Q_L = C_L*(pa - pb). Assumption: 1e-11 = 6 L/min at 10 MPa; the only hydraulic damping of a zero-lapped valve at null, needed for a stable angle loop (docs/seed000.md); 0 = leak-free (seed assumption (3))").display("cm3/(s.bar)").min(0.0).max(1e-8),
+    Q_LEAK: output("cylinder.leakage_flow", "m3/s", "Internal leakage flow across the piston from chamber a to chamber b").display("L/min"),
+}
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "CraneLuffingDrive",

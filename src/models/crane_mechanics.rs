@@ -26,113 +26,62 @@ use crate::components::elastic_rope::ElasticRope;
 use crate::components::end_stop::EndStop;
 use crate::components::flexible_boom::{FlexibleBoom, ShapeAt};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::bordered_band::{Band, BorderedBand};
 use crate::solver::{Rosenbrock23Dyn, StructuredJacobian};
 use nalgebra::{DVector, Vector2};
 
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const FORCE: u32 = 1;
-    pub const VELOCITY: u32 = 2;
-    pub const POSITION: u32 = 3;
-    pub const LENGTH: u32 = 4;
-    pub const ANGLE: u32 = 5;
-    pub const ANGULAR_VELOCITY: u32 = 6;
-    pub const ANGULAR_ACCELERATION: u32 = 7;
-    pub const TIP_DEFLECTION: u32 = 8;
-    pub const ROPE_FORCE: u32 = 9;
-    pub const SWING_ANGLE: u32 = 10;
-    pub const FOOT_X: u32 = 11;
-    pub const FOOT_Y: u32 = 12;
-    pub const FOOT: u32 = 13;
-    pub const TIP_X: u32 = 14;
-    pub const TIP_Y: u32 = 15;
-    pub const PAYLOAD_X: u32 = 16;
-    pub const PAYLOAD_Y: u32 = 17;
-    pub const LEVER_ARM: u32 = 18;
-    pub const ENERGY: u32 = 19;
-    pub const BASE_X: u32 = 20;
-    pub const BASE_Y: u32 = 21;
-    pub const EYE_S: u32 = 22;
-    pub const EYE_D: u32 = 23;
-    pub const BOOM_L: u32 = 24;
-    pub const BOOM_M: u32 = 25;
-    pub const BOOM_EI: u32 = 26;
-    pub const ELEMENTS: u32 = 27;
-    pub const ANGLE0: u32 = 28;
-    pub const PAYLOAD_M: u32 = 29;
-    pub const SWING0: u32 = 30;
-    pub const ROPE_L: u32 = 31;
-    pub const ROPE_A: u32 = 32;
-    pub const ROPE_E: u32 = 33;
-    pub const ROPE_D: u32 = 34;
-    pub const GRAVITY: u32 = 35;
-    pub const L_MIN: u32 = 36;
-    pub const STROKE: u32 = 37;
-    pub const STOP_K: u32 = 38;
-    pub const STOP_D: u32 = 39;
-    pub const RTOL: u32 = 40;
-    pub const F0: u32 = 41;
-    pub const FREQ1: u32 = 42;
-    pub const FREQ2: u32 = 43;
-    pub const ROPE_K: u32 = 44;
-    pub const PEND_L: u32 = 45;
-    pub const BOOM_ZETA: u32 = 46;
-}
-
 /// Direct feedthrough of the cylinder force (the accelerations and the joint reaction).
 const F: &[u32] = &[vr::FORCE];
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::FORCE, "cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
-    Var::output(vr::VELOCITY, "cylinder.velocity", "m/s", "Piston velocity = rate of the pin-to-pin length l, positive extending (seed 000, eq. 25-26)").display("mm/s"),
-    Var::output(vr::POSITION, "cylinder.position", "m", "Piston stroke position x = l - cylinder.min_length (seed 000, eq. 7)").display("mm"),
-    Var::output(vr::LENGTH, "cylinder.length", "m", "Cylinder pin-to-pin length l between the base C and the eye P on the deformed boom"),
-    Var::output(vr::ANGLE, "boom.angle", "rad", "Boom angle above horizontal: angle of the floating (tangent) frame at the foot, as an angle sensor at the foot measures it").display("deg"),
-    Var::output(vr::ANGULAR_VELOCITY, "boom.angular_velocity", "rad/s", "Rate of boom.angle").display("deg/s"),
-    Var::output(vr::ANGULAR_ACCELERATION, "boom.angular_acceleration", "rad/s2", "Angular acceleration of the floating frame").depends(F),
-    Var::output(vr::TIP_DEFLECTION, "boom.tip_deflection", "m", "Elastic bending deflection w(L) of the boom tip normal to the boom frame, positive towards the upper side (negative = sagging)").display("mm"),
-    Var::output(vr::ROPE_FORCE, "rope.force", "N", "Rope tension (0 when slack)").display("kN"),
-    Var::output(vr::SWING_ANGLE, "payload.swing_angle", "rad", "Angle of the rope from the vertical, positive when the payload is further out (+x) than the tip").display("deg"),
-    Var::output(vr::FOOT_X, "foot.force_x", "N", "Force of the foot joint A on the boom, horizontal component").display("kN").depends(F),
-    Var::output(vr::FOOT_Y, "foot.force_y", "N", "Force of the foot joint A on the boom, vertical component").display("kN").depends(F),
-    Var::output(vr::FOOT, "foot.force", "N", "Magnitude of the joint reaction at the boom foot A").display("kN").depends(F),
-    Var::output(vr::TIP_X, "boom.tip_x", "m", "Horizontal position of the deformed boom tip (foot A at the origin)"),
-    Var::output(vr::TIP_Y, "boom.tip_y", "m", "Vertical position of the deformed boom tip"),
-    Var::output(vr::PAYLOAD_X, "payload.x", "m", "Horizontal payload position"),
-    Var::output(vr::PAYLOAD_Y, "payload.y", "m", "Vertical payload position"),
-    Var::output(vr::LEVER_ARM, "cylinder.lever_arm", "m", "dl/dtheta: moment arm of the cylinder force about the foot (at the current deflection)"),
-    Var::output(vr::ENERGY, "mechanics.energy", "J", "Kinetic + gravitational + elastic (boom bending, rope, end stops) energy of boom and payload; datum y = 0 at the foot").display("kJ"),
-    Var::param(vr::BASE_X, "geometry.base_x", 1.0, "m", "Cylinder base C, horizontal position relative to the boom foot A (assumption, seed-models.md 1)"),
-    Var::param(vr::BASE_Y, "geometry.base_y", -2.2, "m", "Cylinder base C, vertical position relative to the boom foot A (assumption)"),
-    Var::param(vr::EYE_S, "geometry.eye_position", 7.0, "m", "Cylinder eye P on the boom: arc length from the foot along the boom axis (assumption)").positive(),
-    Var::param(vr::EYE_D, "geometry.eye_offset", -0.5, "m", "Cylinder eye P: offset normal to the boom axis, negative = below (assumption; rigidly attached to the cross-section)"),
-    Var::param(vr::BOOM_L, "boom.length", 30.0, "m", "Boom length L from the foot to the rope sheave at the tip (assumption: mid-size truck crane)").positive(),
-    Var::param(vr::BOOM_M, "boom.mass", 8000.0, "kg", "Boom mass, uniformly distributed along L (assumption)").positive(),
-    Var::param(vr::BOOM_EI, "boom.bending_stiffness", 8.4e8, "N.m2", "Bending stiffness EI in the luffing plane, uniform (assumption: first clamped bending mode 1.1 Hz)").positive(),
-    Var::int_param(vr::ELEMENTS, "boom.elements", 6, "Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %").range(1.0, 128.0),
-    Var::param(vr::ANGLE0, "boom.initial_angle", 0.174_532_925_199_432_95, "rad", "Boom angle at the start; boom, rope and payload start in static equilibrium there").display("deg").range(-0.3, 1.45),
-    Var::param(vr::PAYLOAD_M, "payload.mass", 5300.0, "kg", "Payload point mass including the hook block (assumption)").positive(),
-    Var::param(vr::SWING0, "payload.initial_swing_angle", 0.0, "rad", "Initial swing angle of the payload (released at rest; 0 = hanging still)").display("deg").range(-0.5, 0.5),
-    Var::param(vr::ROPE_L, "rope.length", 10.0, "m", "Unstretched rope length from the tip to the payload (no hoisting during luffing)").positive(),
-    Var::param(vr::ROPE_A, "rope.area", 2e-4, "m2", "Metallic cross-section of the rope (all falls together; assumption)").display("mm2").positive(),
-    Var::param(vr::ROPE_E, "rope.youngs_modulus", 1e11, "Pa", "Young's modulus of the wire rope (assumption: 100 GPa for stranded steel rope)").display("MPa").positive(),
-    Var::param(vr::ROPE_D, "rope.damping", 2e3, "N.s/m", "Axial rope damping (assumption: about 1 % of critical for the bounce mode)").min(0.0),
-    Var::param(vr::GRAVITY, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
-    Var::param(vr::L_MIN, "cylinder.min_length", 6.2, "m", "Pin-to-pin length of the fully retracted cylinder (stroke position 0)").positive(),
-    Var::param(vr::STROKE, "cylinder.stroke", 2.8, "m", "Cylinder stroke (end stops at 0 and at the stroke)").positive(),
-    Var::param(vr::STOP_K, "cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stops").positive(),
-    Var::param(vr::STOP_D, "cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stops").min(0.0),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::calculated(vr::F0, "cylinder.initial_force", "N", "Cylinder force that holds boom and payload in the initial static equilibrium (give it to the drive FMU's parameter of the same name)").display("kN"),
-    Var::calculated(vr::FREQ1, "boom.frequency_1", "Hz", "First bending frequency of the boom model clamped at the foot, without payload (FE eigenvalue)"),
-    Var::calculated(vr::FREQ2, "boom.frequency_2", "Hz", "Second bending frequency of the boom model clamped at the foot, without payload"),
-    Var::calculated(vr::ROPE_K, "rope.stiffness", "N/m", "Rope stiffness E*A/l0"),
-    Var::calculated(vr::PEND_L, "payload.pendulum_length", "m", "Statically stretched rope length l0 + m*g/k (pendulum length)"),
-    Var::param(vr::BOOM_ZETA, "boom.damping_ratio", 0.015, "", "Structural damping of the boom: ratio of critical damping of its first clamped bending mode, stiffness-proportional (Rayleigh, C = beta*K with beta = 2*zeta/omega_1; higher modes more). Assumption: 1.5 %, typical of welded steel booms; 0 = undamped (seed assumption (2), energy checks)").range(0.0, 0.5),
-];
+crate::variables! {
+    TIME: time(),
+    FORCE: input("cylinder.force", 0.0, "N", "Force of the luffing cylinder on its eyes, positive pushing (extending); from the drive FMU").display("kN"),
+    VELOCITY: output("cylinder.velocity", "m/s", "Piston velocity = rate of the pin-to-pin length l, positive extending (seed 000, eq. 25-26)").display("mm/s"),
+    POSITION: output("cylinder.position", "m", "Piston stroke position x = l - cylinder.min_length (seed 000, eq. 7)").display("mm"),
+    LENGTH: output("cylinder.length", "m", "Cylinder pin-to-pin length l between the base C and the eye P on the deformed boom"),
+    ANGLE: output("boom.angle", "rad", "Boom angle above horizontal: angle of the floating (tangent) frame at the foot, as an angle sensor at the foot measures it").display("deg"),
+    ANGULAR_VELOCITY: output("boom.angular_velocity", "rad/s", "Rate of boom.angle").display("deg/s"),
+    ANGULAR_ACCELERATION: output("boom.angular_acceleration", "rad/s2", "Angular acceleration of the floating frame").depends(F),
+    TIP_DEFLECTION: output("boom.tip_deflection", "m", "Elastic bending deflection w(L) of the boom tip normal to the boom frame, positive towards the upper side (negative = sagging)").display("mm"),
+    ROPE_FORCE: output("rope.force", "N", "Rope tension (0 when slack)").display("kN"),
+    SWING_ANGLE: output("payload.swing_angle", "rad", "Angle of the rope from the vertical, positive when the payload is further out (+x) than the tip").display("deg"),
+    FOOT_X: output("foot.force_x", "N", "Force of the foot joint A on the boom, horizontal component").display("kN").depends(F),
+    FOOT_Y: output("foot.force_y", "N", "Force of the foot joint A on the boom, vertical component").display("kN").depends(F),
+    FOOT: output("foot.force", "N", "Magnitude of the joint reaction at the boom foot A").display("kN").depends(F),
+    TIP_X: output("boom.tip_x", "m", "Horizontal position of the deformed boom tip (foot A at the origin)"),
+    TIP_Y: output("boom.tip_y", "m", "Vertical position of the deformed boom tip"),
+    PAYLOAD_X: output("payload.x", "m", "Horizontal payload position"),
+    PAYLOAD_Y: output("payload.y", "m", "Vertical payload position"),
+    LEVER_ARM: output("cylinder.lever_arm", "m", "dl/dtheta: moment arm of the cylinder force about the foot (at the current deflection)"),
+    ENERGY: output("mechanics.energy", "J", "Kinetic + gravitational + elastic (boom bending, rope, end stops) energy of boom and payload; datum y = 0 at the foot").display("kJ"),
+    BASE_X: param("geometry.base_x", 1.0, "m", "Cylinder base C, horizontal position relative to the boom foot A (assumption, seed-models.md 1)"),
+    BASE_Y: param("geometry.base_y", -2.2, "m", "Cylinder base C, vertical position relative to the boom foot A (assumption)"),
+    EYE_S: param("geometry.eye_position", 7.0, "m", "Cylinder eye P on the boom: arc length from the foot along the boom axis (assumption)").positive(),
+    EYE_D: param("geometry.eye_offset", -0.5, "m", "Cylinder eye P: offset normal to the boom axis, negative = below (assumption; rigidly attached to the cross-section)"),
+    BOOM_L: param("boom.length", 30.0, "m", "Boom length L from the foot to the rope sheave at the tip (assumption: mid-size truck crane)").positive(),
+    BOOM_M: param("boom.mass", 8000.0, "kg", "Boom mass, uniformly distributed along L (assumption)").positive(),
+    BOOM_EI: param("boom.bending_stiffness", 8.4e8, "N.m2", "Bending stiffness EI in the luffing plane, uniform (assumption: first clamped bending mode 1.1 Hz)").positive(),
+    ELEMENTS: int_param("boom.elements", 6, "Number of Euler-Bernoulli beam elements (cubic Hermite); 6 resolves the first two bending modes to 0.01 % and 0.2 %").range(1.0, 128.0),
+    ANGLE0: param("boom.initial_angle", 0.174_532_925_199_432_95, "rad", "Boom angle at the start; boom, rope and payload start in static equilibrium there").display("deg").range(-0.3, 1.45),
+    PAYLOAD_M: param("payload.mass", 5300.0, "kg", "Payload point mass including the hook block (assumption)").positive(),
+    SWING0: param("payload.initial_swing_angle", 0.0, "rad", "Initial swing angle of the payload (released at rest; 0 = hanging still)").display("deg").range(-0.5, 0.5),
+    ROPE_L: param("rope.length", 10.0, "m", "Unstretched rope length from the tip to the payload (no hoisting during luffing)").positive(),
+    ROPE_A: param("rope.area", 2e-4, "m2", "Metallic cross-section of the rope (all falls together; assumption)").display("mm2").positive(),
+    ROPE_E: param("rope.youngs_modulus", 1e11, "Pa", "Young's modulus of the wire rope (assumption: 100 GPa for stranded steel rope)").display("MPa").positive(),
+    ROPE_D: param("rope.damping", 2e3, "N.s/m", "Axial rope damping (assumption: about 1 % of critical for the bounce mode)").min(0.0),
+    GRAVITY: param("gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    L_MIN: param("cylinder.min_length", 6.2, "m", "Pin-to-pin length of the fully retracted cylinder (stroke position 0)").positive(),
+    STROKE: param("cylinder.stroke", 2.8, "m", "Cylinder stroke (end stops at 0 and at the stroke)").positive(),
+    STOP_K: param("cylinder.end_stop_stiffness", 1e9, "N/m", "Stiffness of the cylinder end stops").positive(),
+    STOP_D: param("cylinder.end_stop_damping", 1e6, "N.s/m", "Damping of the cylinder end stops").min(0.0),
+    RTOL: param("solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    F0: calculated("cylinder.initial_force", "N", "Cylinder force that holds boom and payload in the initial static equilibrium (give it to the drive FMU's parameter of the same name)").display("kN"),
+    FREQ1: calculated("boom.frequency_1", "Hz", "First bending frequency of the boom model clamped at the foot, without payload (FE eigenvalue)"),
+    FREQ2: calculated("boom.frequency_2", "Hz", "Second bending frequency of the boom model clamped at the foot, without payload"),
+    ROPE_K: calculated("rope.stiffness", "N/m", "Rope stiffness E*A/l0"),
+    PEND_L: calculated("payload.pendulum_length", "m", "Statically stretched rope length l0 + m*g/k (pendulum length)"),
+    BOOM_ZETA: param("boom.damping_ratio", 0.015, "", "Structural damping of the boom: ratio of critical damping of its first clamped bending mode, stiffness-proportional (Rayleigh, C = beta*K with beta = 2*zeta/omega_1; higher modes more). Assumption: 1.5 %, typical of welded steel booms; 0 = undamped (seed assumption (2), energy checks)").range(0.0, 0.5),
+}
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "CraneLuffingMechanics",

@@ -2,19 +2,12 @@
 //! measures the cost of the crane FMUs' `fmi2DoStep` in the same master.
 
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const U: u32 = 1;
-    pub const Y: u32 = 2;
+crate::variables! {
+    TIME: time(),
+    U: input("u", 0.0, "", "Input, copied to y"),
+    Y: output("y", "", "Output y = u (direct feedthrough)").depends(&[vr::U]),
 }
-
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::U, "u", 0.0, "", "Input, copied to y"),
-    Var::output(vr::Y, "y", "", "Output y = u (direct feedthrough)").depends(&[vr::U]),
-];
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "PassThrough",

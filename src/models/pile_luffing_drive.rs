@@ -23,140 +23,76 @@ use crate::components::relief_valve::ReliefValve;
 use crate::components::retraction_profile::RetractionProfile;
 use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::{LastEval, Rosenbrock23, Tolerances};
 use nalgebra::{SMatrix, SVector};
-
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const V1: u32 = 1;
-    pub const X1: u32 = 2;
-    pub const U1: u32 = 3;
-    pub const V2: u32 = 4;
-    pub const X2: u32 = 5;
-    pub const U2: u32 = 6;
-    pub const F1: u32 = 7;
-    pub const PC1: u32 = 8;
-    pub const PR1: u32 = 9;
-    pub const QI1: u32 = 10;
-    pub const QO1: u32 = 11;
-    pub const QR1: u32 = 12;
-    pub const OP1: u32 = 13;
-    pub const DONE1: u32 = 14;
-    pub const F2: u32 = 15;
-    pub const PC2: u32 = 16;
-    pub const PR2: u32 = 17;
-    pub const QI2: u32 = 18;
-    pub const QO2: u32 = 19;
-    pub const QR2: u32 = 20;
-    pub const OP2: u32 = 21;
-    pub const DONE2: u32 = 22;
-    pub const QP: u32 = 23;
-    pub const DONE: u32 = 24;
-    pub const TFIN: u32 = 25;
-    pub const STRAT: u32 = 26;
-    pub const T0: u32 = 27;
-    pub const TAU: u32 = 28;
-    pub const VS1: u32 = 29;
-    pub const VS2: u32 = 30;
-    pub const DP1: u32 = 31;
-    pub const DR1: u32 = 32;
-    pub const DP2: u32 = 33;
-    pub const DR2: u32 = 34;
-    pub const S1: u32 = 35;
-    pub const S2: u32 = 36;
-    pub const GAMMA: u32 = 37;
-    pub const VD: u32 = 38;
-    pub const RF: u32 = 39;
-    pub const BETA: u32 = 40;
-    pub const RHO: u32 = 41;
-    pub const CD: u32 = 42;
-    pub const AO1: u32 = 43;
-    pub const AO2: u32 = 44;
-    pub const PMAX: u32 = 45;
-    pub const PBAND: u32 = 46;
-    pub const QMAX: u32 = 47;
-    pub const PREL: u32 = 48;
-    pub const RREL: u32 = 49;
-    pub const PC0: u32 = 50;
-    pub const HOLD1: u32 = 51;
-    pub const HOLD2: u32 = 52;
-    pub const XTOL: u32 = 53;
-    pub const RTOL: u32 = 54;
-    pub const HV: u32 = 55;
-    pub const HCRACK: u32 = 56;
-    pub const HPILOT: u32 = 57;
-    pub const HBAND: u32 = 58;
-    pub const HRES: u32 = 59;
-}
 
 const OWN1: &[u32] = &[vr::X1, vr::U1];
 const OWN2: &[u32] = &[vr::X2, vr::U2];
 /// Meter-in flows share the rated supply: they depend on both sections' openings.
 const BOTH: &[u32] = &[vr::X1, vr::U1, vr::X2, vr::U2];
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::V1, "front.velocity", 0.0, "m/s", "Rate of the planar front length, positive extending; from the mechanics FMU").display("mm/s"),
-    Var::input(vr::X1, "front.position", 3.84, "m", "Planar front stroke position, 0 fully retracted; from the mechanics FMU (extrapolated with the velocity inside a step)").display("mm"),
-    Var::input(vr::U1, "front.command", 0.0, "", "External opening of the front valve section, positive retracting (used with strategy = 0 only)").range(-1.0, 1.0).saturating(),
-    Var::input(vr::V2, "rear.velocity", 0.0, "m/s", "Rate of the planar rear length, positive extending; from the mechanics FMU").display("mm/s"),
-    Var::input(vr::X2, "rear.position", 2.17, "m", "Planar rear stroke position, 0 fully retracted; from the mechanics FMU (extrapolated with the velocity inside a step)").display("mm"),
-    Var::input(vr::U2, "rear.command", 0.0, "", "External opening of the rear valve section, positive retracting (used with strategy = 0 only)").range(-1.0, 1.0).saturating(),
-    Var::output(vr::F1, "front.force", "N", "Planar force of the front cylinder pair, positive pushing (extending): 2c(p_cap A_cap - p_rod A_ann - r_f v), c = cos(gamma)").display("kN").depends(&[vr::V1]),
-    Var::output(vr::PC1, "front.cap_pressure", "Pa", "Cap-side pressure of the front pair (gauge)").display("MPa"),
-    Var::output(vr::PR1, "front.rod_pressure", "Pa", "Rod-side pressure of the front pair (gauge)").display("MPa"),
-    Var::output(vr::QI1, "front.rod_flow", "m3/s", "Valve flow into the front rod chambers (pair)").display("L/min").depends(BOTH),
-    Var::output(vr::QO1, "front.cap_flow", "m3/s", "Valve flow into the front cap chambers (pair; negative = meter-out to tank)").display("L/min").depends(BOTH),
-    Var::output(vr::QR1, "front.relief_flow", "m3/s", "Flow of the front secondary relief valves to tank").display("L/min"),
-    Var::output(vr::OP1, "front.opening", "", "Opening of the front valve section (positive retracting)").depends(OWN1),
-    Var::bool_output(vr::DONE1, "front.retracted", "The front pair has completed its retraction (latched at communication points)"),
-    Var::output(vr::F2, "rear.force", "N", "Planar force of the rear cylinder pair, positive pushing (extending): 2c(p_cap A_cap - p_rod A_ann - r_f v), c = 1").display("kN").depends(&[vr::V2]),
-    Var::output(vr::PC2, "rear.cap_pressure", "Pa", "Cap-side pressure of the rear pair (gauge)").display("MPa"),
-    Var::output(vr::PR2, "rear.rod_pressure", "Pa", "Rod-side pressure of the rear pair (gauge)").display("MPa"),
-    Var::output(vr::QI2, "rear.rod_flow", "m3/s", "Valve flow into the rear rod chambers (pair)").display("L/min").depends(BOTH),
-    Var::output(vr::QO2, "rear.cap_flow", "m3/s", "Valve flow into the rear cap chambers (pair; negative = meter-out to tank)").display("L/min").depends(BOTH),
-    Var::output(vr::QR2, "rear.relief_flow", "m3/s", "Flow of the rear secondary relief valves to tank").display("L/min"),
-    Var::output(vr::OP2, "rear.opening", "", "Opening of the rear valve section (positive retracting)").depends(OWN2),
-    Var::bool_output(vr::DONE2, "rear.retracted", "The rear pair has completed its retraction (latched at communication points)"),
-    Var::output(vr::QP, "supply.flow", "m3/s", "Flow delivered by the load-sensing supply (sum of the meter-in flows)").display("L/min").depends(BOTH),
-    Var::bool_output(vr::DONE, "luffing.done", "Both pairs have completed their retraction"),
-    Var::output(vr::TFIN, "luffing.finish_time", "s", "Time at which luffing completed (0 while running)"),
-    Var::int_param(vr::STRAT, "strategy", 2, "Retraction strategy: 1 rear pair fully first, then front; 2 front first, then rear; 3 both at once; 0 external valve commands front.command / rear.command").range(0.0, 3.0),
-    Var::param(vr::T0, "start_delay", 1.0, "s", "Time after the start at which the first valve section opens").min(0.0),
-    Var::param(vr::TAU, "ramp_time", 2.0, "s", "Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed 2 s: about 4 periods of the 2.3 Hz mast-on-oil mode, which keeps the start impact near the seed's few per cent)").positive(),
-    Var::param(vr::VS1, "front.speed", 0.0468, "m/s", "Uniform retraction speed v1 of the front pair (seed, Section 5.1)").positive(),
-    Var::param(vr::VS2, "rear.speed", 0.0426, "m/s", "Uniform retraction speed v2 of the rear pair (seed, Section 5.1)").positive(),
-    Var::param(vr::DP1, "front.piston_diameter", 0.14, "m", "Front piston diameter (assumed; Table 1 lost)").positive(),
-    Var::param(vr::DR1, "front.rod_diameter", 0.1, "m", "Front rod diameter (assumed)").positive(),
-    Var::param(vr::DP2, "rear.piston_diameter", 0.14, "m", "Rear piston diameter (assumed, as the front; with the fitted geometry the rear pair holds at most about 300 kN quasi-statically, 20 MPa rod side)").positive(),
-    Var::param(vr::DR2, "rear.rod_diameter", 0.1, "m", "Rear rod diameter (assumed)").positive(),
-    Var::param(vr::S1, "front.stroke", 3.84, "m", "Front planar stroke (derived from 82 s x v1)").positive(),
-    Var::param(vr::S2, "rear.stroke", 2.17, "m", "Rear planar stroke (derived from 51 s x v2)").positive(),
-    Var::param(vr::GAMMA, "front.angle_to_plane", 0.0873, "rad", "Angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg): real stroke rate = cos(gamma) x planar rate").range(0.0, 0.5).display("deg"),
-    Var::param(vr::VD, "cylinder.dead_volume", 0.01, "m3", "Dead volume of each chamber incl. hose (per cylinder, assumed: about 20 m of 1 inch hose up a 30 m mast; with 3 L the nearly empty, locked cap chambers at the end of luffing make a mode too stiff for the 5 ms explicit coupling)").positive().display("L"),
-    Var::param(vr::RF, "cylinder.friction", 20000.0, "N.s/m", "Viscous friction per cylinder (assumed)").min(0.0),
-    Var::param(vr::BETA, "oil.bulk_modulus", 1200000000.0, "Pa", "Effective bulk modulus of oil and hoses (assumed)").positive().display("MPa"),
-    Var::param(vr::RHO, "oil.density", 870.0, "kg/m3", "Oil density").positive(),
-    Var::param(vr::CD, "valve.discharge_coefficient", 0.67, "", "Discharge coefficient of the meter-out orifices").positive().max(1.0),
-    Var::param(vr::AO1, "front.meter_out_area", 5e-05, "m2", "Meter-out orifice area at full opening, front section (assumed: about 1 MPa at the nominal cap flow)").positive().display("mm2"),
-    Var::param(vr::AO2, "rear.meter_out_area", 5e-05, "m2", "Meter-out orifice area at full opening, rear section (assumed)").positive().display("mm2"),
-    Var::param(vr::PMAX, "supply.max_pressure", 30000000.0, "Pa", "Maximum pressure of the load-sensing supply (seed: rated 30 MPa)").positive().display("MPa"),
-    Var::param(vr::PBAND, "supply.pressure_band", 500000.0, "Pa", "Pressure band over which the meter-in flow fades out below the maximum pressure").positive().display("MPa"),
-    Var::param(vr::QMAX, "supply.rated_flow", 0.0015, "m3/s", "Rated flow of the load-sensing supply (seed: 90 L/min); the sections share it when they ask for more").positive().display("L/min"),
-    Var::param(vr::PREL, "relief.set_pressure", 32000000.0, "Pa", "Setting of the secondary (port) relief valves of every chamber (assumed)").positive().display("MPa"),
-    Var::param(vr::RREL, "relief.resistance", 10000000000.0, "Pa.s/m3", "Flow resistance of the port relief valves above their setting (assumed)").positive(),
-    Var::param(vr::PC0, "initial_cap_pressure", 500000.0, "Pa", "Initial pressure of the low-pressure chambers (assumed)").min(0.0).display("MPa"),
-    Var::param(vr::HOLD1, "front.holding_force", -368210.0, "N", "Initial planar front force (the mechanics' calculated holding force; sets the initial rod pressure)").display("kN"),
-    Var::param(vr::HOLD2, "rear.holding_force", -294994.0, "N", "Initial planar rear force (the mechanics' calculated holding force)").display("kN"),
-    Var::param(vr::XTOL, "done_tolerance", 0.001, "m", "Remaining stroke below which a pair counts as fully retracted").positive(),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-06, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::bool_param(vr::HV, "holding_valves", true, "Dual load-holding (counterbalance) valves on both lines of each pair, each piloted from the opposite line (assumed circuit; the seed does not document its valves). false: the section's meter-out orifice alone restrains an overrunning load"),
-    Var::param(vr::HCRACK, "holding.crack_pressure", 29000000.0, "Pa", "Crack (spring) setting of the holding valves: about 1.2 x the highest holding pressure of the luffing (24 MPa front rod side), below the 32 MPa port reliefs").positive().display("MPa"),
-    Var::param(vr::HPILOT, "holding.pilot_ratio", 4.0, "", "Pilot area ratio of the holding valves (typical 3-8)").positive(),
-    Var::param(vr::HBAND, "holding.opening_band", 6000000.0, "Pa", "Pressure rise from closed to fully open of the holding valves (6 MPa: with 2 MPa the rear valve chatters while it meters the rear pair near vertical)").positive().display("MPa"),
-    Var::param(vr::HRES, "holding.resistance", 250000000.0, "Pa.s/m3", "Laminar resistance of the two holding valves of a pair (in parallel) when fully open: 0.35 MPa at 84 L/min").positive(),
-];
+crate::variables! {
+    TIME: time(),
+    V1: input("front.velocity", 0.0, "m/s", "Rate of the planar front length, positive extending; from the mechanics FMU").display("mm/s"),
+    X1: input("front.position", 3.84, "m", "Planar front stroke position, 0 fully retracted; from the mechanics FMU (extrapolated with the velocity inside a step)").display("mm"),
+    U1: input("front.command", 0.0, "", "External opening of the front valve section, positive retracting (used with strategy = 0 only)").range(-1.0, 1.0).saturating(),
+    V2: input("rear.velocity", 0.0, "m/s", "Rate of the planar rear length, positive extending; from the mechanics FMU").display("mm/s"),
+    X2: input("rear.position", 2.17, "m", "Planar rear stroke position, 0 fully retracted; from the mechanics FMU (extrapolated with the velocity inside a step)").display("mm"),
+    U2: input("rear.command", 0.0, "", "External opening of the rear valve section, positive retracting (used with strategy = 0 only)").range(-1.0, 1.0).saturating(),
+    F1: output("front.force", "N", "Planar force of the front cylinder pair, positive pushing (extending): 2c(p_cap A_cap - p_rod A_ann - r_f v), c = cos(gamma)").display("kN").depends(&[vr::V1]),
+    PC1: output("front.cap_pressure", "Pa", "Cap-side pressure of the front pair (gauge)").display("MPa"),
+    PR1: output("front.rod_pressure", "Pa", "Rod-side pressure of the front pair (gauge)").display("MPa"),
+    QI1: output("front.rod_flow", "m3/s", "Valve flow into the front rod chambers (pair)").display("L/min").depends(BOTH),
+    QO1: output("front.cap_flow", "m3/s", "Valve flow into the front cap chambers (pair; negative = meter-out to tank)").display("L/min").depends(BOTH),
+    QR1: output("front.relief_flow", "m3/s", "Flow of the front secondary relief valves to tank").display("L/min"),
+    OP1: output("front.opening", "", "Opening of the front valve section (positive retracting)").depends(OWN1),
+    DONE1: bool_output("front.retracted", "The front pair has completed its retraction (latched at communication points)"),
+    F2: output("rear.force", "N", "Planar force of the rear cylinder pair, positive pushing (extending): 2c(p_cap A_cap - p_rod A_ann - r_f v), c = 1").display("kN").depends(&[vr::V2]),
+    PC2: output("rear.cap_pressure", "Pa", "Cap-side pressure of the rear pair (gauge)").display("MPa"),
+    PR2: output("rear.rod_pressure", "Pa", "Rod-side pressure of the rear pair (gauge)").display("MPa"),
+    QI2: output("rear.rod_flow", "m3/s", "Valve flow into the rear rod chambers (pair)").display("L/min").depends(BOTH),
+    QO2: output("rear.cap_flow", "m3/s", "Valve flow into the rear cap chambers (pair; negative = meter-out to tank)").display("L/min").depends(BOTH),
+    QR2: output("rear.relief_flow", "m3/s", "Flow of the rear secondary relief valves to tank").display("L/min"),
+    OP2: output("rear.opening", "", "Opening of the rear valve section (positive retracting)").depends(OWN2),
+    DONE2: bool_output("rear.retracted", "The rear pair has completed its retraction (latched at communication points)"),
+    QP: output("supply.flow", "m3/s", "Flow delivered by the load-sensing supply (sum of the meter-in flows)").display("L/min").depends(BOTH),
+    DONE: bool_output("luffing.done", "Both pairs have completed their retraction"),
+    TFIN: output("luffing.finish_time", "s", "Time at which luffing completed (0 while running)"),
+    STRAT: int_param("strategy", 2, "Retraction strategy: 1 rear pair fully first, then front; 2 front first, then rear; 3 both at once; 0 external valve commands front.command / rear.command").range(0.0, 3.0),
+    T0: param("start_delay", 1.0, "s", "Time after the start at which the first valve section opens").min(0.0),
+    TAU: param("ramp_time", 2.0, "s", "Smooth start/stop time constant tau of the motion law (eq. 36-37 are lost; assumed 2 s: about 4 periods of the 2.3 Hz mast-on-oil mode, which keeps the start impact near the seed's few per cent)").positive(),
+    VS1: param("front.speed", 0.0468, "m/s", "Uniform retraction speed v1 of the front pair (seed, Section 5.1)").positive(),
+    VS2: param("rear.speed", 0.0426, "m/s", "Uniform retraction speed v2 of the rear pair (seed, Section 5.1)").positive(),
+    DP1: param("front.piston_diameter", 0.14, "m", "Front piston diameter (assumed; Table 1 lost)").positive(),
+    DR1: param("front.rod_diameter", 0.1, "m", "Front rod diameter (assumed)").positive(),
+    DP2: param("rear.piston_diameter", 0.14, "m", "Rear piston diameter (assumed, as the front; with the fitted geometry the rear pair holds at most about 300 kN quasi-statically, 20 MPa rod side)").positive(),
+    DR2: param("rear.rod_diameter", 0.1, "m", "Rear rod diameter (assumed)").positive(),
+    S1: param("front.stroke", 3.84, "m", "Front planar stroke (derived from 82 s x v1)").positive(),
+    S2: param("rear.stroke", 2.17, "m", "Rear planar stroke (derived from 51 s x v2)").positive(),
+    GAMMA: param("front.angle_to_plane", 0.0873, "rad", "Angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg): real stroke rate = cos(gamma) x planar rate").range(0.0, 0.5).display("deg"),
+    VD: param("cylinder.dead_volume", 0.01, "m3", "Dead volume of each chamber incl. hose (per cylinder, assumed: about 20 m of 1 inch hose up a 30 m mast; with 3 L the nearly empty, locked cap chambers at the end of luffing make a mode too stiff for the 5 ms explicit coupling)").positive().display("L"),
+    RF: param("cylinder.friction", 20000.0, "N.s/m", "Viscous friction per cylinder (assumed)").min(0.0),
+    BETA: param("oil.bulk_modulus", 1200000000.0, "Pa", "Effective bulk modulus of oil and hoses (assumed)").positive().display("MPa"),
+    RHO: param("oil.density", 870.0, "kg/m3", "Oil density").positive(),
+    CD: param("valve.discharge_coefficient", 0.67, "", "Discharge coefficient of the meter-out orifices").positive().max(1.0),
+    AO1: param("front.meter_out_area", 5e-05, "m2", "Meter-out orifice area at full opening, front section (assumed: about 1 MPa at the nominal cap flow)").positive().display("mm2"),
+    AO2: param("rear.meter_out_area", 5e-05, "m2", "Meter-out orifice area at full opening, rear section (assumed)").positive().display("mm2"),
+    PMAX: param("supply.max_pressure", 30000000.0, "Pa", "Maximum pressure of the load-sensing supply (seed: rated 30 MPa)").positive().display("MPa"),
+    PBAND: param("supply.pressure_band", 500000.0, "Pa", "Pressure band over which the meter-in flow fades out below the maximum pressure").positive().display("MPa"),
+    QMAX: param("supply.rated_flow", 0.0015, "m3/s", "Rated flow of the load-sensing supply (seed: 90 L/min); the sections share it when they ask for more").positive().display("L/min"),
+    PREL: param("relief.set_pressure", 32000000.0, "Pa", "Setting of the secondary (port) relief valves of every chamber (assumed)").positive().display("MPa"),
+    RREL: param("relief.resistance", 10000000000.0, "Pa.s/m3", "Flow resistance of the port relief valves above their setting (assumed)").positive(),
+    PC0: param("initial_cap_pressure", 500000.0, "Pa", "Initial pressure of the low-pressure chambers (assumed)").min(0.0).display("MPa"),
+    HOLD1: param("front.holding_force", -368210.0, "N", "Initial planar front force (the mechanics' calculated holding force; sets the initial rod pressure)").display("kN"),
+    HOLD2: param("rear.holding_force", -294994.0, "N", "Initial planar rear force (the mechanics' calculated holding force)").display("kN"),
+    XTOL: param("done_tolerance", 0.001, "m", "Remaining stroke below which a pair counts as fully retracted").positive(),
+    RTOL: param("solver.relative_tolerance", 1e-06, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    HV: bool_param("holding_valves", true, "Dual load-holding (counterbalance) valves on both lines of each pair, each piloted from the opposite line (assumed circuit; the seed does not document its valves). false: the section's meter-out orifice alone restrains an overrunning load"),
+    HCRACK: param("holding.crack_pressure", 29000000.0, "Pa", "Crack (spring) setting of the holding valves: about 1.2 x the highest holding pressure of the luffing (24 MPa front rod side), below the 32 MPa port reliefs").positive().display("MPa"),
+    HPILOT: param("holding.pilot_ratio", 4.0, "", "Pilot area ratio of the holding valves (typical 3-8)").positive(),
+    HBAND: param("holding.opening_band", 6000000.0, "Pa", "Pressure rise from closed to fully open of the holding valves (6 MPa: with 2 MPa the rear valve chatters while it meters the rear pair near vertical)").positive().display("MPa"),
+    HRES: param("holding.resistance", 250000000.0, "Pa.s/m3", "Laminar resistance of the two holding valves of a pair (in parallel) when fully open: 0.35 MPa at 84 L/min").positive(),
+}
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "PileLuffingDrive",

@@ -17,169 +17,89 @@ use crate::portable_math::PortableMath;
 use crate::components::end_stop::EndStop;
 use crate::components::luffing_2dof::{Geometry, HingeForces, MassProperties, Mechanism, Posture};
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
 use nalgebra::{SVector, Vector2};
 
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const F1: u32 = 1;
-    pub const F2: u32 = 2;
-    pub const V1: u32 = 3;
-    pub const X1: u32 = 4;
-    pub const L1: u32 = 5;
-    pub const V2: u32 = 6;
-    pub const X2: u32 = 7;
-    pub const L2: u32 = 8;
-    pub const ALPHA: u32 = 9;
-    pub const ALPHA_D: u32 = 10;
-    pub const BETA: u32 = 11;
-    pub const BETA_D: u32 = 12;
-    pub const ALPHA_DD: u32 = 13;
-    pub const BETA_DD: u32 = 14;
-    pub const HAX: u32 = 15;
-    pub const HAY: u32 = 16;
-    pub const HA: u32 = 17;
-    pub const HBX: u32 = 18;
-    pub const HBY: u32 = 19;
-    pub const HB: u32 = 20;
-    pub const HCX: u32 = 21;
-    pub const HCY: u32 = 22;
-    pub const HC: u32 = 23;
-    pub const HDX: u32 = 24;
-    pub const HDY: u32 = 25;
-    pub const HD: u32 = 26;
-    pub const HEX: u32 = 27;
-    pub const HEY: u32 = 28;
-    pub const HE: u32 = 29;
-    pub const HA_S: u32 = 30;
-    pub const HD_S: u32 = 31;
-    pub const HC_S: u32 = 32;
-    pub const DRV1: u32 = 33;
-    pub const DRV2: u32 = 34;
-    pub const RES_M: u32 = 35;
-    pub const RES_F: u32 = 36;
-    pub const GROUND_Y: u32 = 37;
-    pub const HOLD1: u32 = 38;
-    pub const HOLD2: u32 = 39;
-    pub const ALPHA0: u32 = 40;
-    pub const BX: u32 = 41;
-    pub const BY: u32 = 42;
-    pub const DX: u32 = 43;
-    pub const DY: u32 = 44;
-    pub const CE: u32 = 45;
-    pub const BA: u32 = 46;
-    pub const D1MAX: u32 = 47;
-    pub const D2MAX: u32 = 48;
-    pub const S1: u32 = 49;
-    pub const S2: u32 = 50;
-    pub const X10: u32 = 51;
-    pub const X20: u32 = 52;
-    pub const GAMMA: u32 = 53;
-    pub const M1: u32 = 54;
-    pub const I1: u32 = 55;
-    pub const R1: u32 = 56;
-    pub const M2: u32 = 57;
-    pub const I2: u32 = 58;
-    pub const R2: u32 = 59;
-    pub const M3: u32 = 60;
-    pub const I3: u32 = 61;
-    pub const R3: u32 = 62;
-    pub const M4: u32 = 63;
-    pub const I4: u32 = 64;
-    pub const R4: u32 = 65;
-    pub const M5: u32 = 66;
-    pub const I5: u32 = 67;
-    pub const R5: u32 = 68;
-    pub const M6: u32 = 69;
-    pub const I6: u32 = 70;
-    pub const R6: u32 = 71;
-    pub const G: u32 = 72;
-    pub const STOP_K: u32 = 73;
-    pub const STOP_D: u32 = 74;
-    pub const RTOL: u32 = 75;
-}
-
 const FF: &[u32] = &[vr::F1, vr::F2];
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::F1, "front.force", 0.0, "N", "Planar force of the front cylinder pair on its eyes A and E, positive pushing (extending); the mechanism is erected in tension (negative). From the drive FMU").display("kN"),
-    Var::input(vr::F2, "rear.force", 0.0, "N", "Planar force of the rear cylinder pair on its eyes D and E, positive pushing (extending). From the drive FMU").display("kN"),
-    Var::output(vr::V1, "front.velocity", "m/s", "Rate of the planar pin-to-pin length d1, positive extending").display("mm/s"),
-    Var::output(vr::X1, "front.position", "m", "Stroke position d1 - d1_min: 0 fully retracted, the stroke when fully extended").display("mm"),
-    Var::output(vr::L1, "front.length", "m", "Planar pin-to-pin length d1"),
-    Var::output(vr::V2, "rear.velocity", "m/s", "Rate of the planar pin-to-pin length d2, positive extending").display("mm/s"),
-    Var::output(vr::X2, "rear.position", "m", "Stroke position d2 - d2_min: 0 fully retracted, the stroke when fully extended").display("mm"),
-    Var::output(vr::L2, "rear.length", "m", "Planar pin-to-pin length d2"),
-    Var::output(vr::ALPHA, "mast.angle", "rad", "Mast angle alpha above horizontal (90 deg = vertical)").display("deg"),
-    Var::output(vr::ALPHA_D, "mast.angular_velocity", "rad/s", "Mast angular velocity").display("deg/s"),
-    Var::output(vr::BETA, "frame.angle", "rad", "Angle of the luffing frame axis C-E above horizontal").display("deg"),
-    Var::output(vr::BETA_D, "frame.angular_velocity", "rad/s", "Frame angular velocity").display("deg/s"),
-    Var::output(vr::ALPHA_DD, "mast.angular_acceleration", "rad/s2", "Mast angular acceleration").depends(FF),
-    Var::output(vr::BETA_DD, "frame.angular_acceleration", "rad/s2", "Frame angular acceleration").depends(FF),
-    Var::output(vr::HAX, "hingeA.force_x", "N", "Force of hinge A on the front cylinder block (from the mast), horizontal component").display("kN").depends(FF),
-    Var::output(vr::HAY, "hingeA.force_y", "N", "Force of hinge A on the front cylinder block (from the mast), vertical component").display("kN").depends(FF),
-    Var::output(vr::HA, "hingeA.force", "N", "Magnitude of the force of hinge A on the front cylinder block (from the mast)").display("kN").depends(FF),
-    Var::output(vr::HBX, "hingeB.force_x", "N", "Force of hinge B on the mast (from the platform), horizontal component").display("kN").depends(FF),
-    Var::output(vr::HBY, "hingeB.force_y", "N", "Force of hinge B on the mast (from the platform), vertical component").display("kN").depends(FF),
-    Var::output(vr::HB, "hingeB.force", "N", "Magnitude of the force of hinge B on the mast (from the platform)").display("kN").depends(FF),
-    Var::output(vr::HCX, "hingeC.force_x", "N", "Force of hinge C on the luffing frame (from the platform), horizontal component").display("kN").depends(FF),
-    Var::output(vr::HCY, "hingeC.force_y", "N", "Force of hinge C on the luffing frame (from the platform), vertical component").display("kN").depends(FF),
-    Var::output(vr::HC, "hingeC.force", "N", "Magnitude of the force of hinge C on the luffing frame (from the platform)").display("kN").depends(FF),
-    Var::output(vr::HDX, "hingeD.force_x", "N", "Force of hinge D on the rear cylinder block (from the platform), horizontal component").display("kN").depends(FF),
-    Var::output(vr::HDY, "hingeD.force_y", "N", "Force of hinge D on the rear cylinder block (from the platform), vertical component").display("kN").depends(FF),
-    Var::output(vr::HD, "hingeD.force", "N", "Magnitude of the force of hinge D on the rear cylinder block (from the platform)").display("kN").depends(FF),
-    Var::output(vr::HEX, "hingeE.force_x", "N", "Force of the compound hinge E on the luffing frame (from both rods), horizontal component").display("kN").depends(FF),
-    Var::output(vr::HEY, "hingeE.force_y", "N", "Force of the compound hinge E on the luffing frame (from both rods), vertical component").display("kN").depends(FF),
-    Var::output(vr::HE, "hingeE.force", "N", "Magnitude of the force of the compound hinge E on the luffing frame (from both rods)").display("kN").depends(FF),
-    Var::output(vr::HA_S, "hingeA.signed_force", "N", "Hinge A force along the front cylinder axis, tension positive (the seed's sign: A = F1 > 0)").display("kN").depends(FF),
-    Var::output(vr::HD_S, "hingeD.signed_force", "N", "Hinge D force along the rear cylinder axis, tension positive (the seed's sign: D = F2)").display("kN").depends(FF),
-    Var::output(vr::HC_S, "hingeC.signed_force", "N", "Hinge C force along the frame axis C-E, tension positive, compression negative (assumed to be the seed's sign: C = -239.4 kN at the start)").display("kN").depends(FF),
-    Var::output(vr::DRV1, "front.driving_force", "N", "Driving force of ONE real front cylinder, tension positive: -F1/(2 cos gamma) (seed Section 4)").display("kN").depends(FF),
-    Var::output(vr::DRV2, "rear.driving_force", "N", "Driving force of ONE real rear cylinder, tension positive: -F2/2 (seed Section 4)").display("kN").depends(FF),
-    Var::output(vr::RES_M, "check.mast_moment_residual", "N.m", "Moment balance of the mast about B from the recovered hinge forces (0 when Newton-Euler and the reduced dynamics agree)").depends(FF),
-    Var::output(vr::RES_F, "check.frame_moment_residual", "N.m", "Moment balance of the luffing frame about C from the recovered hinge forces").depends(FF),
-    Var::output(vr::GROUND_Y, "check.ground_force_y", "N", "Sum of the vertical forces of hinges B, C, D on the mechanism (= total weight at rest)").display("kN").depends(FF),
-    Var::calculated(vr::HOLD1, "front.holding_force", "N", "Planar front pair force that holds the initial posture at rest (for the drive's initial pressures)").display("kN"),
-    Var::calculated(vr::HOLD2, "rear.holding_force", "N", "Planar rear pair force that holds the initial posture at rest").display("kN"),
-    Var::calculated(vr::ALPHA0, "mast.initial_angle", "rad", "Mast angle of the initial posture").display("deg"),
-    Var::param(vr::BX, "geometry.B_x", 0.59, "m", "Mast hinge B, horizontal coordinate (C = origin); fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
-    Var::param(vr::BY, "geometry.B_y", 0.0001, "m", "Mast hinge B, vertical coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
-    Var::param(vr::DX, "geometry.D_x", -6.0, "m", "Rear cylinder hinge D, horizontal coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
-    Var::param(vr::DY, "geometry.D_y", 1.2326, "m", "Rear cylinder hinge D, vertical coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
-    Var::param(vr::CE, "geometry.CE", 3.7817, "m", "Luffing frame length C-E; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
-    Var::param(vr::BA, "geometry.BA", 17.273, "m", "Distance B-A along the mast axis; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
-    Var::param(vr::D1MAX, "front.extended_length", 19.7325, "m", "Planar front length d1 fully extended; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
-    Var::param(vr::D2MAX, "rear.extended_length", 4.9528, "m", "Planar rear length d2 fully extended; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
-    Var::param(vr::S1, "front.stroke", 3.84, "m", "Front stroke: 82 s x 0.0468 m/s (derived from the seed's luffing time)").positive(),
-    Var::param(vr::S2, "rear.stroke", 2.17, "m", "Rear stroke: 51 s x 0.0426 m/s (derived from the seed's times)").positive(),
-    Var::param(vr::X10, "front.initial_retraction", 0.0, "m", "Initial retraction of the front pair from full extension (0 = the seed's start posture)").min(0.0),
-    Var::param(vr::X20, "rear.initial_retraction", 0.0, "m", "Initial retraction of the rear pair from full extension").min(0.0),
-    Var::param(vr::GAMMA, "front.angle_to_plane", 0.0873, "rad", "Small angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg; the seed gives no value)").range(0.0, 0.5).display("deg"),
-    Var::param(vr::M1, "mast.mass", 6635.0943, "kg", "Mast mass m1; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
-    Var::param(vr::I1, "mast.inertia_B", 1840000.0, "kg.m2", "Mast inertia I1B about B (assumed slender 30 m mast: m1 (r1^2 + L^2/12))").positive(),
-    Var::param(vr::R1, "mast.cg_distance", 14.2256, "m", "Centroid distance r1 from B along the mast; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
-    Var::param(vr::M2, "front.block_mass", 1200.0, "kg", "Mass m2 of the two front cylinder blocks (assumed 0.6 t each)").positive(),
-    Var::param(vr::I2, "front.block_inertia", 6400.0, "kg.m2", "Inertia I2 of the front blocks about their centroid (assumed: 8 m tube)").positive(),
-    Var::param(vr::R2, "front.block_cg", 4.0, "m", "Centroid distance r2 of the front blocks from A (assumed)").positive(),
-    Var::param(vr::M3, "front.rod_mass", 600.0, "kg", "Mass m3 of the two front rods (assumed 0.3 t each)").positive(),
-    Var::param(vr::I3, "front.rod_inertia", 3200.0, "kg.m2", "Inertia I3 of the front rods about their centroid (assumed)").positive(),
-    Var::param(vr::R3, "front.rod_cg", 4.0, "m", "Centroid distance r3 of the front rods from E (assumed)").positive(),
-    Var::param(vr::M4, "frame.mass", 1500.0, "kg", "Luffing frame mass m4 (assumed)").positive(),
-    Var::param(vr::I4, "frame.inertia_C", 7150.0, "kg.m2", "Frame inertia I4C about C (assumed: slender bar m4 CE^2/3)").positive(),
-    Var::param(vr::R4, "frame.cg_distance", 1.8908, "m", "Centroid distance r4 of the frame from C along C-E (assumed: mid-length)").positive(),
-    Var::param(vr::M5, "rear.rod_mass", 600.0, "kg", "Mass m5 of the two rear rods (assumed 0.3 t each)").positive(),
-    Var::param(vr::I5, "rear.rod_inertia", 300.0, "kg.m2", "Inertia I5 of the rear rods about their centroid (assumed)").positive(),
-    Var::param(vr::R5, "rear.rod_cg", 1.2, "m", "Centroid distance r5 of the rear rods from E (assumed)").positive(),
-    Var::param(vr::M6, "rear.block_mass", 1200.0, "kg", "Mass m6 of the two rear blocks (assumed 0.6 t each)").positive(),
-    Var::param(vr::I6, "rear.block_inertia", 600.0, "kg.m2", "Inertia I6 of the rear blocks about their centroid (assumed)").positive(),
-    Var::param(vr::R6, "rear.block_cg", 1.2, "m", "Centroid distance r6 of the rear blocks from D (assumed)").positive(),
-    Var::param(vr::G, "gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
-    Var::param(vr::STOP_K, "end_stop.stiffness", 100000000.0, "N/m", "Stiffness of the cylinder end stops at both stroke ends (planar pair)").positive(),
-    Var::param(vr::STOP_D, "end_stop.damping", 1000000.0, "N.s/m", "Damping of the cylinder end stops").min(0.0),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-06, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-];
+crate::variables! {
+    TIME: time(),
+    F1: input("front.force", 0.0, "N", "Planar force of the front cylinder pair on its eyes A and E, positive pushing (extending); the mechanism is erected in tension (negative). From the drive FMU").display("kN"),
+    F2: input("rear.force", 0.0, "N", "Planar force of the rear cylinder pair on its eyes D and E, positive pushing (extending). From the drive FMU").display("kN"),
+    V1: output("front.velocity", "m/s", "Rate of the planar pin-to-pin length d1, positive extending").display("mm/s"),
+    X1: output("front.position", "m", "Stroke position d1 - d1_min: 0 fully retracted, the stroke when fully extended").display("mm"),
+    L1: output("front.length", "m", "Planar pin-to-pin length d1"),
+    V2: output("rear.velocity", "m/s", "Rate of the planar pin-to-pin length d2, positive extending").display("mm/s"),
+    X2: output("rear.position", "m", "Stroke position d2 - d2_min: 0 fully retracted, the stroke when fully extended").display("mm"),
+    L2: output("rear.length", "m", "Planar pin-to-pin length d2"),
+    ALPHA: output("mast.angle", "rad", "Mast angle alpha above horizontal (90 deg = vertical)").display("deg"),
+    ALPHA_D: output("mast.angular_velocity", "rad/s", "Mast angular velocity").display("deg/s"),
+    BETA: output("frame.angle", "rad", "Angle of the luffing frame axis C-E above horizontal").display("deg"),
+    BETA_D: output("frame.angular_velocity", "rad/s", "Frame angular velocity").display("deg/s"),
+    ALPHA_DD: output("mast.angular_acceleration", "rad/s2", "Mast angular acceleration").depends(FF),
+    BETA_DD: output("frame.angular_acceleration", "rad/s2", "Frame angular acceleration").depends(FF),
+    HAX: output("hingeA.force_x", "N", "Force of hinge A on the front cylinder block (from the mast), horizontal component").display("kN").depends(FF),
+    HAY: output("hingeA.force_y", "N", "Force of hinge A on the front cylinder block (from the mast), vertical component").display("kN").depends(FF),
+    HA: output("hingeA.force", "N", "Magnitude of the force of hinge A on the front cylinder block (from the mast)").display("kN").depends(FF),
+    HBX: output("hingeB.force_x", "N", "Force of hinge B on the mast (from the platform), horizontal component").display("kN").depends(FF),
+    HBY: output("hingeB.force_y", "N", "Force of hinge B on the mast (from the platform), vertical component").display("kN").depends(FF),
+    HB: output("hingeB.force", "N", "Magnitude of the force of hinge B on the mast (from the platform)").display("kN").depends(FF),
+    HCX: output("hingeC.force_x", "N", "Force of hinge C on the luffing frame (from the platform), horizontal component").display("kN").depends(FF),
+    HCY: output("hingeC.force_y", "N", "Force of hinge C on the luffing frame (from the platform), vertical component").display("kN").depends(FF),
+    HC: output("hingeC.force", "N", "Magnitude of the force of hinge C on the luffing frame (from the platform)").display("kN").depends(FF),
+    HDX: output("hingeD.force_x", "N", "Force of hinge D on the rear cylinder block (from the platform), horizontal component").display("kN").depends(FF),
+    HDY: output("hingeD.force_y", "N", "Force of hinge D on the rear cylinder block (from the platform), vertical component").display("kN").depends(FF),
+    HD: output("hingeD.force", "N", "Magnitude of the force of hinge D on the rear cylinder block (from the platform)").display("kN").depends(FF),
+    HEX: output("hingeE.force_x", "N", "Force of the compound hinge E on the luffing frame (from both rods), horizontal component").display("kN").depends(FF),
+    HEY: output("hingeE.force_y", "N", "Force of the compound hinge E on the luffing frame (from both rods), vertical component").display("kN").depends(FF),
+    HE: output("hingeE.force", "N", "Magnitude of the force of the compound hinge E on the luffing frame (from both rods)").display("kN").depends(FF),
+    HA_S: output("hingeA.signed_force", "N", "Hinge A force along the front cylinder axis, tension positive (the seed's sign: A = F1 > 0)").display("kN").depends(FF),
+    HD_S: output("hingeD.signed_force", "N", "Hinge D force along the rear cylinder axis, tension positive (the seed's sign: D = F2)").display("kN").depends(FF),
+    HC_S: output("hingeC.signed_force", "N", "Hinge C force along the frame axis C-E, tension positive, compression negative (assumed to be the seed's sign: C = -239.4 kN at the start)").display("kN").depends(FF),
+    DRV1: output("front.driving_force", "N", "Driving force of ONE real front cylinder, tension positive: -F1/(2 cos gamma) (seed Section 4)").display("kN").depends(FF),
+    DRV2: output("rear.driving_force", "N", "Driving force of ONE real rear cylinder, tension positive: -F2/2 (seed Section 4)").display("kN").depends(FF),
+    RES_M: output("check.mast_moment_residual", "N.m", "Moment balance of the mast about B from the recovered hinge forces (0 when Newton-Euler and the reduced dynamics agree)").depends(FF),
+    RES_F: output("check.frame_moment_residual", "N.m", "Moment balance of the luffing frame about C from the recovered hinge forces").depends(FF),
+    GROUND_Y: output("check.ground_force_y", "N", "Sum of the vertical forces of hinges B, C, D on the mechanism (= total weight at rest)").display("kN").depends(FF),
+    HOLD1: calculated("front.holding_force", "N", "Planar front pair force that holds the initial posture at rest (for the drive's initial pressures)").display("kN"),
+    HOLD2: calculated("rear.holding_force", "N", "Planar rear pair force that holds the initial posture at rest").display("kN"),
+    ALPHA0: calculated("mast.initial_angle", "rad", "Mast angle of the initial posture").display("deg"),
+    BX: param("geometry.B_x", 0.59, "m", "Mast hinge B, horizontal coordinate (C = origin); fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    BY: param("geometry.B_y", 0.0001, "m", "Mast hinge B, vertical coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    DX: param("geometry.D_x", -6.0, "m", "Rear cylinder hinge D, horizontal coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    DY: param("geometry.D_y", 1.2326, "m", "Rear cylinder hinge D, vertical coordinate; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)"),
+    CE: param("geometry.CE", 3.7817, "m", "Luffing frame length C-E; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    BA: param("geometry.BA", 17.273, "m", "Distance B-A along the mast axis; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    D1MAX: param("front.extended_length", 19.7325, "m", "Planar front length d1 fully extended; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    D2MAX: param("rear.extended_length", 4.9528, "m", "Planar rear length d2 fully extended; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    S1: param("front.stroke", 3.84, "m", "Front stroke: 82 s x 0.0468 m/s (derived from the seed's luffing time)").positive(),
+    S2: param("rear.stroke", 2.17, "m", "Rear stroke: 51 s x 0.0426 m/s (derived from the seed's times)").positive(),
+    X10: param("front.initial_retraction", 0.0, "m", "Initial retraction of the front pair from full extension (0 = the seed's start posture)").min(0.0),
+    X20: param("rear.initial_retraction", 0.0, "m", "Initial retraction of the rear pair from full extension").min(0.0),
+    GAMMA: param("front.angle_to_plane", 0.0873, "rad", "Small angle gamma of each front cylinder to the longitudinal plane (assumed 5 deg; the seed gives no value)").range(0.0, 0.5).display("deg"),
+    M1: param("mast.mass", 6635.0943, "kg", "Mast mass m1; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    I1: param("mast.inertia_B", 1840000.0, "kg.m2", "Mast inertia I1B about B (assumed slender 30 m mast: m1 (r1^2 + L^2/12))").positive(),
+    R1: param("mast.cg_distance", 14.2256, "m", "Centroid distance r1 from B along the mast; fitted to the seed's switch, collinearity and hinge-force values (scripts/fit_seed001_geometry.py; Table 1 is lost)").positive(),
+    M2: param("front.block_mass", 1200.0, "kg", "Mass m2 of the two front cylinder blocks (assumed 0.6 t each)").positive(),
+    I2: param("front.block_inertia", 6400.0, "kg.m2", "Inertia I2 of the front blocks about their centroid (assumed: 8 m tube)").positive(),
+    R2: param("front.block_cg", 4.0, "m", "Centroid distance r2 of the front blocks from A (assumed)").positive(),
+    M3: param("front.rod_mass", 600.0, "kg", "Mass m3 of the two front rods (assumed 0.3 t each)").positive(),
+    I3: param("front.rod_inertia", 3200.0, "kg.m2", "Inertia I3 of the front rods about their centroid (assumed)").positive(),
+    R3: param("front.rod_cg", 4.0, "m", "Centroid distance r3 of the front rods from E (assumed)").positive(),
+    M4: param("frame.mass", 1500.0, "kg", "Luffing frame mass m4 (assumed)").positive(),
+    I4: param("frame.inertia_C", 7150.0, "kg.m2", "Frame inertia I4C about C (assumed: slender bar m4 CE^2/3)").positive(),
+    R4: param("frame.cg_distance", 1.8908, "m", "Centroid distance r4 of the frame from C along C-E (assumed: mid-length)").positive(),
+    M5: param("rear.rod_mass", 600.0, "kg", "Mass m5 of the two rear rods (assumed 0.3 t each)").positive(),
+    I5: param("rear.rod_inertia", 300.0, "kg.m2", "Inertia I5 of the rear rods about their centroid (assumed)").positive(),
+    R5: param("rear.rod_cg", 1.2, "m", "Centroid distance r5 of the rear rods from E (assumed)").positive(),
+    M6: param("rear.block_mass", 1200.0, "kg", "Mass m6 of the two rear blocks (assumed 0.6 t each)").positive(),
+    I6: param("rear.block_inertia", 600.0, "kg.m2", "Inertia I6 of the rear blocks about their centroid (assumed)").positive(),
+    R6: param("rear.block_cg", 1.2, "m", "Centroid distance r6 of the rear blocks from D (assumed)").positive(),
+    G: param("gravity", 9.81, "m/s2", "Gravitational acceleration").positive(),
+    STOP_K: param("end_stop.stiffness", 100000000.0, "N/m", "Stiffness of the cylinder end stops at both stroke ends (planar pair)").positive(),
+    STOP_D: param("end_stop.damping", 1000000.0, "N.s/m", "Damping of the cylinder end stops").min(0.0),
+    RTOL: param("solver.relative_tolerance", 1e-06, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+}
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "PileLuffingMechanics",

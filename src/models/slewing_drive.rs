@@ -20,70 +20,8 @@ use crate::components::hydrostatic_loop::{HydrostaticLoop, LoopFlows, LoopForm};
 use crate::components::pid_controller::PidController;
 use crate::components::regulator_unit::{RegulatorFlows, RegulatorUnit};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
-use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
 use nalgebra::{SMatrix, SVector};
-
-pub mod vr {
-    pub const TIME: u32 = 0;
-    pub const MOTOR_SPEED: u32 = 1;
-    pub const SETPOINT: u32 = 2;
-    pub const EXT_FORCE: u32 = 3;
-    pub const TORQUE: u32 = 4;
-    pub const P_A: u32 = 5;
-    pub const P_B: u32 = 6;
-    pub const P_HIGH: u32 = 7;
-    pub const REG_PA: u32 = 8;
-    pub const REG_PB: u32 = 9;
-    pub const STROKE: u32 = 10;
-    pub const DISP_FRAC: u32 = 11;
-    pub const SPOOL: u32 = 12;
-    pub const FORCE_R: u32 = 13;
-    pub const ERROR: u32 = 14;
-    pub const SPEED_MEAS: u32 = 15;
-    pub const Q_PUMP: u32 = 16;
-    pub const Q_MOTOR: u32 = 17;
-    pub const Q_RELIEF: u32 = 18;
-    pub const Q_BOOST: u32 = 19;
-    pub const INTEGRAL: u32 = 20;
-    pub const N1: u32 = 21;
-    pub const V1: u32 = 22;
-    pub const X1MAX: u32 = 23;
-    pub const V2: u32 = 24;
-    pub const GEAR: u32 = 25;
-    pub const CH: u32 = 26;
-    pub const KR: u32 = 27;
-    pub const PSET: u32 = 28;
-    pub const P0: u32 = 29;
-    pub const GB: u32 = 30;
-    pub const LITERAL: u32 = 31;
-    pub const CLAMP: u32 = 32;
-    pub const PS: u32 = 33;
-    pub const BV: u32 = 34;
-    pub const X0: u32 = 35;
-    pub const MV: u32 = 36;
-    pub const CV: u32 = 37;
-    pub const DV: u32 = 38;
-    pub const AK: u32 = 39;
-    pub const VM: u32 = 40;
-    pub const MK: u32 = 41;
-    pub const CK: u32 = 42;
-    pub const F0: u32 = 43;
-    pub const DK: u32 = 44;
-    pub const EOL: u32 = 45;
-    pub const KP: u32 = 46;
-    pub const TP: u32 = 47;
-    pub const TV: u32 = 48;
-    pub const KERR: u32 = 49;
-    pub const TF: u32 = 50;
-    pub const ENABLED: u32 = 51;
-    pub const D_ON_ERR: u32 = 52;
-    pub const ANTI_WINDUP: u32 = 53;
-    pub const RTOL: u32 = 54;
-    pub const TORQUE_LIMIT: u32 = 55;
-    pub const STROKE_05: u32 = 56;
-    pub const Q_REG_IN: u32 = 57;
-}
 
 /// Direct feedthrough (ModelStructure/Outputs): the PID output fR depends on the speed error
 /// and its filtered derivative (eq. 44-46), or on the external force with the controller off.
@@ -94,66 +32,66 @@ const SPEED_DEPS: &[u32] = &[vr::MOTOR_SPEED];
 const RPM: f64 = std::f64::consts::PI / 30.0;
 const REV: f64 = 1.0 / (2.0 * std::f64::consts::PI);
 
-pub static VARIABLES: &[Var] = &[
-    Var::time(vr::TIME),
-    Var::input(vr::MOTOR_SPEED, "motor.speed", 0.0, "rad/s", "Hydraulic-motor shaft speed from the mechanics FMU (= i x slewing speed)").display("rpm"),
-    Var::input(vr::SETPOINT, "controller.setpoint", 0.5 * RPM, "rad/s", "Desired slewing speed w of the superstructure (seed eq. 51: 0.5 rpm for 0 <= t < 10 s, then 0; the master sets it)").display("rpm").range(-1.0, 1.0),
-    Var::input(vr::EXT_FORCE, "controller.external_force", 0.0, "N", "Regulating force on the control-valve spool used instead of the PID output when controller.enabled is false").range(-1e4, 1e4),
-    Var::output(vr::TORQUE, "motor.torque", "N.m", "Hydraulic-motor torque M2 = dp V2 (eq. 31), positive driving positive slewing (to the mechanics FMU)"),
-    Var::output(vr::P_A, "loop.pressure_a", "Pa", "Pressure of loop line A (pump outlet for positive pump setting; p_h in the literal form)").display("bar"),
-    Var::output(vr::P_B, "loop.pressure_b", "Pa", "Pressure of loop line B (p0 in the literal form)").display("bar"),
-    Var::output(vr::P_HIGH, "loop.high_pressure", "Pa", "High-side pressure p_h: the higher line (two-line form) or p_h (literal form)").display("bar"),
-    Var::output(vr::REG_PA, "regulator.pressure_a", "Pa", "Pressure in chamber a of the regulator cylinder (seed Fig. 12)").display("bar"),
-    Var::output(vr::REG_PB, "regulator.pressure_b", "Pa", "Pressure in chamber b of the regulator cylinder (seed Fig. 12)").display("bar"),
-    Var::output(vr::STROKE, "pump.setting", "m", "Regulator stroke xs = pump setting (x1max = full displacement)").display("mm"),
-    Var::output(vr::DISP_FRAC, "pump.displacement_fraction", "", "Pump displacement relative to V1max, xs/x1max (exceeds 1 with the seed's unclamped regulator)"),
-    Var::output(vr::SPOOL, "valve.position", "m", "Control-valve spool position xv").display("mm"),
-    Var::output(vr::FORCE_R, "controller.force", "N", "Regulating force fR on the spool (PID output, eq. 46, or the external force)").depends(FORCE_DEPS),
-    Var::output(vr::ERROR, "controller.error", "", "Speed error xd = k (w - Omega) in controller units (deg/s with the seed preset)").depends(ERROR_DEPS),
-    Var::output(vr::SPEED_MEAS, "controller.measured_speed", "rad/s", "Slewing speed seen by the controller, motor.speed / i").display("rpm").depends(SPEED_DEPS),
-    Var::output(vr::Q_PUMP, "pump.flow", "m3/s", "Pump flow Q_in (eq. 29)").display("L/min"),
-    Var::output(vr::Q_MOTOR, "motor.flow", "m3/s", "Motor flow Q_m = n2 V2 (eq. 30)").display("L/min").depends(SPEED_DEPS),
-    Var::output(vr::Q_RELIEF, "relief.flow", "m3/s", "Flow through the cross-port relief valves (eq. 28)").display("L/min"),
-    Var::output(vr::Q_BOOST, "boost.flow", "m3/s", "Net flow from the boost/flushing circuit into the loop (two-line form)").display("L/min"),
-    Var::output(vr::INTEGRAL, "controller.integral", "", "PID integral state xi (controller units x s)"),
-    Var::param(vr::N1, "pump.speed", 1680.0 * RPM, "rad/s", "Pump shaft speed n1 (seed 002, Table 2: 1680 rpm), constant").display("rpm").positive(),
-    Var::param(vr::V1, "pump.max_displacement", 71e-6 * REV, "m3/rad", "Maximum pump displacement V1max (Table 2: 71 cm3)").display("ml/rev").positive(),
-    Var::param(vr::X1MAX, "pump.max_stroke", 43.62e-3, "m", "Regulator stroke at full displacement x1max (Table 2)").display("mm").positive(),
-    Var::param(vr::V2, "motor.displacement", 90e-6 * REV, "m3/rad", "Motor displacement V2 (Table 2: 90 cm3)").display("ml/rev").positive(),
-    Var::param(vr::GEAR, "gear.ratio", 3500.0, "", "Slewing-gear ratio i (Table 2); same value as in the mechanics FMU").positive(),
-    Var::param(vr::CH, "loop.capacity", 8.125e-13, "m3/Pa", "Hydraulic capacity Ch of a loop line (Table 2: 0.08125 cm3/bar)").display("cm3/bar").positive(),
-    Var::param(vr::KR, "relief.coefficient", 1.85e-9, "m3/(s.Pa)", "Relief-valve coefficient Kr (Table 2: 185 cm3/bar, read per second)").display("cm3/(s.bar)").positive(),
-    Var::param(vr::PSET, "relief.pressure", 3e7, "Pa", "Relief setting |p_set| (Table 2: 300 bar)").display("bar").positive(),
-    Var::param(vr::P0, "loop.low_pressure", 2e6, "Pa", "Constant low (boost) pressure p0 (Table 2: 20 bar)").display("bar").min(0.0),
-    Var::param(vr::GB, "boost.conductance", 8e-10, "m3/(s.Pa)", "Conductance of the boost/flushing path holding the low line at p0 (assumption: 1 ms time constant with Ch)").display("cm3/(s.bar)").positive(),
-    Var::bool_param(vr::LITERAL, "loop.literal_eq28", false, "Use the seed's one-pressure loop (eq. 28/32 literally: p_h may fall below p0 when braking) instead of the two-line loop with boost at p0"),
-    Var::bool_param(vr::CLAMP, "pump.clamp_displacement", false, "Physical swash-plate stop at xs = +-x1max (false = the seed's unclamped regulator, which needs 132 % of V1max for 0.5 rpm)"),
-    Var::param(vr::PS, "regulator.supply_pressure", 1e7, "Pa", "Supply pressure ps of the control valve (Table 2: 100 bar)").display("bar").positive(),
-    Var::param(vr::BV, "valve.flow_coefficient", 1.919_046e-4, "", "Flow coefficient Bv of the control valve in m2/(s.Pa^0.5), flow = Bv x opening x sqrt(dp) (Table 2: 3.641 L/(min.bar^0.5.mm))").positive(),
-    Var::param(vr::X0, "valve.lap", 1e-3, "m", "Lap x0 of the control valve (Table 2: 1 mm; read as underlap, which gives pa = pb = ps/2 at neutral as in Fig. 12)").display("mm").positive(),
-    Var::param(vr::MV, "valve.spool_mass", 0.1, "kg", "Control-valve piston mass mv (Table 2)").positive(),
-    Var::param(vr::CV, "valve.spring_stiffness", 3e5, "N/m", "Control-valve spring constant cv (Table 2: 300 N/mm)").display("N/mm").positive(),
-    Var::param(vr::DV, "valve.damping", 29.709, "N.s/m", "Control-valve damping dv (Table 2: 0.029709 N s/mm)").min(0.0),
-    Var::param(vr::AK, "regulator.piston_area", 1.3e-4, "m2", "Regulator-cylinder piston area Ak (Table 2: 1.3 cm2)").display("cm2").positive(),
-    Var::param(vr::VM, "regulator.chamber_volume", 7e-5, "m3", "Chamber volume at xs = 0, va = vb = vm (Table 2: 70 cm3)").display("cm3").positive(),
-    Var::param(vr::MK, "regulator.piston_mass", 1.0, "kg", "Regulator piston mass mk (Table 2)").positive(),
-    Var::param(vr::CK, "regulator.spring_stiffness", 1.9e4, "N/m", "Centring-spring constant ck (Table 2: 19 N/mm)").display("N/mm").positive(),
-    Var::param(vr::F0, "regulator.spring_preload", 66.424, "N", "Initial spring force f0 (Table 2), acting against the stroke in either direction").min(0.0),
-    Var::param(vr::DK, "regulator.damping", 42.272, "N.s/m", "Regulator damping dk (Table 2: 0.042272 N s/mm)").min(0.0),
-    Var::param(vr::EOL, "oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus Eol (Table 2: 16000 bar)").display("bar").positive(),
-    Var::tunable(vr::KP, "controller.kp", 5.0, "N", "Proportional gain Kp: fR per unit of error xd (seed rotary 1/2/3: 5, 10, 25)").min(0.0),
-    Var::tunable(vr::TP, "controller.tp", 0.10, "s", "Integral time constant Tp (seed rotary 1/2/3: 0.10, 0.12, 0.128 s)").positive().min(1e-3),
-    Var::tunable(vr::TV, "controller.tv", 0.4, "s", "Derivative time constant Tv (seed: 0.4 s)").min(0.0),
-    Var::param(vr::KERR, "controller.error_gain", 57.295_779_513_082_32, "s/rad", "Error gain k: xd = k (w - Omega). The seed does not state the unit of xd; seed preset 180/pi (error in deg/s), 60/(2 pi) = 9.549 reads it in rpm").positive(),
-    Var::param(vr::TF, "controller.filter_time", 0.01, "s", "Time constant of the derivative filter (assumption: the drive sees only the motor speed, so its rate is a filtered difference)").positive(),
-    Var::bool_param(vr::ENABLED, "controller.enabled", true, "PID active; false: fR = controller.external_force"),
-    Var::bool_param(vr::D_ON_ERR, "controller.derivative_on_error", false, "Differentiate the whole error (kick at command steps) instead of the measured speed only"),
-    Var::bool_param(vr::ANTI_WINDUP, "controller.anti_windup", true, "Freeze the integral while the pump is at its stop pushing further (only with pump.clamp_displacement)"),
-    Var::param(vr::RTOL, "solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
-    Var::calculated(vr::TORQUE_LIMIT, "relief.torque_limit", "N.m", "Motor torque at the relief setting, (p_set - p0) V2"),
-    Var::calculated(vr::STROKE_05, "pump.stroke_for_setpoint", "m", "Regulator stroke that the initial setpoint needs at steady state, i w V2 x1max / (n1 V1max)"),
-    Var::output(vr::Q_REG_IN, "regulator.supply_flow", "m3/s", "Flow drawn by the control valve from the ps supply (Q1 + Q4)").display("L/min"),
-];
+crate::variables! {
+    TIME: time(),
+    MOTOR_SPEED: input("motor.speed", 0.0, "rad/s", "Hydraulic-motor shaft speed from the mechanics FMU (= i x slewing speed)").display("rpm"),
+    SETPOINT: input("controller.setpoint", 0.5 * RPM, "rad/s", "Desired slewing speed w of the superstructure (seed eq. 51: 0.5 rpm for 0 <= t < 10 s, then 0; the master sets it)").display("rpm").range(-1.0, 1.0),
+    EXT_FORCE: input("controller.external_force", 0.0, "N", "Regulating force on the control-valve spool used instead of the PID output when controller.enabled is false").range(-1e4, 1e4),
+    TORQUE: output("motor.torque", "N.m", "Hydraulic-motor torque M2 = dp V2 (eq. 31), positive driving positive slewing (to the mechanics FMU)"),
+    P_A: output("loop.pressure_a", "Pa", "Pressure of loop line A (pump outlet for positive pump setting; p_h in the literal form)").display("bar"),
+    P_B: output("loop.pressure_b", "Pa", "Pressure of loop line B (p0 in the literal form)").display("bar"),
+    P_HIGH: output("loop.high_pressure", "Pa", "High-side pressure p_h: the higher line (two-line form) or p_h (literal form)").display("bar"),
+    REG_PA: output("regulator.pressure_a", "Pa", "Pressure in chamber a of the regulator cylinder (seed Fig. 12)").display("bar"),
+    REG_PB: output("regulator.pressure_b", "Pa", "Pressure in chamber b of the regulator cylinder (seed Fig. 12)").display("bar"),
+    STROKE: output("pump.setting", "m", "Regulator stroke xs = pump setting (x1max = full displacement)").display("mm"),
+    DISP_FRAC: output("pump.displacement_fraction", "", "Pump displacement relative to V1max, xs/x1max (exceeds 1 with the seed's unclamped regulator)"),
+    SPOOL: output("valve.position", "m", "Control-valve spool position xv").display("mm"),
+    FORCE_R: output("controller.force", "N", "Regulating force fR on the spool (PID output, eq. 46, or the external force)").depends(FORCE_DEPS),
+    ERROR: output("controller.error", "", "Speed error xd = k (w - Omega) in controller units (deg/s with the seed preset)").depends(ERROR_DEPS),
+    SPEED_MEAS: output("controller.measured_speed", "rad/s", "Slewing speed seen by the controller, motor.speed / i").display("rpm").depends(SPEED_DEPS),
+    Q_PUMP: output("pump.flow", "m3/s", "Pump flow Q_in (eq. 29)").display("L/min"),
+    Q_MOTOR: output("motor.flow", "m3/s", "Motor flow Q_m = n2 V2 (eq. 30)").display("L/min").depends(SPEED_DEPS),
+    Q_RELIEF: output("relief.flow", "m3/s", "Flow through the cross-port relief valves (eq. 28)").display("L/min"),
+    Q_BOOST: output("boost.flow", "m3/s", "Net flow from the boost/flushing circuit into the loop (two-line form)").display("L/min"),
+    INTEGRAL: output("controller.integral", "", "PID integral state xi (controller units x s)"),
+    N1: param("pump.speed", 1680.0 * RPM, "rad/s", "Pump shaft speed n1 (seed 002, Table 2: 1680 rpm), constant").display("rpm").positive(),
+    V1: param("pump.max_displacement", 71e-6 * REV, "m3/rad", "Maximum pump displacement V1max (Table 2: 71 cm3)").display("ml/rev").positive(),
+    X1MAX: param("pump.max_stroke", 43.62e-3, "m", "Regulator stroke at full displacement x1max (Table 2)").display("mm").positive(),
+    V2: param("motor.displacement", 90e-6 * REV, "m3/rad", "Motor displacement V2 (Table 2: 90 cm3)").display("ml/rev").positive(),
+    GEAR: param("gear.ratio", 3500.0, "", "Slewing-gear ratio i (Table 2); same value as in the mechanics FMU").positive(),
+    CH: param("loop.capacity", 8.125e-13, "m3/Pa", "Hydraulic capacity Ch of a loop line (Table 2: 0.08125 cm3/bar)").display("cm3/bar").positive(),
+    KR: param("relief.coefficient", 1.85e-9, "m3/(s.Pa)", "Relief-valve coefficient Kr (Table 2: 185 cm3/bar, read per second)").display("cm3/(s.bar)").positive(),
+    PSET: param("relief.pressure", 3e7, "Pa", "Relief setting |p_set| (Table 2: 300 bar)").display("bar").positive(),
+    P0: param("loop.low_pressure", 2e6, "Pa", "Constant low (boost) pressure p0 (Table 2: 20 bar)").display("bar").min(0.0),
+    GB: param("boost.conductance", 8e-10, "m3/(s.Pa)", "Conductance of the boost/flushing path holding the low line at p0 (assumption: 1 ms time constant with Ch)").display("cm3/(s.bar)").positive(),
+    LITERAL: bool_param("loop.literal_eq28", false, "Use the seed's one-pressure loop (eq. 28/32 literally: p_h may fall below p0 when braking) instead of the two-line loop with boost at p0"),
+    CLAMP: bool_param("pump.clamp_displacement", false, "Physical swash-plate stop at xs = +-x1max (false = the seed's unclamped regulator, which needs 132 % of V1max for 0.5 rpm)"),
+    PS: param("regulator.supply_pressure", 1e7, "Pa", "Supply pressure ps of the control valve (Table 2: 100 bar)").display("bar").positive(),
+    BV: param("valve.flow_coefficient", 1.919_046e-4, "", "Flow coefficient Bv of the control valve in m2/(s.Pa^0.5), flow = Bv x opening x sqrt(dp) (Table 2: 3.641 L/(min.bar^0.5.mm))").positive(),
+    X0: param("valve.lap", 1e-3, "m", "Lap x0 of the control valve (Table 2: 1 mm; read as underlap, which gives pa = pb = ps/2 at neutral as in Fig. 12)").display("mm").positive(),
+    MV: param("valve.spool_mass", 0.1, "kg", "Control-valve piston mass mv (Table 2)").positive(),
+    CV: param("valve.spring_stiffness", 3e5, "N/m", "Control-valve spring constant cv (Table 2: 300 N/mm)").display("N/mm").positive(),
+    DV: param("valve.damping", 29.709, "N.s/m", "Control-valve damping dv (Table 2: 0.029709 N s/mm)").min(0.0),
+    AK: param("regulator.piston_area", 1.3e-4, "m2", "Regulator-cylinder piston area Ak (Table 2: 1.3 cm2)").display("cm2").positive(),
+    VM: param("regulator.chamber_volume", 7e-5, "m3", "Chamber volume at xs = 0, va = vb = vm (Table 2: 70 cm3)").display("cm3").positive(),
+    MK: param("regulator.piston_mass", 1.0, "kg", "Regulator piston mass mk (Table 2)").positive(),
+    CK: param("regulator.spring_stiffness", 1.9e4, "N/m", "Centring-spring constant ck (Table 2: 19 N/mm)").display("N/mm").positive(),
+    F0: param("regulator.spring_preload", 66.424, "N", "Initial spring force f0 (Table 2), acting against the stroke in either direction").min(0.0),
+    DK: param("regulator.damping", 42.272, "N.s/m", "Regulator damping dk (Table 2: 0.042272 N s/mm)").min(0.0),
+    EOL: param("oil.bulk_modulus", 1.6e9, "Pa", "Effective bulk modulus Eol (Table 2: 16000 bar)").display("bar").positive(),
+    KP: tunable("controller.kp", 5.0, "N", "Proportional gain Kp: fR per unit of error xd (seed rotary 1/2/3: 5, 10, 25)").min(0.0),
+    TP: tunable("controller.tp", 0.10, "s", "Integral time constant Tp (seed rotary 1/2/3: 0.10, 0.12, 0.128 s)").positive().min(1e-3),
+    TV: tunable("controller.tv", 0.4, "s", "Derivative time constant Tv (seed: 0.4 s)").min(0.0),
+    KERR: param("controller.error_gain", 57.295_779_513_082_32, "s/rad", "Error gain k: xd = k (w - Omega). The seed does not state the unit of xd; seed preset 180/pi (error in deg/s), 60/(2 pi) = 9.549 reads it in rpm").positive(),
+    TF: param("controller.filter_time", 0.01, "s", "Time constant of the derivative filter (assumption: the drive sees only the motor speed, so its rate is a filtered difference)").positive(),
+    ENABLED: bool_param("controller.enabled", true, "PID active; false: fR = controller.external_force"),
+    D_ON_ERR: bool_param("controller.derivative_on_error", false, "Differentiate the whole error (kick at command steps) instead of the measured speed only"),
+    ANTI_WINDUP: bool_param("controller.anti_windup", true, "Freeze the integral while the pump is at its stop pushing further (only with pump.clamp_displacement)"),
+    RTOL: param("solver.relative_tolerance", 1e-6, "", "Relative tolerance of the internal Rosenbrock integrator").positive().max(1e-2),
+    TORQUE_LIMIT: calculated("relief.torque_limit", "N.m", "Motor torque at the relief setting, (p_set - p0) V2"),
+    STROKE_05: calculated("pump.stroke_for_setpoint", "m", "Regulator stroke that the initial setpoint needs at steady state, i w V2 x1max / (n1 V1max)"),
+    Q_REG_IN: output("regulator.supply_flow", "m3/s", "Flow drawn by the control valve from the ps supply (Q1 + Q4)").display("L/min"),
+}
 
 pub static INFO: ModelInfo = ModelInfo {
     model_name: "SlewingCraneDrive",
