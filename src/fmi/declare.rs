@@ -12,7 +12,7 @@
 //! the unit tables or a start value's range stays in the run-time
 //! [`ModelInfo::check_table`](super::model::ModelInfo::check_table).
 
-use super::vars::{Causality, Kind, Start, Var};
+use super::vars::{same, Causality, Kind, Start, Var};
 
 /// Declares `pub mod vr` (one `u32` constant per name, numbered by position) and
 /// `pub static VARIABLES: &[Var]` from one list, and checks the table at compile time.
@@ -83,21 +83,6 @@ pub const fn flatten<const N: usize>(parts: &[&[Var]]) -> [Var; N] {
     }
     assert!(k == N, "variables!: a block returns fewer variables than it names");
     out
-}
-
-const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
 }
 
 /// The first structural fault of a table: `(index of the variable, what is wrong)`.

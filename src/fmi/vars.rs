@@ -128,7 +128,8 @@ const ENVELOPES: &[(&str, f64, f64)] = &[
 /// 28 MPa): beyond that the hydraulic circuit would have burst.
 pub const PRESSURE_OUTPUT_RANGE: (f64, f64) = (-2e5, 1e8);
 
-const fn same(a: &str, b: &str) -> bool {
+/// Byte equality of two strings in a `const fn` (`==` is not const).
+pub(super) const fn same(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
