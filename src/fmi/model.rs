@@ -5,7 +5,7 @@
 //! restore its states as plain `f64`s (for `fmi2GetFMUstate` and serialisation). It knows nothing
 //! about C, the state machine or XML.
 
-use super::vars::{Start, Var};
+use super::vars::{Kind, Start, Var};
 
 /// Values of all variables of one instance, indexed by value reference (= table index).
 #[derive(Clone, Debug, PartialEq)]
@@ -157,13 +157,16 @@ impl ModelInfo {
     /// compiles, by [`variables!`](crate::variables) ([`super::declare::table_fault`]).
     pub fn check_table(&self) -> Result<(), String> {
         for v in self.variables {
-            let start = match v.start {
-                Start::Real(x) => Some(x),
-                Start::Integer(x) => Some(x as f64),
-                _ => None,
-            };
-            if let Some(x) = start {
-                v.check_value(x).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
+            match (v.kind, v.start) {
+                (_, Start::None) => {}
+                (Kind::Real, Start::Real(x)) => {
+                    v.check_value(x).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
+                }
+                (Kind::Integer, Start::Integer(x)) => {
+                    v.check_value(x as f64).map_err(|e| format!("{}: start value: {}", self.model_name, e))?;
+                }
+                (Kind::Boolean, Start::Boolean(_)) | (Kind::String, Start::String(_)) => {}
+                _ => return Err(format!("{}: variable {} start has the wrong type", self.model_name, v.name)),
             }
             if !v.unit.is_empty() && super::units::unit(v.unit).is_none() {
                 return Err(format!("{}: unknown unit {} of {}", self.model_name, v.unit, v.name));
