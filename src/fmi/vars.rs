@@ -1,9 +1,9 @@
 //! The variable table: the single source of truth of an FMU.
 //!
-//! Each model declares one `static` slice of [`Var`]. The C API (value-reference dispatch and
-//! range checks), the generated `modelDescription.xml`, the HTML documentation and the GUID are
-//! all derived from it. The value reference of a variable equals its index in the table, which
-//! [`ModelInfo::check_table`](super::model::ModelInfo::check_table) enforces.
+//! Each model declares one `static` slice of [`Var`] with [`variables!`](crate::variables). The C
+//! API (value-reference dispatch and range checks), the generated `modelDescription.xml`, the
+//! HTML documentation and the GUID are all derived from it. The value reference of a variable
+//! equals its index in the table, which the macro assigns and checks at compile time.
 
 /// Base type of a scalar variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,7 +128,8 @@ const ENVELOPES: &[(&str, f64, f64)] = &[
 /// 28 MPa): beyond that the hydraulic circuit would have burst.
 pub const PRESSURE_OUTPUT_RANGE: (f64, f64) = (-2e5, 1e8);
 
-const fn same(a: &str, b: &str) -> bool {
+/// Byte equality of two strings in a `const fn` (`==` is not const).
+pub(super) const fn same(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
