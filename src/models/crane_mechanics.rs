@@ -13,23 +13,36 @@
 //! * gravity on boom and payload; elastic forces −K q; structural (Rayleigh, stiffness-
 //!   proportional) damping −βK q̇ with β = 2ζ₁/ω₁; end stops of the cylinder stroke.
 //!
-//! Integration: Rosenbrock23Dyn's structured path with [`MechJacobian`] (constant band blocks,
+//! Integration: Rosenbrock23Dyn's structured path with `MechJacobian` (constant band blocks,
 //! analytic gravity border, local differences of the cylinder and rope forces, bordered-band
 //! solve): O(n) per step in the element count, no allocation in doStep.
 //!
 //! At initialisation the static equilibrium at `boom.initial_angle` is solved (elastic
 //! deflection, rope stretch, payload hanging straight below the tip) together with the
 //! cylinder force that holds it (`cylinder.initial_force`, for the drive FMU's start).
+//!
+//! Layout: this file holds the variable table, the FMU description, the state and the FMI
+//! step; the physics is in `crane_mechanics/`: `boom.rs` (gravity, elasticity, damping, mass
+//! matrix, right-hand side, foot reaction, energy), `cylinder_rope.rs` (cylinder virtual work,
+//! end stops, rope), `statics.rs` (initial equilibrium), `jacobian.rs` (structured Jacobian).
 
-use crate::portable_math::PortableMath;
 use crate::components::elastic_rope::ElasticRope;
 use crate::components::end_stop::EndStop;
 use crate::components::flexible_boom::{FlexibleBoom, ShapeAt};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::bordered_band::{Band, BorderedBand};
-use crate::solver::{Rosenbrock23Dyn, StructuredJacobian};
+use crate::solver::Rosenbrock23Dyn;
 use nalgebra::{DVector, Vector2};
+
+mod boom;
+mod cylinder_rope;
+mod jacobian;
+mod statics;
+
+use boom::Work;
+use cylinder_rope::NLOC;
+use jacobian::{JacWork, MechJacobian};
 
 pub mod vr {
     pub const TIME: u32 = 0;
@@ -166,46 +179,6 @@ pub struct MechEval {
     pub swing_angle: f64,
     pub foot: Vector2<f64>,
     pub angular_acceleration: f64,
-}
-
-/// Work vectors of one right-hand-side evaluation (no allocation per step).
-#[derive(Clone, Debug)]
-struct Work {
-    qb: DVector<f64>,
-    acc: DVector<f64>,
-    kq: DVector<f64>,
-}
-
-/// Position-dependent quantities of the cylinder and rope forces (see
-/// `CraneMechanics::local_geometry`).
-#[derive(Clone, Copy, Debug)]
-struct LocalGeometry {
-    l: f64,
-    dl_dth: f64,
-    dl_dq: [f64; 4],
-    tip: Vector2<f64>,
-    e2: Vector2<f64>,
-    lr: f64,
-    e: Vector2<f64>,
-}
-
-/// Most coordinates touched by the cylinder and the rope: θ, 4 eye DOFs, the tip DOF, payload.
-const NLOC: usize = 8;
-
-/// Work of the structured Jacobian (allocated once; see [`MechJacobian`]).
-#[derive(Clone, Debug)]
-struct JacWork {
-    /// W's acceleration block S = M − hd·D − hd²·K_Q in the order (q, θ, x_L, y_L).
-    s: BorderedBand,
-    /// ∂Q_b/∂g_a and ∂Q_b/∂ġ_a of the local (cylinder, end stop, rope) forces.
-    kloc: [[f64; NLOC]; NLOC],
-    dloc: [[f64; NLOC]; NLOC],
-    /// Gravity stiffness: ∂Q_θ/∂θ and g·sin θ (∂Q_θ/∂q = ∂Q_q/∂θ = g sin θ f).
-    k_tt: f64,
-    g_sin: f64,
-    hd: f64,
-    ytmp: DVector<f64>,
-    r: Vec<f64>,
 }
 
 #[derive(Clone, Debug)]
@@ -393,287 +366,6 @@ impl CraneMechanics {
         (self.solver.n_steps, self.solver.n_rejected, self.solver.n_rhs)
     }
 
-    /// Generalised forces of the cylinder (with its end stops) and of the rope, at the local
-    /// coordinates `self.loc` (into `out`, by slot); O(1). Also the geometric quantities.
-    fn local_forces(&self, y: &DVector<f64>, force: f64, out: &mut [f64; NLOC]) -> MechEval {
-        let g = self.local_geometry(y);
-        self.local_forces_at(&g, y, force, out)
-    }
-
-    /// The position-dependent part of [`CraneMechanics::local_forces`] (cylinder eye, pin
-    /// distance and its gradient, rope direction); it depends on θ, q and the payload position
-    /// only, so the velocity columns of the local Jacobian reuse it.
-    fn local_geometry(&self, y: &DVector<f64>) -> LocalGeometry {
-        let (nb, nq) = (self.nb, self.nb - 1);
-        let th = y[0];
-        let q = &y.as_slice()[1..1 + nq];
-        let (s, c) = th.libm_sin_cos();
-        // Cylinder eye on the deformed boom.
-        let (wp, dwp) = self.eye_shape.eval(q);
-        let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
-        let d = p - self.base;
-        let l = d.norm();
-        let u = d / l;
-        let dl_dth = u.dot(&perp(p));
-        let mut dl_dq = [0.0; 4];
-        for k in 0..4 {
-            if self.eye_shape.dofs[k].is_some() {
-                let dv = rot(s, c, Vector2::new(-self.eye_d * self.eye_shape.dphi[k], self.eye_shape.phi[k]));
-                dl_dq[k] = u.dot(&dv);
-            }
-        }
-        // Rope between the tip and the payload.
-        let it = self.boom.tip_dof();
-        let tip = rot(s, c, Vector2::new(self.boom.length, q[it]));
-        let e2 = Vector2::new(-s, c);
-        let rl = Vector2::new(y[nb], y[nb + 1]);
-        let dr = rl - tip;
-        let lr = dr.norm();
-        let e = dr / lr;
-        LocalGeometry { l, dl_dth, dl_dq, tip, e2, lr, e }
-    }
-
-    /// [`CraneMechanics::local_forces`] with the geometry `g` of the positions of `y`.
-    fn local_forces_at(&self, g: &LocalGeometry, y: &DVector<f64>, force: f64, out: &mut [f64; NLOC]) -> MechEval {
-        let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
-        let om = y[ng];
-        let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
-        let (l, dl_dth, dl_dq, tip, e2, lr, e) = (g.l, g.dl_dth, g.dl_dq, g.tip, g.e2, g.lr, g.e);
-        let mut ldot = dl_dth * om;
-        for k in 0..4 {
-            if let Some(i) = self.eye_shape.dofs[k] {
-                ldot += dl_dq[k] * qd[i];
-            }
-        }
-        let x = l - self.l_min;
-        let stop = self.stop.force(-x, -ldot) - self.stop.force(x - self.stroke, ldot);
-        let f = force + stop;
-        let it = self.boom.tip_dof();
-        let tip_v = perp(tip) * om + e2 * qd[it];
-        let vl = Vector2::new(y[ng + nb], y[ng + nb + 1]);
-        let lr_dot = e.dot(&(vl - tip_v));
-        let tension = self.rope.tension(lr, lr_dot);
-        let f_tip = e * tension;
-        *out = [0.0; NLOC];
-        out[0] = f * dl_dth + f_tip.dot(&perp(tip)); // virtual work of cylinder and rope on θ
-        for k in 0..4 {
-            if self.eye_shape.dofs[k].is_some() {
-                out[self.eye_slot[k]] += f * dl_dq[k]; // eq. 7-18: F ∂l/∂q at the eye
-            }
-        }
-        out[self.tip_slot] += f_tip.dot(&e2);
-        out[self.nloc - 2] = -f_tip.x;
-        out[self.nloc - 1] = -f_tip.y;
-        MechEval {
-            length: l,
-            velocity: ldot,
-            lever_arm: dl_dth,
-            stop_force: stop,
-            tip,
-            tip_velocity: tip_v,
-            rope_length: lr,
-            rope_force: tension,
-            rope_dir: e,
-            swing_angle: 0.0, // set by evaluate_with (outputs only: no atan2 per right-hand side)
-            foot: Vector2::zeros(),
-            angular_acceleration: 0.0,
-        }
-    }
-
-    /// Generalised forces on the boom coordinates (into `w.qb`; `w.kq` = K q + β K q̇) and the
-    /// payload force, at state `y` under cylinder force `force`: gravity, elasticity and
-    /// structural damping (band, O(n)) plus the local cylinder and rope forces.
-    fn forces(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> (MechEval, Vector2<f64>) {
-        let (ng, nq) = (self.ng, self.nb - 1);
-        let mut loc = [0.0; NLOC];
-        let ev = self.local_forces(y, force, &mut loc);
-        let q = &y.as_slice()[1..1 + nq];
-        let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
-        let (s, c) = y[0].libm_sin_cos();
-        let g = self.gravity;
-        let fq = self.boom.gravity_vector.dot(&y.rows(1, nq));
-        w.kq.fill(0.0);
-        if self.beta > 0.0 {
-            self.kband.mul_add2(1.0, q, self.beta, qd, w.kq.as_mut_slice()); // K q + structural damping β K q̇
-        } else {
-            self.kband.mul_add(1.0, q, w.kq.as_mut_slice());
-        }
-        w.qb[0] = -g * self.boom.first_moment * c + g * s * fq;
-        for i in 0..nq {
-            w.qb[1 + i] = -g * c * self.boom.gravity_vector[i] - w.kq[i];
-        }
-        for k in 0..self.nloc - 2 {
-            w.qb[self.loc[k]] += loc[k];
-        }
-        let f_payload = Vector2::new(loc[self.nloc - 2], loc[self.nloc - 1] - self.payload_mass * g);
-        (ev, f_payload)
-    }
-
-    /// Boom accelerations from the boom forces: [[J0, cᵀ], [c, M_ee]] a = Q (arrow solve).
-    fn boom_accelerations(&self, w: &mut Work) {
-        let nq = self.nb - 1;
-        let a = w.acc.as_mut_slice();
-        a[1..].copy_from_slice(&w.qb.as_slice()[1..]);
-        self.mee_lu.solve(&mut a[1..]);
-        let cy: f64 = self.boom.coupling.iter().zip(&a[1..]).map(|(c, y)| c * y).sum();
-        let a0 = (w.qb[0] - cy) / self.m_schur;
-        a[0] = a0;
-        for i in 0..nq {
-            a[1 + i] -= self.x_c[i] * a0;
-        }
-    }
-
-    /// y' = (ġ, M⁻¹Q) into `dy`.
-    fn rhs(&self, y: &DVector<f64>, force: f64, dy: &mut DVector<f64>, w: &mut Work) {
-        let (nb, ng) = (self.nb, self.ng);
-        let (_, fp) = self.forces(y, force, w);
-        self.boom_accelerations(w);
-        for i in 0..ng {
-            dy[i] = y[ng + i];
-        }
-        for i in 0..nb {
-            dy[ng + i] = w.acc[i];
-        }
-        dy[ng + nb] = fp.x / self.payload_mass;
-        dy[ng + nb + 1] = fp.y / self.payload_mass;
-    }
-
-    /// State derivative y' at `y` under cylinder force `force` (allocates; for analysis and
-    /// monolithic linearisation outside doStep).
-    pub fn derivatives(&self, y: &DVector<f64>, force: f64) -> DVector<f64> {
-        let mut w = self.work.clone();
-        let mut dy = DVector::zeros(y.len());
-        self.rhs(y, force, &mut dy, &mut w);
-        dy
-    }
-
-    /// Full evaluation for outputs: accelerations, foot reaction (allocates a work copy).
-    pub fn evaluate(&self, y: &DVector<f64>, force: f64) -> MechEval {
-        let mut w = self.work.clone();
-        self.evaluate_with(y, force, &mut w)
-    }
-
-    fn evaluate_with(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> MechEval {
-        let (mut ev, _) = self.forces(y, force, w);
-        ev.swing_angle = (y[self.nb] - ev.tip.x).libm_atan2(ev.tip.y - y[self.nb + 1]);
-        self.boom_accelerations(w);
-        let (ng, nq) = (self.ng, self.nb - 1);
-        let th = y[0];
-        let om = y[ng];
-        let (s, c) = th.libm_sin_cos();
-        let al = w.acc[0];
-        let f = &self.boom.gravity_vector;
-        let (fq, fqd, fqdd) = (f.dot(&y.rows(1, nq)), f.dot(&y.rows(ng + 1, nq)), f.dot(&w.acc.rows(1, nq)));
-        // Momentum of the boom: ∫μ r ds = R(θ)(S1, fᵀq); m a_G = its second derivative.
-        let rm = rot(s, c, Vector2::new(self.boom.first_moment, fq));
-        let rmd = rot(s, c, Vector2::new(0.0, fqd));
-        let rmdd = rot(s, c, Vector2::new(0.0, fqdd));
-        let ma = -rm * (om * om) + perp(rm) * al + perp(rmd) * (2.0 * om) + rmdd;
-        // Cylinder force on the boom at P, along C→P.
-        let (wp, dwp) = self.eye_shape.eval(&y.as_slice()[1..1 + nq]);
-        let p = rot(s, c, Vector2::new(self.eye_s - self.eye_d * dwp, self.eye_d + wp));
-        let u = (p - self.base).normalize();
-        let f_cyl = u * (force + ev.stop_force);
-        let weight = Vector2::new(0.0, -self.boom.total_mass() * self.gravity);
-        ev.foot = ma - f_cyl - ev.rope_dir * ev.rope_force - weight;
-        ev.angular_acceleration = al;
-        ev
-    }
-
-    /// Total mechanical energy [J] (kinetic + gravity + elastic).
-    pub fn energy(&self, y: &DVector<f64>) -> f64 {
-        let ev = self.evaluate(y, 0.0);
-        self.energy_with(y, &ev)
-    }
-
-    /// Energy with the geometry `ev` of the same state (no allocation, O(n)).
-    fn energy_with(&self, y: &DVector<f64>, ev: &MechEval) -> f64 {
-        let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
-        let quad = |b: &Band, x: &[f64]| -> f64 { b.quad(x) };
-        let om = y[ng];
-        let qd = &y.as_slice()[ng + 1..ng + 1 + nq];
-        let q = &y.as_slice()[1..1 + nq];
-        let cqd: f64 = self.boom.coupling.iter().zip(qd).map(|(c, v)| c * v).sum();
-        let kin_b = 0.5 * (self.boom.inertia_foot * om * om + 2.0 * om * cqd + quad(&self.mee, qd));
-        let vl = Vector2::new(y[ng + nb], y[ng + nb + 1]);
-        let kin_l = 0.5 * self.payload_mass * vl.norm_squared();
-        let (s, c) = y[0].libm_sin_cos();
-        let g = self.gravity;
-        let pot_b = g * (s * self.boom.first_moment + c * self.boom.gravity_vector.dot(&y.rows(1, nq)));
-        let el = 0.5 * quad(&self.kband, q);
-        let rope = self.rope.energy(ev.rope_length);
-        let x = ev.length - self.l_min;
-        let pen = (-x).max(0.0) + (x - self.stroke).max(0.0);
-        let stop = 0.5 * self.stop.stiffness * pen * pen;
-        kin_b + kin_l + pot_b + el + rope + stop + self.payload_mass * g * y[nb + 1]
-    }
-
-    /// Combined index (q, θ, x_L, y_L) of the bordered-band matrix for coordinate `g`.
-    #[inline]
-    fn cidx(&self, g: usize) -> usize {
-        let nq = self.nb - 1;
-        if g == 0 {
-            nq
-        } else if g < self.nb {
-            g - 1
-        } else {
-            nq + 1 + (g - self.nb)
-        }
-    }
-
-    /// Static equilibrium at θ0: elastic deflection, rope stretch, payload position and the
-    /// holding cylinder force (fixed-point iteration; the geometric coupling of the deflection
-    /// into the cylinder and rope terms is weak). With an initial swing angle φ0 the payload is
-    /// released at rest: the rope then carries m·g·cos φ0 along its direction, and the boom is
-    /// put in equilibrium under that force (so no bending mode is excited at the start).
-    fn solve_static(&mut self) -> Result<(), String> {
-        let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
-        let tension = self.payload_mass * self.gravity * self.swing0.libm_cos();
-        let lr = self.rope.static_length(tension);
-        let (sw, cw) = self.swing0.libm_sin_cos();
-        let k_lu = self.boom.stiffness.clone().lu();
-        let mut y = DVector::zeros(2 * ng);
-        y[0] = self.theta0;
-        let mut w = self.work.clone();
-        let mut force = 0.0;
-        let mut converged = false;
-        for _ in 0..100 {
-            let it = self.boom.tip_dof();
-            let (s, c) = self.theta0.libm_sin_cos();
-            let tip = rot(s, c, Vector2::new(self.boom.length, y[1 + it]));
-            y[nb] = tip.x + lr * sw;
-            y[nb + 1] = tip.y - lr * cw;
-            // Forces with F = 0, then F from the moment balance about A.
-            let (ev0, _) = self.forces(&y, 0.0, &mut w);
-            let f_new = -w.qb[0] / ev0.lever_arm;
-            // Elastic: K q = Q_ext(q) + F ∂l/∂q  (w.qb holds Q_ext − K q for F = 0).
-            let (_, _) = self.forces(&y, f_new, &mut w);
-            let mut rhs = DVector::zeros(nq);
-            for i in 0..nq {
-                rhs[i] = w.qb[1 + i] + w.kq[i];
-            }
-            let q_new = k_lu.solve(&rhs).ok_or("boom stiffness matrix is singular")?;
-            let dq = (&q_new - y.rows(1, nq)).amax();
-            y.rows_mut(1, nq).copy_from(&q_new);
-            let df = (f_new - force).abs();
-            force = f_new;
-            if dq < 1e-14 * (1.0 + q_new.amax()) && df < 1e-12 * force.abs().max(1.0) {
-                converged = true;
-                break;
-            }
-        }
-        if !converged {
-            return Err("static equilibrium of boom and payload did not converge".into());
-        }
-        let x = self.evaluate(&y, force).length - self.l_min;
-        if x < 0.0 || x > self.stroke {
-            return Err(format!("boom.initial_angle = {} rad puts the cylinder outside its stroke (position {:.3} m, stroke {} m)", self.theta0, x, self.stroke));
-        }
-        self.y = y;
-        self.initial_force = force;
-        Ok(())
-    }
-
     fn write_outputs(&mut self, v: &mut Values, force: f64) {
         let empty = Work { qb: DVector::zeros(0), acc: DVector::zeros(0), kq: DVector::zeros(0) };
         let mut w = std::mem::replace(&mut self.work, empty);
@@ -759,176 +451,5 @@ impl Model for CraneMechanics {
 
     fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
         self.solver.restore_state(&mut self.y, d)
-    }
-}
-
-/// The structured Jacobian of the mechanics: y = (g, ġ), y' = (ġ, M⁻¹Q(g, ġ)), so
-/// `W = I − hd·J` reduces to `S kv = M bv + hd K_Q bp`, `kp = bp + hd kv` with
-/// `S = M − hd·D_Q − hd²·K_Q` (K_Q = ∂Q/∂g, D_Q = ∂Q/∂ġ). Elasticity, structural damping and
-/// the mass matrix are constant (band), gravity couples θ to every node (border row/column,
-/// analytic), and only the cylinder, end stops and rope are nonlinear: they act on at most 8
-/// coordinates and are differenced there (16 evaluations of O(1)). S is bordered-banded
-/// (interior q banded, border θ, x_L, y_L) and solved in O(n).
-struct MechJacobian<'a> {
-    m: &'a CraneMechanics,
-    w: &'a mut JacWork,
-    force: f64,
-}
-
-impl StructuredJacobian for MechJacobian<'_> {
-    fn autonomous(&self) -> bool {
-        true // the force is held over the communication step
-    }
-
-    fn factor(&mut self, _t: f64, y: &DVector<f64>, _f0: &DVector<f64>, hd: f64) -> bool {
-        let (m, w) = (self.m, &mut *self.w);
-        let (ng, nq, nl) = (m.ng, m.nb - 1, m.nloc);
-        // Local forces: forward differences (increments as in Rosenbrock23Dyn::integrate).
-        w.ytmp.copy_from(y);
-        let mut base = [0.0; NLOC];
-        let mut pert = [0.0; NLOC];
-        // the positions are not perturbed in the velocity columns: their geometry is the base's
-        let geom = m.local_geometry(&w.ytmp);
-        m.local_forces_at(&geom, &w.ytmp, self.force, &mut base);
-        for a in 0..nl {
-            for vel in [false, true] {
-                let k = m.loc[a] + if vel { ng } else { 0 };
-                let x0 = w.ytmp[k];
-                let d = 1e-7 * x0.abs().max(m.nominal[k] * 1e-2).max(1e-10);
-                w.ytmp[k] = x0 + d;
-                if vel {
-                    m.local_forces_at(&geom, &w.ytmp, self.force, &mut pert);
-                } else {
-                    m.local_forces(&w.ytmp, self.force, &mut pert);
-                }
-                w.ytmp[k] = x0;
-                for b in 0..nl {
-                    let v = (pert[b] - base[b]) / d;
-                    if vel {
-                        w.dloc[b][a] = v;
-                    } else {
-                        w.kloc[b][a] = v;
-                    }
-                }
-            }
-        }
-        // Gravity (analytic): Q_θ = −g S1 cos θ + g sin θ fᵀq, Q_q = −g cos θ f.
-        let g = m.gravity;
-        let (s, c) = y[0].libm_sin_cos();
-        let fq = m.boom.gravity_vector.dot(&y.rows(1, nq));
-        w.k_tt = g * m.boom.first_moment * s + g * c * fq;
-        w.g_sin = g * s;
-        w.hd = hd;
-        // S = M − hd D − hd² K_Q: elastic block M_ee + (hd² + hd β) K (band) ...
-        let h2 = hd * hd;
-        w.s.band.assign_combination(1.0, &m.mee, h2 + hd * m.beta, &m.kband);
-        w.s.col.fill(0.0);
-        w.s.row.fill(0.0);
-        w.s.corner.fill(0.0);
-        // ... border θ: J0, c (mass coupling) and gravity ...
-        let ct = m.cidx(0);
-        w.s.add(ct, ct, m.boom.inertia_foot - h2 * w.k_tt);
-        for i in 0..nq {
-            let v = m.boom.coupling[i] - h2 * w.g_sin * m.boom.gravity_vector[i];
-            w.s.add(i, ct, v);
-            w.s.add(ct, i, v);
-        }
-        // ... payload mass ...
-        for k in 0..2 {
-            let cp = m.cidx(m.nb + k);
-            w.s.add(cp, cp, m.payload_mass);
-        }
-        // ... and the local cylinder/rope block.
-        for b in 0..nl {
-            for a in 0..nl {
-                let v = -hd * w.dloc[b][a] - h2 * w.kloc[b][a];
-                if v != 0.0 {
-                    w.s.add(m.cidx(m.loc[b]), m.cidx(m.loc[a]), v);
-                }
-            }
-        }
-        w.s.factor()
-    }
-
-    fn solve(&mut self, x: &mut DVector<f64>) {
-        let (m, w) = (self.m, &mut *self.w);
-        let (ng, nb, nq, nl) = (m.ng, m.nb, m.nb - 1, m.nloc);
-        let hd = w.hd;
-        let xs = x.as_mut_slice();
-        {
-            let (bp, bv) = xs.split_at(ng);
-            let r = &mut w.r;
-            // r = M bv + hd K_Q bp, in the combined order (q, θ, x_L, y_L).
-            let (rq, rb) = r.split_at_mut(nq);
-            rq.fill(0.0);
-            Band::mul_add_pair(&m.mee, 1.0, &bv[1..nb], &m.kband, -hd, &bp[1..nb], rq);
-            let f = &m.boom.gravity_vector;
-            let cvec = &m.boom.coupling;
-            let mut rt = m.boom.inertia_foot * bv[0] + hd * w.k_tt * bp[0];
-            for i in 0..nq {
-                rq[i] += cvec[i] * bv[0] + hd * w.g_sin * f[i] * bp[0];
-                rt += cvec[i] * bv[1 + i] + hd * w.g_sin * f[i] * bp[1 + i];
-            }
-            rb[0] = rt;
-            rb[1] = m.payload_mass * bv[nb];
-            rb[2] = m.payload_mass * bv[nb + 1];
-            for b in 0..nl {
-                let mut sum = 0.0;
-                for a in 0..nl {
-                    sum += w.kloc[b][a] * bp[m.loc[a]];
-                }
-                r[m.cidx(m.loc[b])] += hd * sum;
-            }
-        }
-        w.s.solve(&mut w.r);
-        for g in 0..ng {
-            let kv = w.r[m.cidx(g)];
-            xs[ng + g] = kv;
-            xs[g] += hd * kv;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn model(n: i32, swing_deg: f64) -> CraneMechanics {
-        let mut v = Values::from_table(VARIABLES);
-        v.ints[vr::ELEMENTS as usize] = n;
-        v.set_real(vr::SWING0, swing_deg.to_radians());
-        CraneMechanics::new(&v).unwrap()
-    }
-
-    /// The structured Jacobian path (local differences, bordered-band solve) gives the same
-    /// trajectory as the dense difference-Jacobian path of Rosenbrock23Dyn::integrate, with
-    /// about the same number of steps.
-    #[test]
-    fn structured_jacobian_matches_the_dense_difference_jacobian() {
-        for n in [1, 3, 6] {
-            let mut a = model(n, 3.0);
-            let mut b = a.clone();
-            let force = a.initial_force() * 1.02; // the boom starts to rise and vibrate
-            let mut va = Values::from_table(VARIABLES);
-            va.set_real(vr::FORCE, force);
-            let (mut t, h) = (0.0, 1e-3);
-            for _ in 0..1500 {
-                assert_eq!(a.do_step(t, h, &mut va), StepOutcome::Ok);
-                // dense path on b
-                let mut y = b.y.clone();
-                let mut w = b.work.clone();
-                let this = b.clone();
-                let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| this.rhs(y, force, dy, &mut w);
-                b.solver.integrate(&mut f, t, t + h, &mut y).unwrap();
-                b.y = y;
-                t += h;
-            }
-            let (sa, sb) = (a.solver_stats(), b.solver_stats());
-            let d = (&a.y - &b.y).component_div(&DVector::from_iterator(a.y.len(), a.nominal.iter().copied())).amax();
-            eprintln!("n = {}: max scaled difference {:.2e}; steps {:?} vs {:?}", n, d, sa, sb);
-            assert!(d < 1e-5, "n = {}: {}", n, d);
-            assert!(a.y[0] > a.theta0 + 1e-3, "the boom moved");
-            assert!((sa.0 as f64) < 1.2 * sb.0 as f64 + 5.0, "steps {:?} vs {:?}", sa, sb);
-        }
     }
 }
