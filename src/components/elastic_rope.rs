@@ -1,40 +1,76 @@
-//! Elastic hoist rope between the boom tip and a point-mass payload (seed 000, Section 5,
-//! assumption (2): "the payload rope is elastic"). Axial spring-damper that only pulls:
-//! `T = max(0, k·(l − l0) + d·l')`, with `k = E·A/l0` from the rope's metallic area A, its
-//! Young's modulus E and its unstretched length l0 (no hoisting, so l0 is constant).
+//! Elastic hoist rope: an axial spring-damper that only pulls, the one rope law of the crate.
+//! Seed 000 (Section 5, assumption (2): "the payload rope is elastic") and seed 002 (Section 6:
+//! "the ropes are represented as a spring element"):
+//!
+//! `T = max(0, k·(l − l0) + d·l')`, `k = E·A/l0`,
+//!
+//! with the rope's metallic area A, its Young's modulus E, its unstretched length l0 (no
+//! hoisting, so l0 is constant) and the axial damping d. `slack_width` > 0 rounds the kink at
+//! slack by [`smooth_ramp`] over that many newtons (for an implicit integrator that differences
+//! the force); 0 is the exact `max`.
+
+use super::smooth_ramp;
 
 #[derive(Clone, Copy, Debug)]
 pub struct ElasticRope {
     /// Unstretched length l0 [m].
     pub length: f64,
-    /// Metallic cross-section A [m²].
-    pub area: f64,
-    /// Young's modulus of the rope E [Pa].
-    pub youngs_modulus: f64,
+    /// Axial stiffness k = E·A/l0 [N/m].
+    pub stiffness: f64,
     /// Axial damping d [N·s/m].
     pub damping: f64,
+    /// Rounding width of the slack kink [N] (0 = exact `max(0, ·)`).
+    pub slack_width: f64,
 }
 
 impl ElasticRope {
-    /// Axial stiffness k = E·A/l0 [N/m].
-    #[inline]
-    pub fn stiffness(&self) -> f64 {
-        self.youngs_modulus * self.area / self.length
+    /// Rope of length `length` [m], metallic area `area` [m²], Young's modulus
+    /// `youngs_modulus` [Pa] and damping `damping` [N·s/m]: k = E·A/l0, exact slack kink.
+    pub fn new(length: f64, area: f64, youngs_modulus: f64, damping: f64) -> Self {
+        ElasticRope { length, stiffness: youngs_modulus * area / length, damping, slack_width: 0.0 }
+    }
+    /// The same rope with the slack kink rounded over `width` [N].
+    pub fn with_slack_width(self, width: f64) -> Self {
+        ElasticRope { slack_width: width, ..self }
     }
     /// Tension [N] at length `l` and length rate `rate` (zero when slack).
     #[inline]
     pub fn tension(&self, l: f64, rate: f64) -> f64 {
-        (self.stiffness() * (l - self.length) + self.damping * rate).max(0.0)
+        smooth_ramp(self.stiffness * (l - self.length) + self.damping * rate, self.slack_width)
     }
-    /// Elastic energy [J] stored at length `l`.
+    /// Elastic energy [J] stored at length `l` (½k(l − l0)² when taut; the rounding band of
+    /// `slack_width`, a fraction of a newton-millimetre, is not counted).
     #[inline]
     pub fn energy(&self, l: f64) -> f64 {
         let d = (l - self.length).max(0.0);
-        0.5 * self.stiffness() * d * d
+        0.5 * self.stiffness * d * d
     }
     /// Stretched length that carries the static tension `t` [m].
     #[inline]
     pub fn static_length(&self, t: f64) -> f64 {
-        self.length + t / self.stiffness()
+        self.length + t / self.stiffness
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hand values: E·A/l0 = 1e11·2e-4/10 = 2e6 N/m; 5 mm stretch carries 10 kN, a shortening
+    /// rate adds −d·v; slack gives 0; the energy ½k·d² = 25 J; rounding only inside ±width.
+    #[test]
+    fn the_rope_law_by_hand() {
+        let r = ElasticRope::new(10.0, 2e-4, 1e11, 2e3);
+        assert!((r.stiffness - 2e6).abs() < 1e-6);
+        assert!((r.tension(10.005, 0.0) - 1e4).abs() < 1e-6); // 10.005 is stored to ~2e-15 m
+        assert!((r.tension(10.005, -0.5) - 9e3).abs() < 1e-6);
+        assert_eq!(r.tension(9.9, 0.0), 0.0);
+        assert!((r.energy(10.005) - 25.0).abs() < 1e-9);
+        assert_eq!(r.energy(9.0), 0.0);
+        assert!((r.static_length(1e4) - 10.005).abs() < 1e-12);
+        let s = r.with_slack_width(1.0);
+        assert_eq!(s.tension(10.005, 0.0), r.tension(10.005, 0.0));
+        assert_eq!(s.tension(10.0, 0.0), 0.25); // (0 + 1)²/(4·1) at the kink
+        assert_eq!(s.tension(9.9, 0.0), 0.0);
     }
 }

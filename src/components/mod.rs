@@ -22,7 +22,6 @@ pub mod pump;
 pub mod regulator_unit;
 pub mod relief_valve;
 pub mod retraction_profile;
-pub mod rope_spring;
 pub mod servo_valve;
 pub mod spool_actuator;
 pub mod slew_profile;

@@ -264,7 +264,7 @@ impl CraneMechanics {
         if !(m_schur > 0.0) {
             return Err("boom mass matrix is not positive definite".into());
         }
-        let rope = ElasticRope { length: v.real(vr::ROPE_L), area: v.real(vr::ROPE_A), youngs_modulus: v.real(vr::ROPE_E), damping: v.real(vr::ROPE_D) };
+        let rope = ElasticRope::new(v.real(vr::ROPE_L), v.real(vr::ROPE_A), v.real(vr::ROPE_E), v.real(vr::ROPE_D));
         let rtol = v.real(vr::RTOL);
         // Nominal magnitudes (absolute tolerance = rel * nominal): angle 1 rad, deflections
         // 1 m, slopes 0.1, payload position 10 m; rates: 0.1 rad/s, 1 m/s, 0.1 1/s, 1 m/s.
@@ -399,7 +399,7 @@ impl CraneMechanics {
         let fr = &self.frequencies;
         v.set_real(vr::FREQ1, fr[0]);
         v.set_real(vr::FREQ2, *fr.get(1).unwrap_or(&f64::NAN));
-        v.set_real(vr::ROPE_K, self.rope.stiffness());
+        v.set_real(vr::ROPE_K, self.rope.stiffness);
         v.set_real(vr::PEND_L, self.rope.static_length(self.payload_mass * self.gravity));
     }
 }

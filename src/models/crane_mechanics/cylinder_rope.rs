@@ -3,7 +3,7 @@
 //!   length, P = R(θ)·(s_P − d_P·w'(s_P), d_P + w(s_P)) the eye on the deformed boom, plus the
 //!   end stops of the stroke.
 //! * Rope (seed Section 5, assumption (2)): tip T = R(θ)·(L, w(L)), tension
-//!   `T = max(0, k(l_r − l_0) + d·l_r')` ([`RopeSpring`](crate::components::rope_spring::RopeSpring))
+//!   `T = max(0, k(l_r − l_0) + d·l_r')` ([`ElasticRope`](crate::components::elastic_rope::ElasticRope))
 //!   along the rope, on the tip (through ∂T/∂θ, ∂T/∂w(L)) and on the payload.
 
 use super::{perp, rot, CraneMechanics, MechEval};

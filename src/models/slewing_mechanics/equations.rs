@@ -2,9 +2,9 @@
 //! rigid superstructure (slewing angle φ), the lateral boom (Timoshenko cantilever, nodal q)
 //! and the load on the hoist rope (x, y, z in the body frame), from Lagrange's equations with
 //! the load rows and the boom rows eliminated analytically (one banded solve per right-hand
-//! side). The rope is [`RopeSpring`] (tension-only spring, seed Section 6).
+//! side). The rope is [`ElasticRope`] (tension-only spring, seed Section 6).
 
-use crate::components::rope_spring::RopeSpring;
+use crate::components::elastic_rope::ElasticRope;
 use crate::components::slew_profile::TrapezoidProfile;
 use crate::components::tied_boom::{InPlaneState, TiedBoom};
 use crate::components::timoshenko_beam::{BandCholesky, BandMatrix, Cantilever};
@@ -20,7 +20,7 @@ pub struct System {
     pub(super) j_eff0: f64,
     pub j_super: f64,
     pub mass: f64,
-    pub rope: RopeSpring,
+    pub rope: ElasticRope,
     pub gear: f64,
     pub gravity: f64,
     pub tip_radius: f64,
@@ -196,8 +196,7 @@ impl System {
         let tip = b.tip();
         let d = [x - self.tip_radius, yy - q[tip], z - self.tip_height];
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let stretch = (l - self.rope.length).max(0.0);
-        let pot = 0.5 * b.stiffness.quad(q, q) + m * self.gravity * z + 0.5 * self.rope.stiffness * stretch * stretch;
+        let pot = 0.5 * b.stiffness.quad(q, q) + m * self.gravity * z + self.rope.energy(l);
         let h = (self.j_super + b.slew_inertia + qmq + m * (x * x + yy * yy)) * om + cqd + m * (x * yd - yy * xd);
         (kin + pot, h)
     }

@@ -6,7 +6,7 @@
 use super::equations::{Scratch, System};
 use super::jacobian::JacWs;
 use super::{vr, SlewingMechanics};
-use crate::components::rope_spring::RopeSpring;
+use crate::components::elastic_rope::ElasticRope;
 use crate::components::slew_profile::TrapezoidProfile;
 use crate::components::tied_boom::TiedBoom;
 use crate::components::timoshenko_beam::{lowest_frequency, BandCholesky, BeamSection, Cantilever};
@@ -93,7 +93,8 @@ impl SlewingMechanics {
             return Err("superstructure.mass and radius_of_gyration give no rigid slewing inertia".into());
         }
         let l0 = v.real(vr::ROPE_L);
-        let rope = RopeSpring { length: l0, stiffness: v.real(vr::ROPE_E) * v.real(vr::ROPE_A) / l0, damping: v.real(vr::ROPE_D) };
+        // seed 002 rounds the slack kink over 1 N (differenced rope Jacobian)
+        let rope = ElasticRope::new(l0, v.real(vr::ROPE_A), v.real(vr::ROPE_E), v.real(vr::ROPE_D)).with_slack_width(1.0);
         let forcing = if v.boolean(vr::FORCING) {
             Some(TrapezoidProfile { speed: v.real(vr::F_SPEED), ramp: v.real(vr::F_RAMP), start: v.real(vr::F_START), brake: v.real(vr::F_BRAKE) })
         } else {
