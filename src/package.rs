@@ -23,11 +23,12 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// `documentation/index.html`: variables with units, the equations and their source.
+/// `documentation/index.html`: what a run alone shows, the source of the equations, the
+/// variables with units.
 pub fn documentation_html(m: &ModelInfo) -> String {
     let mut h = String::new();
-    h.push_str(&format!("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n<p><b>Source:</b> {2}</p>\n<p>GUID {3}, model identifier <code>{4}</code>. FMI 2.0 co-simulation. All values SI; display units in the XML.</p>\n<h2>Equations</h2>\n{5}\n<h2>Variables</h2>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>display</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n",
-        esc(m.model_name), esc(m.description), esc(m.source), m.guid(), m.identifier, m.equations_html));
+    h.push_str(&format!("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n<p><b>Source:</b> {2}</p>\n<p>GUID {3}, model identifier <code>{4}</code>. FMI 2.0 co-simulation. All values SI; display units in the XML.</p>\n<h2>Run alone</h2>\n<p>Default experiment, inputs at their start values: {5}</p>\n<p>The equations are documented with the model's source code and in the project's documentation pages (see Source above); they are not copied here.</p>\n<h2>Variables</h2>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>display</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n",
+        esc(m.model_name), esc(m.description), esc(m.source), m.guid(), m.identifier, esc(m.run_alone)));
     for v in m.variables {
         let start = match v.start {
             Start::Real(x) => fmt_real(x),

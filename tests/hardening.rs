@@ -534,7 +534,7 @@ static PANICKY: ModelInfo = ModelInfo {
     variables: &PANICKY_VARS,
     experiment: Experiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: 1e-6 },
     create: |v| Ok(Box::new(Panicky { at: v.integer(1) })),
-    equations_html: "",
+    run_alone: "",
     capabilities: Capabilities::BASIC,
 };
 

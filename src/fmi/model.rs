@@ -145,8 +145,10 @@ pub struct ModelInfo {
     pub experiment: Experiment,
     /// Builds the model from validated values; `Err` names the offending parameter(s).
     pub create: fn(&Values) -> Result<Box<dyn Model>, String>,
-    /// HTML fragment with the equations (for `documentation/index.html`).
-    pub equations_html: &'static str,
+    /// What a run of this FMU alone shows (default experiment, inputs at their start values),
+    /// plain text for `documentation/index.html`. The equations are not copied here: they are
+    /// documented once, with the model's code and in the project's docs pages.
+    pub run_alone: &'static str,
     pub capabilities: Capabilities,
 }
 

@@ -168,15 +168,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 300.0, step_size: 1e-3, tolerance: 1e-6 }, // seed 003: the 0 -> 90 deg luffing and the hold after closing
     create: |v| Ok(Box::new(AugerDrive::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): piston blocked (velocity 0), boom at 0&deg;, valve.command = 1: the valve opens over 2 s and the pump fills the cap chamber up to the unloading setting (&asymp;25 MPa, force &asymp;640 kN); nothing moves. The luffing needs the mechanics FMU.</p>\
-<p>States p1..p6 (gauge). p<sub>i</sub>' = &beta;<sub>eff</sub>(p<sub>i</sub>)/V<sub>i</sub> (&Sigma;Q<sub>in</sub> &minus; V<sub>i</sub>') (eq. 16&ndash;23).</p>\
-<ul><li>pipe 1: Q = &omega;D<sub>p</sub> &minus; p1/R<sub>lk</sub> &minus; max(0, p1 &minus; p<sub>set</sub>)/R<sub>rl</sub> &minus; Q<sub>vi</sub> (eq. 16)</li>\
-<li>pipe 2: Q<sub>vi</sub> &minus; Q<sub>cv</sub> (eq. 17); pipe 3 + cap chamber: Q<sub>cv</sub> &minus; A<sub>pis</sub>v (eq. 18)</li>\
-<li>F = p3 A<sub>pis</sub> &minus; p4 A<sub>ann</sub> &minus; r<sub>f</sub> v (eq. 19)</li>\
-<li>pipe 4 + rod chamber: A<sub>ann</sub>v &minus; Q<sub>bv</sub> (eq. 20); pipe 5: Q<sub>bv</sub> &minus; Q<sub>vo</sub> (eq. 21); pipe 6: Q<sub>vo</sub> &minus; p6/R<sub>fi</sub> (eq. 22)</li>\
-<li>Q<sub>vi</sub>, Q<sub>vo</sub>: turbulent orifices C<sub>d</sub>A&radic;(2&Delta;p/&rho;) of the directional valve; Q<sub>cv</sub> = max(0, &Delta;p &minus; p<sub>crack</sub>)/R<sub>cv</sub>; Q<sub>bv</sub> = x(p4 + a&middot;p2)&middot;(p4 &minus; p5)/R<sub>bv</sub></li></ul>\
-<p>Inside a step the piston position follows the velocity, x(t) = x0 + v0&tau; + dv&tau;&sup2;/2 (dv from fmi2SetRealInputDerivatives, else 0). fmi2GetRealOutputDerivatives gives dF/dt; fmi2GetDirectionalDerivative gives &part;F/&part;v = &minus;r<sub>f</sub>.</p>\
-<p>interface.mode = 1 (TLM delay line, src/components/tlm_interface.rs): massless piston against the line, v = (A<sub>pis</sub>p3 &minus; A<sub>ann</sub>p4 &minus; c<sub>d</sub>)/(Z<sub>c</sub> + r<sub>f</sub>) with the wave c<sub>d</sub> = tlm.wave_to_drive, F = c<sub>d</sub> + Z<sub>c</sub>v, output wave a = F + Z<sub>c</sub>v. cylinder.velocity is then ignored (and tlm.wave_to_drive in mode 0).</p>",
+    run_alone: "piston blocked (velocity 0), boom at 0°, valve.command = 1: the valve opens over 2 s and the pump fills the cap chamber up to the unloading setting (≈25 MPa, force ≈640 kN); nothing moves. The luffing needs the mechanics FMU.",
     capabilities: Capabilities::COUPLING,
 };
 

@@ -112,12 +112,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 300.0, step_size: 1e-3, tolerance: 1e-6 }, // seed 003: the 0 -> 90 deg luffing and the hold after closing
     create: |v| Ok(Box::new(AugerMechanics::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): cylinder.force = 0: the boom stays on its transport rest at 0&deg; for the whole 300 s; the rest carries the gravity moment (&asymp;540 kN&middot;m) and joint A the weight (&asymp;93 kN). The luffing needs the drive FMU (seed scenario: both FMUs, Gauss-Seidel, 1 ms).</p>\
-<p>States &theta;, &omega;. J<sub>A</sub>&omega;' = F&middot;h(&theta;) + M<sub>g</sub>(&theta;) + M<sub>rest</sub> + F<sub>stop</sub>&middot;h(&theta;), J<sub>A</sub> = J<sub>L</sub> + M<sub>L</sub>|r<sub>G</sub>|&sup2;.</p>\
-<p>Geometry (Table 1): A = (0,0), C = (r1, &minus;r4), P = r3(cos&theta;, sin&theta;); l = |CP|, h = dl/d&theta;, cylinder velocity l' = h&middot;&omega; (eq. 11).</p>\
-<p>Joint A: R<sub>A</sub> = M a<sub>G</sub> &minus; F&middot;e<sub>CP</sub> &minus; M g (eq. 6). Joint C: R<sub>C</sub> = F&middot;e<sub>CP</sub> (massless cylinder).</p>\
-<p>With fmi2SetRealInputDerivatives the force is extrapolated linearly inside the step; fmi2GetRealOutputDerivatives gives d/dt of piston velocity, position, boom angle and rate.</p>\
-<p>interface.mode = 1 (TLM delay line, src/components/tlm_interface.rs): F = c<sub>m</sub> &minus; Z<sub>c</sub>&middot;v with the wave c<sub>m</sub> = tlm.wave_to_mechanics, solved implicitly with the equation of motion; output wave b = F &minus; Z<sub>c</sub>&middot;v. cylinder.force is then ignored (and tlm.wave_to_mechanics in mode 0).</p>",
+    run_alone: "cylinder.force = 0: the boom stays on its transport rest at 0° for the whole 300 s; the rest carries the gravity moment (≈540 kN·m) and joint A the weight (≈93 kN). The luffing needs the drive FMU (seed scenario: both FMUs, Gauss-Seidel, 1 ms).",
     capabilities: Capabilities::COUPLING,
 };
 

@@ -134,13 +134,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 80.5, step_size: 1e-3, tolerance: 1e-6 }, // seed 000: the 10 -> 60 deg luff (0.8 deg/s from 1 s) and 15 s of hold
     create: |v| Ok(Box::new(CraneDrive::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): boom held at its start angle 10&deg; with boom.desired_angle equal to it: the PI controller holds, the chambers keep the static holding force (&asymp;1.1 MN); nothing moves. The luff needs the mechanics FMU and a desired-angle profile.</p>\
-<p>States p<sub>a</sub>, p<sub>b</sub>, x<sub>v</sub>, u<sub>v</sub>, &xi;.</p>\
-<ul><li>PI (eq. 21-22): x<sub>d</sub> = w &minus; &theta;, &xi;' = x<sub>d</sub> (conditional anti-windup), v<sub>y</sub> = K<sub>p</sub>(x<sub>d</sub> + &xi;/T<sub>p</sub>), limited to &plusmn;x<sub>v,max</sub></li>\
-<li>spool (eq. 23): x<sub>v</sub>' = u<sub>v</sub>, u<sub>v</sub>' = &omega;<sub>v</sub>&sup2;(v<sub>y</sub> &minus; x<sub>v</sub>) &minus; 2&zeta;<sub>v</sub>&omega;<sub>v</sub>u<sub>v</sub></li>\
-<li>valve (eq. 19-20): x<sub>v</sub> &ge; 0: Q<sub>a</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>s</sub> &minus; p<sub>a</sub>), Q<sub>b</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>b</sub> &minus; p<sub>T</sub>); x<sub>v</sub> &lt; 0: Q<sub>a</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>a</sub> &minus; p<sub>T</sub>), Q<sub>b</sub> = B<sub>v</sub>x<sub>v</sub>&radic;(p<sub>s</sub> &minus; p<sub>b</sub>)</li>\
-<li>chambers (eq. 24): p<sub>a</sub>' = (Q<sub>a</sub> &minus; A<sub>a</sub>v &minus; Q<sub>r1</sub>)/C<sub>a</sub>, p<sub>b</sub>' = (A<sub>b</sub>v &minus; Q<sub>b</sub> &minus; Q<sub>r2</sub>)/C<sub>b</sub>, C = V(x)/E</li>\
-<li>force (eq. 27): F<sub>k</sub> = p<sub>a</sub>A<sub>a</sub> &minus; p<sub>b</sub>A<sub>b</sub> &minus; c&middot;v</li></ul>",
+    run_alone: "boom held at its start angle 10° with boom.desired_angle equal to it: the PI controller holds, the chambers keep the static holding force (≈1.1 MN); nothing moves. The luff needs the mechanics FMU and a desired-angle profile.",
     capabilities: crate::fmi::model::Capabilities::BASIC,
 };
 

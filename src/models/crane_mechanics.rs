@@ -155,12 +155,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 80.5, step_size: 1e-3, tolerance: 1e-6 }, // seed 000: the 10 -> 60 deg luff (0.8 deg/s from 1 s) and 15 s of hold
     create: |v| Ok(Box::new(CraneMechanics::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): cylinder.force = 0: nothing holds the boom, it falls from 10&deg; onto the cylinder's retracted end stop and the payload swings. The luff needs the drive FMU and a desired-angle profile (seed scenario: 10&rarr;60&deg; at 0.8&deg;/s from 1 s, 80.5 s).</p>\
-<p>Coordinates g = (&theta;, q, x<sub>L</sub>, y<sub>L</sub>): boom angle of the floating frame, 2n nodal bending DOFs (w, w') of n Hermite beam elements clamped in the frame at the foot, payload position.</p>\
-<p>M g'' = Q, with constant M = [[J<sub>0</sub>, c<sup>T</sup>, 0], [c, M<sub>ee</sub>, 0], [0, 0, m<sub>L</sub>I]], J<sub>0</sub> = &int;&mu;s&sup2;ds, c = &int;&mu;s&phi;ds (eq. 5-6).</p>\
-<ul><li>gravity: V = g(sin&theta;&middot;S<sub>1</sub> + cos&theta;&middot;f<sup>T</sup>q) + m<sub>L</sub>g y<sub>L</sub>; elastic: &minus;Kq</li>\
-<li>cylinder (virtual work, eq. 7-18): Q = F&middot;&part;l/&part;g, l = |P &minus; C|, P = R(&theta;)(s<sub>P</sub> &minus; d<sub>P</sub>w'(s<sub>P</sub>), d<sub>P</sub> + w(s<sub>P</sub>))</li>\
-<li>rope: T = max(0, k(l<sub>r</sub> &minus; l<sub>0</sub>) + d l<sub>r</sub>'), k = EA/l<sub>0</sub>, between the tip R(&theta;)(L, w(L)) and the payload</li></ul>",
+    run_alone: "cylinder.force = 0: nothing holds the boom, it falls from 10° onto the cylinder's retracted end stop and the payload swings. The luff needs the drive FMU and a desired-angle profile (seed scenario: 10→60° at 0.8°/s from 1 s, 80.5 s).",
     capabilities: crate::fmi::model::Capabilities::BASIC,
 };
 

@@ -24,7 +24,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: 1e-6 },
     create: |_| Ok(Box::new(PassThrough)),
-    equations_html: "<p>y = u</p>",
+    run_alone: "y = u: the output equals the input at every communication point (u starts at 0, so y stays 0).",
     capabilities: Capabilities::BASIC,
 };
 

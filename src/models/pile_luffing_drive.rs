@@ -166,12 +166,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3, tolerance: 1e-6 },
     create: |v| Ok(Box::new(PileDrive::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): pistons blocked at the start posture (fully extended): strategy 2 opens the front section at 1 s and its rod pressure rises to the supply limit against the blocked piston; the rear section keeps its holding pressure. The luffing needs the mechanics FMU.</p>\
-<p>States p<sub>cap,i</sub>, p<sub>rod,i</sub> (i = front, rear). p' = &beta;<sub>eff</sub>/V (&Sigma;Q &minus; V'), V<sub>cap</sub> = 2(V<sub>0</sub> + A<sub>cap</sub>c x), V<sub>rod</sub> = 2(V<sub>0</sub> + A<sub>ann</sub>c(S &minus; x)), c = cos&gamma; (front), 1 (rear).</p>\
-<p>Retracting (u &gt; 0): Q<sub>rod</sub> = u Q<sub>nom</sub> s &phi;(p<sub>max</sub> &minus; p<sub>rod</sub>), Q<sub>nom</sub> = 2A<sub>ann</sub>c v<sub>i</sub>; Q<sub>cap</sub> = &minus;C<sub>d</sub>uA<sub>out</sub>&radic;(2p<sub>cap</sub>/&rho;); s = min(1, Q<sub>rated</sub>/&Sigma;demand).</p>\
-<p>F<sub>i</sub> = 2c(p<sub>cap</sub>A<sub>cap</sub> &minus; p<sub>rod</sub>A<sub>ann</sub> &minus; r<sub>f</sub>c v).</p>\
-<p>Opening: smoothstep start over &tau;, stop u = &radic;(x/(v&tau;)) (uniform deceleration). Strategy 1: rear, then front; 2: front, then rear; 3: both; 0: external.</p>\
-<p>Holding valves (optional): on each line a counterbalance valve piloted from the other line, x = clamp((p<sub>load</sub> + a p<sub>pilot</sub> &minus; p<sub>crack</sub>)/&Delta;p), draining flow x(p &minus; p<sub>m</sub>)/R = C<sub>d</sub>A&radic;(2p<sub>m</sub>/&rho;) through the meter-out orifice; neutral: pilots vented, chambers locked.</p>",
+    run_alone: "pistons blocked at the start posture (fully extended): strategy 2 opens the front section at 1 s and its rod pressure rises to the supply limit against the blocked piston; the rear section keeps its holding pressure. The luffing needs the mechanics FMU.",
     capabilities: Capabilities::COUPLING,
 };
 

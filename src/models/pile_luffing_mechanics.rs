@@ -189,11 +189,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 140.0, step_size: 5e-3, tolerance: 1e-6 },
     create: |v| Ok(Box::new(PileMechanics::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): front.force = rear.force = 0: the fully extended cylinder pairs rest on their end stops (a few mm) and the hinges carry the weight; nothing luffs. The luffing needs the drive FMU (seed scenario: strategy 2, Gauss-Seidel, 5 ms, 140 s).</p>\
-<p>q = (&alpha;, &beta;); A = B + BA(cos&alpha;, sin&alpha;), E = CE(cos&beta;, sin&beta;), d1 = |E &minus; A|, d2 = |E &minus; D| (eq. 9&ndash;10); forward position by the cosine theorem (eq. 4&ndash;8).</p>\
-<p>Jacobian J = &part;d/&part;q, Hessian &part;&sup2;d/&part;q&sup2; (eq. 11&ndash;20): q' = J<sup>&minus;1</sup>d', q'' = J<sup>&minus;1</sup>(d'' &minus; q'<sup>T</sup>Hq').</p>\
-<p>M(q)q'' + h(q,q') = Q<sub>g</sub>(q) + J<sup>T</sup>(F + F<sub>stop</sub>), M = &Sigma; m<sub>i</sub>J<sub>Gi</sub><sup>T</sup>J<sub>Gi</sub> + I<sub>i</sub>J<sub>&theta;i</sub><sup>T</sup>J<sub>&theta;i</sub> over the six bodies.</p>\
-<p>Hinge forces from the Newton&ndash;Euler equations of each body (eq. 29&ndash;35): cylinder block and rod (pins, sliding-pair force and moment), mast (B), pin E (&Sigma; = 0), frame (C). Real cylinder forces: rear F2/2, front F1/(2cos&gamma;).</p>",
+    run_alone: "front.force = rear.force = 0: the fully extended cylinder pairs rest on their end stops (a few mm) and the hinges carry the weight; nothing luffs. The luffing needs the drive FMU (seed scenario: strategy 2, Gauss-Seidel, 5 ms, 140 s).",
     capabilities: Capabilities::COUPLING,
 };
 

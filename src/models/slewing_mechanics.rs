@@ -210,13 +210,7 @@ pub static INFO: ModelInfo = ModelInfo {
     variables: VARIABLES,
     experiment: Experiment { start_time: 0.0, stop_time: 40.0, step_size: 2e-3, tolerance: 1e-5 },
     create: |v| Ok(Box::new(SlewingMechanics::new(v)?)),
-    equations_html: "<p><b>Run alone</b> (default experiment, inputs at their start values): motor.torque = 0: the superstructure stays at rest, the boom in its static in-plane state under the load; the slewing needs the drive FMU (seed scenario: rotary 1, 40 s, 2 ms).</p>\
-<p>Coordinates (eq. 50): slewing angle &phi;, lateral boom nodal displacements q (n Timoshenko elements, clamped foot), load (x, y, z) in the body frame.</p>\
-<p>T = &frac12;J<sub>s</sub>&Omega;&sup2; + &frac12;q'<sup>T</sup>Mq' + &Omega;c<sup>T</sup>q' + &frac12;&Omega;&sup2;(J<sub>b</sub> + q<sup>T</sup>Mq) + &frac12;m[(x'&minus;&Omega;y)&sup2; + (y'+&Omega;x)&sup2; + z'&sup2;], V = &frac12;q<sup>T</sup>Kq + mgz + V<sub>rope</sub>.</p>\
-<ul><li>M q'' + c&alpha; = &minus;Kq + &Omega;&sup2;Mq + f<sub>rope</sub></li>\
-<li>m(x'' &minus; &alpha;y &minus; 2&Omega;y' &minus; &Omega;&sup2;x) = F<sub>x</sub>, m(y'' + &alpha;x + 2&Omega;x' &minus; &Omega;&sup2;y) = F<sub>y</sub>, mz'' = F<sub>z</sub> &minus; mg</li>\
-<li>(J<sub>s</sub> + J<sub>b</sub> + q<sup>T</sup>Mq + m(x&sup2;+y&sup2;))&alpha; + c<sup>T</sup>q'' + m(xy'' &minus; yx'') + 2&Omega;(q<sup>T</sup>Mq' + m(xx'+yy')) = i&middot;M<sub>2</sub></li>\
-<li>rope: T = max(0, EA/l<sub>0</sub>&middot;(l &minus; l<sub>0</sub>) + d&middot;l'); motor speed n<sub>2</sub> = i&middot;&Omega;</li></ul>",
+    run_alone: "motor.torque = 0: the superstructure stays at rest, the boom in its static in-plane state under the load; the slewing needs the drive FMU (seed scenario: rotary 1, 40 s, 2 ms).",
     capabilities: crate::fmi::model::Capabilities::BASIC,
 };
 
