@@ -5,6 +5,7 @@ pub mod auger_drive;
 pub mod auger_mechanics;
 pub mod crane_drive;
 pub mod crane_mechanics;
+pub mod cylinder_lift;
 pub mod pass_through;
 pub mod pile_luffing_drive;
 pub mod pile_luffing_mechanics;
@@ -24,4 +25,5 @@ pub static ALL: &[&ModelInfo] = &[
     &pile_luffing_mechanics::INFO,
     &pile_luffing_drive::INFO,
     &pass_through::INFO,
+    &cylinder_lift::INFO,
 ];
