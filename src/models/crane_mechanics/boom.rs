@@ -20,6 +20,7 @@ impl CraneMechanics {
     /// Generalised forces on the boom coordinates (into `w.qb`; `w.kq` = K q + β K q̇) and the
     /// payload force, at state `y` under cylinder force `force`: gravity, elasticity and
     /// structural damping (band, O(n)) plus the local cylinder and rope forces.
+    #[inline]
     pub(super) fn forces(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> (MechEval, Vector2<f64>) {
         let (ng, nq) = (self.ng, self.nb - 1);
         let mut loc = [0.0; NLOC];
@@ -47,6 +48,7 @@ impl CraneMechanics {
     }
 
     /// Boom accelerations from the boom forces: [[J0, cᵀ], [c, M_ee]] a = Q (arrow solve).
+    #[inline]
     pub(super) fn boom_accelerations(&self, w: &mut Work) {
         let nq = self.nb - 1;
         let a = w.acc.as_mut_slice();
@@ -61,6 +63,7 @@ impl CraneMechanics {
     }
 
     /// y' = (ġ, M⁻¹Q) into `dy`.
+    #[inline]
     pub(super) fn rhs(&self, y: &DVector<f64>, force: f64, dy: &mut DVector<f64>, w: &mut Work) {
         let (nb, ng) = (self.nb, self.ng);
         let (_, fp) = self.forces(y, force, w);
@@ -77,6 +80,7 @@ impl CraneMechanics {
 
     /// State derivative y' at `y` under cylinder force `force` (allocates; for analysis and
     /// monolithic linearisation outside doStep).
+    #[inline]
     pub fn derivatives(&self, y: &DVector<f64>, force: f64) -> DVector<f64> {
         let mut w = self.work.clone();
         let mut dy = DVector::zeros(y.len());
@@ -85,11 +89,13 @@ impl CraneMechanics {
     }
 
     /// Full evaluation for outputs: accelerations, foot reaction (allocates a work copy).
+    #[inline]
     pub fn evaluate(&self, y: &DVector<f64>, force: f64) -> MechEval {
         let mut w = self.work.clone();
         self.evaluate_with(y, force, &mut w)
     }
 
+    #[inline]
     pub(super) fn evaluate_with(&self, y: &DVector<f64>, force: f64, w: &mut Work) -> MechEval {
         let (mut ev, _) = self.forces(y, force, w);
         ev.swing_angle = (y[self.nb] - ev.tip.x).libm_atan2(ev.tip.y - y[self.nb + 1]);
@@ -118,12 +124,14 @@ impl CraneMechanics {
     }
 
     /// Total mechanical energy [J] (kinetic + gravity + elastic).
+    #[inline]
     pub fn energy(&self, y: &DVector<f64>) -> f64 {
         let ev = self.evaluate(y, 0.0);
         self.energy_with(y, &ev)
     }
 
     /// Energy with the geometry `ev` of the same state (no allocation, O(n)).
+    #[inline]
     pub(super) fn energy_with(&self, y: &DVector<f64>, ev: &MechEval) -> f64 {
         let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
         let quad = |b: &Band, x: &[f64]| -> f64 { b.quad(x) };

@@ -29,6 +29,7 @@ pub(super) const NLOC: usize = 8;
 impl CraneMechanics {
     /// Generalised forces of the cylinder (with its end stops) and of the rope, at the local
     /// coordinates `self.loc` (into `out`, by slot); O(1). Also the geometric quantities.
+    #[inline]
     pub(super) fn local_forces(&self, y: &DVector<f64>, force: f64, out: &mut [f64; NLOC]) -> MechEval {
         let g = self.local_geometry(y);
         self.local_forces_at(&g, y, force, out)
@@ -37,6 +38,7 @@ impl CraneMechanics {
     /// The position-dependent part of [`CraneMechanics::local_forces`] (cylinder eye, pin
     /// distance and its gradient, rope direction); it depends on θ, q and the payload position
     /// only, so the velocity columns of the local Jacobian reuse it.
+    #[inline]
     pub(super) fn local_geometry(&self, y: &DVector<f64>) -> LocalGeometry {
         let (nb, nq) = (self.nb, self.nb - 1);
         let th = y[0];
@@ -68,6 +70,7 @@ impl CraneMechanics {
     }
 
     /// [`CraneMechanics::local_forces`] with the geometry `g` of the positions of `y`.
+    #[inline]
     pub(super) fn local_forces_at(&self, g: &LocalGeometry, y: &DVector<f64>, force: f64, out: &mut [f64; NLOC]) -> MechEval {
         let (nb, ng, nq) = (self.nb, self.ng, self.nb - 1);
         let om = y[ng];

@@ -53,10 +53,12 @@ pub(super) struct MechJacobian<'a> {
 }
 
 impl StructuredJacobian for MechJacobian<'_> {
+    #[inline]
     fn autonomous(&self) -> bool {
         true // the force is held over the communication step
     }
 
+    #[inline]
     fn factor(&mut self, _t: f64, y: &DVector<f64>, _f0: &DVector<f64>, hd: f64) -> bool {
         let (m, w) = (self.m, &mut *self.w);
         let (ng, nq, nl) = (m.ng, m.nb - 1, m.nloc);
@@ -127,6 +129,7 @@ impl StructuredJacobian for MechJacobian<'_> {
         w.s.factor()
     }
 
+    #[inline]
     fn solve(&mut self, x: &mut DVector<f64>) {
         let (m, w) = (self.m, &mut *self.w);
         let (ng, nb, nq, nl) = (m.ng, m.nb, m.nb - 1, m.nloc);

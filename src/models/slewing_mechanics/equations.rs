@@ -88,15 +88,18 @@ impl System {
         }
     }
 
+    #[inline]
     pub fn nq(&self) -> usize {
         self.beam.dofs()
     }
     /// Number of positions (φ, q, x, y, z).
+    #[inline]
     pub fn npos(&self) -> usize {
         self.nq() + 4
     }
 
     /// Right-hand side `ẏ = f(t, y)` for motor torque `torque` and tip force `f_tip`.
+    #[inline]
     pub(super) fn rhs(&self, sc: &mut Scratch, t: f64, y: &[f64], torque: f64, f_tip: f64, out: &mut [f64]) -> Diag {
         let nq = self.nq();
         let np = self.npos();
@@ -154,6 +157,7 @@ impl System {
     }
 
     /// Rope force on the load for `d = p_load − p_tip` and its rate.
+    #[inline]
     pub(super) fn rope_force(&self, d: [f64; 3], dd: [f64; 3]) -> [f64; 3] {
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let e = [d[0] / l, d[1] / l, d[2] / l];
@@ -163,6 +167,7 @@ impl System {
     }
 
     /// `∂F/∂d` and `∂F/∂ḋ` of the rope force (central differences of a closed-form function).
+    #[inline]
     pub(super) fn rope_jacobian(&self, d: [f64; 3], dd: [f64; 3]) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
         let (mut jd, mut jv) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -186,6 +191,7 @@ impl System {
     }
 
     /// Energy and angular momentum about the slewing axis.
+    #[inline]
     pub fn invariants(&self, y: &[f64]) -> (f64, f64) {
         let StateView { q, x, yy, z, om, qd, xd, yd, zd, .. } = self.view(y);
         let m = self.mass;

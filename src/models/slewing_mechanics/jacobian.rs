@@ -43,6 +43,7 @@ pub(super) struct JacWs {
 }
 
 impl JacWs {
+    #[inline]
     pub(super) fn new(sys: &System) -> Result<Self, String> {
         let nq = sys.nq();
         let z = || vec![0.0; nq];
@@ -81,10 +82,12 @@ impl StructuredJacobian for Structured<'_> {
     /// Without kinematic forcing f does not depend on t (the torque is held over the
     /// communication step), so ∂f/∂t = 0 exactly and is not differenced (one right-hand side
     /// per step fewer; the forward difference would give exactly 0 too).
+    #[inline]
     fn autonomous(&self) -> bool {
         self.sys.forcing.is_none()
     }
 
+    #[inline]
     fn factor(&mut self, _t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool {
         let s = self.sys;
         let ws = &mut *self.ws;
@@ -200,6 +203,7 @@ impl StructuredJacobian for Structured<'_> {
         }
     }
 
+    #[inline]
     fn solve(&mut self, xv: &mut DVector<f64>) {
         let s = self.sys;
         let ws = &mut *self.ws;
