@@ -533,8 +533,14 @@ def every_lib(fmus):
     return {name: Library(fmu_path(name)) for name in ALL_FMUS}
 
 
-def test_there_are_nine_fmus():
-    assert len(ALL_FMUS) == 9, ALL_FMUS
+def test_one_model_description_per_fmu_of_models_all():
+    """The glob finds every FMU: as many XML files as entries in `models::ALL` (src/models/mod.rs;
+    nine seed and benchmark FMUs plus the CylinderLift example of docs/adding_a_model.md)."""
+    import re
+    mods = (ROOT / "src" / "models" / "mod.rs").read_text(encoding="utf-8")
+    entries = re.findall(r"&(\w+)::INFO", mods.split("pub static ALL")[1])
+    assert len(entries) >= 10, entries
+    assert len(ALL_FMUS) == len(entries), (ALL_FMUS, entries)
 
 
 @pytest.mark.parametrize("name", ALL_FMUS)
