@@ -6,15 +6,17 @@
 //! Reichelt (MATLAB's `ode23s`): one LU of `I − h·d·J` per step, order 2 with an order-3 error
 //! estimate and adaptive step size. Its whole state is the state vector and the next step size,
 //! so `fmi2GetFMUstate` saves it exactly and a restored instance continues bit for bit.
-//! Fixed-size `nalgebra` vectors keep the step free of heap allocation.
+//! One implementation, generic over nalgebra's dimension: [`Rosenbrock23<N>`](Rosenbrock23)
+//! (fixed-size vectors on the stack) and [`Rosenbrock23Dyn`] (state dimension chosen by a
+//! parameter, e.g. the number of beam elements, workspace allocated once at construction); a
+//! step allocates nothing in either.
 
 mod rosenbrock;
-pub use rosenbrock::{DenseStep, Rosenbrock23, SolveError, Tolerances};
+pub use rosenbrock::{DenseStep, Rosenbrock, Rosenbrock23, Rosenbrock23Dyn, SolveError, Tolerances};
 
-/// Dynamic-size variant (state dimension chosen by a parameter, e.g. the number of beam
-/// elements), with its workspace allocated once at construction.
-mod rosenbrock_dyn;
-pub use rosenbrock_dyn::{Rosenbrock23Dyn, StructuredJacobian};
+/// The model-supplied linear algebra of the structured path.
+mod structured;
+pub use structured::StructuredJacobian;
 
 /// Band and bordered-band (arrow) solves for flexible-body models.
 pub mod bordered_band;

@@ -1,13 +1,33 @@
-use nalgebra::{SMatrix, SVector};
+//! The Rosenbrock 2(3) integrator (Shampine & Reichelt 1997, "The MATLAB ODE suite", ode23s),
+//! written once for fixed-size (`Const<N>`, stack) and run-time-size (`Dyn`, allocated once at
+//! construction) state vectors: [`Rosenbrock<D>`] is generic over nalgebra's dimension `D`, and
+//! [`Rosenbrock23<N>`](Rosenbrock23) and [`Rosenbrock23Dyn`] are its two instances.
+//!
+//! One step loop (`Rosenbrock::run`) serves every entry point; they differ only in who builds
+//! and solves the iteration matrix `W = I − hd·J` (a [`Linearisation`]): the dense difference
+//! Jacobian (optionally only its acceleration rows, with a half-size Schur solve,
+//! [`Rosenbrock::with_second_order`]), a caller's dense Jacobian
+//! ([`Rosenbrock23::integrate_with_jacobian`]), or a model's own linear algebra
+//! ([`StructuredJacobian`], e.g. a bordered-band solve). The whole state is the state vector and
+//! `h_next`, so a restored instance continues bit for bit; a step does not allocate.
+
+use super::structured::StructuredJacobian;
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SMatrix, SVector, U1};
 
 /// Error tolerances: component `i` is accepted when `|err_i| <= abs[i] + rel * |y_i|`.
-#[derive(Clone, Copy, Debug)]
-pub struct Tolerances<const N: usize> {
+#[derive(Clone, Debug)]
+pub struct Tolerances<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
     pub rel: f64,
-    pub abs: SVector<f64, N>,
+    pub abs: OVector<f64, D>,
 }
 
-impl<const N: usize> Tolerances<N> {
+impl<const N: usize> Copy for Tolerances<Const<N>> {}
+
+impl<const N: usize> Tolerances<Const<N>> {
     /// `abs = rel * nominal` per component (nominal = typical magnitude, e.g. 1e6 Pa).
     pub fn from_nominal(rel: f64, nominal: [f64; N]) -> Self {
         Tolerances { rel, abs: SVector::from(nominal) * rel }
@@ -34,10 +54,45 @@ impl std::fmt::Display for SolveError {
     }
 }
 
-/// Rosenbrock 2(3) integrator (Shampine & Reichelt 1997, "The MATLAB ODE suite", ode23s).
+/// Vectors of the Rosenbrock stages (used by the step loop of every path).
 #[derive(Clone, Debug)]
-pub struct Rosenbrock23<const N: usize> {
-    pub tol: Tolerances<N>,
+struct Stages<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    f0: OVector<f64, D>,
+    ft: OVector<f64, D>,
+    f1: OVector<f64, D>,
+    f2: OVector<f64, D>,
+    k1: OVector<f64, D>,
+    k2: OVector<f64, D>,
+    k3: OVector<f64, D>,
+    ytmp: OVector<f64, D>,
+    ynew: OVector<f64, D>,
+}
+
+/// Work of the dense paths (difference or caller Jacobian, dense LU).
+#[derive(Clone, Debug)]
+struct DenseWork<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    jac: OMatrix<f64, D, D>,
+    /// LU factors of `W` (of its leading `np × np` Schur block when second order).
+    lu: OMatrix<f64, D, D>,
+    piv: OVector<usize, D>,
+    /// Perturbed state and its right-hand side (also the Schur solve's scratch).
+    yp: OVector<f64, D>,
+    fp: OVector<f64, D>,
+}
+
+/// Rosenbrock 2(3) integrator over the state storage `D` (see the module documentation).
+#[derive(Clone, Debug)]
+pub struct Rosenbrock<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    pub tol: Tolerances<D>,
     /// Step size proposed for the next step (carried across communication steps; part of the
     /// saved FMU state).
     pub h_next: f64,
@@ -48,26 +103,442 @@ pub struct Rosenbrock23<const N: usize> {
     pub n_steps: u64,
     pub n_rejected: u64,
     pub n_rhs: u64,
-    /// Steps with a caller-supplied Jacobian (statistics).
+    /// Steps with a caller-supplied dense Jacobian (statistics).
     pub n_jac_analytic: u64,
+    /// `Some(np)`: the system is second order, `y = [p, v]` with `ṗ = v` exactly for the first
+    /// `np` components (and `2·np = n`). Then only the acceleration rows of the difference
+    /// Jacobian are formed and `W` is solved through its half-size Schur complement
+    /// `S = I − hd·A_v − (hd)²·A_p` (8× fewer flops for the factorisation).
+    second_order: Option<usize>,
+    st: Stages<D>,
+    dense: DenseWork<D>,
 }
+
+/// Fixed-size instance (state on the stack).
+pub type Rosenbrock23<const N: usize> = Rosenbrock<Const<N>>;
+/// Run-time-size instance (state dimension chosen by a parameter, e.g. the number of beam
+/// elements), with its workspace allocated once at construction.
+pub type Rosenbrock23Dyn = Rosenbrock<Dyn>;
 
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
 
-impl<const N: usize> Rosenbrock23<N> {
-    pub fn new(tol: Tolerances<N>, h_max: f64) -> Self {
-        Rosenbrock23 { tol, h_next: 0.0, h_min: 1e-12, h_max, max_steps: 200_000, n_steps: 0, n_rejected: 0, n_rhs: 0, n_jac_analytic: 0 }
+/// The right-hand side as the step loop calls it: `out ← f(t, y)`.
+pub(super) trait Rhs<D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    fn eval(&mut self, t: f64, y: &OVector<f64, D>, out: &mut OVector<f64, D>);
+}
+
+/// `f(t, y, out)` writing into the caller's vector.
+struct InPlace<'a, F>(&'a mut F);
+
+impl<Dm: Dim, F: FnMut(f64, &OVector<f64, Dm>, &mut OVector<f64, Dm>)> Rhs<Dm> for InPlace<'_, F>
+where
+    DefaultAllocator: Allocator<Dm>,
+{
+    #[inline(always)]
+    fn eval(&mut self, t: f64, y: &OVector<f64, Dm>, out: &mut OVector<f64, Dm>) {
+        (self.0)(t, y, out)
+    }
+}
+
+/// `f(t, y)` returning a fixed-size vector by value.
+struct ByValue<'a, F>(&'a mut F);
+
+impl<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>> Rhs<Const<N>> for ByValue<'_, F> {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, y: &SVector<f64, N>, out: &mut SVector<f64, N>) {
+        *out = (self.0)(t, y)
+    }
+}
+
+/// Who builds and solves `W = I − hd·J` for the step loop.
+trait Linearisation<Dm: Dim, R>
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    /// `∂f/∂t` into `ft`, and `W` built and factorised at `(t, y)` (`f0 = f(t, y)`, `h` the
+    /// step about to be taken, `hd = h·d`); right-hand sides counted in `n_rhs`. False if
+    /// singular (the step is rejected and retried smaller).
+    #[allow(clippy::too_many_arguments)]
+    fn factor(&mut self, f: &mut R, t: f64, y: &OVector<f64, Dm>, f0: &OVector<f64, Dm>, h: f64, hd: f64, ft: &mut OVector<f64, Dm>, n_rhs: &mut u64, cx: Context<'_, Dm>) -> bool;
+    /// `x ← W⁻¹ x` with the last factorisation.
+    fn solve(&mut self, x: &mut OVector<f64, Dm>, cx: Context<'_, Dm>);
+    /// The caller supplied ∂f/∂y (counted in `n_jac_analytic`).
+    const ANALYTIC: bool = false;
+}
+
+/// What a linearisation may use of the integrator: its tolerances, second-order structure and
+/// dense work.
+struct Context<'a, Dm: Dim>
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    tol: &'a Tolerances<Dm>,
+    second_order: Option<usize>,
+    w: &'a mut DenseWork<Dm>,
+}
+
+/// `ft ← ∂f/∂t` at `(t, y)` by a forward difference (one evaluation of `f`), `f0 = f(t, y)`.
+#[inline]
+fn time_rate_fd<Dm: Dim, R: Rhs<Dm>>(f: &mut R, t: f64, y: &OVector<f64, Dm>, f0: &OVector<f64, Dm>, h: f64, ft: &mut OVector<f64, Dm>)
+where
+    DefaultAllocator: Allocator<Dm>,
+{
+    let dt = 1e-7 * t.abs().max(h).max(1e-9);
+    f.eval(t + dt, y, ft);
+    for (d, f0) in ft.as_mut_slice().iter_mut().zip(f0.as_slice()) {
+        *d = (*d - f0) / dt;
+    }
+}
+
+/// The dense difference Jacobian of `integrate`.
+struct DifferenceJacobian {
+    hd: f64,
+}
+
+impl<Dm: Dim, R: Rhs<Dm>> Linearisation<Dm, R> for DifferenceJacobian
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    fn factor(&mut self, f: &mut R, t: f64, y: &OVector<f64, Dm>, f0: &OVector<f64, Dm>, h: f64, hd: f64, ft: &mut OVector<f64, Dm>, n_rhs: &mut u64, cx: Context<'_, Dm>) -> bool {
+        let (w, abs, rel, second_order) = (cx.w, &cx.tol.abs, cx.tol.rel, cx.second_order);
+        let n = y.len();
+        self.hd = hd;
+        // Jacobian by forward differences (only the acceleration rows when second order).
+        w.yp.copy_from(y);
+        let i0 = second_order.unwrap_or(0);
+        for j in 0..n {
+            let dy = 1e-7 * y[j].abs().max(abs[j] / rel.max(1e-14) * 1e-2).max(1e-10);
+            w.yp[j] = y[j] + dy;
+            f.eval(t, &w.yp, &mut w.fp);
+            w.yp[j] = y[j];
+            for i in i0..n {
+                w.jac[(i, j)] = (w.fp[i] - f0[i]) / dy;
+            }
+        }
+        time_rate_fd(f, t, y, f0, h, ft);
+        *n_rhs += n as u64 + 1;
+        match second_order {
+            None => {
+                w_from_jacobian(&w.jac, hd, &mut w.lu);
+                lu_factor(&mut w.lu, &mut w.piv, n)
+            }
+            Some(np) => {
+                // S = I − hd·A_v − hd²·A_p with A_p = J[np.., ..np], A_v = J[np.., np..]
+                for j in 0..np {
+                    for i in 0..np {
+                        w.lu[(i, j)] = -hd * w.jac[(np + i, np + j)] - hd * hd * w.jac[(np + i, j)];
+                    }
+                    w.lu[(j, j)] += 1.0;
+                }
+                lu_factor(&mut w.lu, &mut w.piv, np)
+            }
+        }
     }
 
-    fn err_norm(&self, err: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>) -> f64 {
-        let mut s = 0.0;
-        for i in 0..N {
-            let sc = self.tol.abs[i] + self.tol.rel * y0[i].abs().max(y1[i].abs());
-            let e = err[i] / sc;
-            s += e * e;
+    fn solve(&mut self, x: &mut OVector<f64, Dm>, cx: Context<'_, Dm>) {
+        let (w, hd) = (cx.w, self.hd);
+        match cx.second_order {
+            None => lu_solve(&w.lu, &w.piv, x, 0, x.len()),
+            Some(np) => {
+                // W [kp; kv] = [bp; bv]: S kv = bv + hd A_p bp, kp = bp + hd kv
+                let rhs = &mut w.fp;
+                for i in 0..np {
+                    let mut s = x[np + i];
+                    for j in 0..np {
+                        s += hd * w.jac[(np + i, j)] * x[j];
+                    }
+                    rhs[i] = s;
+                }
+                for i in 0..np {
+                    x[np + i] = rhs[i];
+                }
+                lu_solve(&w.lu, &w.piv, x, np, np);
+                for i in 0..np {
+                    x[i] += hd * x[np + i];
+                }
+            }
         }
-        (s / N as f64).sqrt()
+    }
+}
+
+/// A caller's dense `(∂f/∂y, ∂f/∂t)` (fixed size), factorised by the dense LU.
+struct CallerJacobian<'a, J>(&'a mut J);
+
+impl<'f, F, J, const N: usize> Linearisation<Const<N>, ByValue<'f, F>> for CallerJacobian<'_, J>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
+{
+    const ANALYTIC: bool = true;
+
+    fn factor(&mut self, f: &mut ByValue<'f, F>, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64, hd: f64, ft: &mut SVector<f64, N>, _n_rhs: &mut u64, cx: Context<'_, Const<N>>) -> bool {
+        let (j, dt) = (self.0)(f.0, t, y, f0, h);
+        *ft = dt;
+        w_from_jacobian(&j, hd, &mut cx.w.lu);
+        lu_factor(&mut cx.w.lu, &mut cx.w.piv, N)
+    }
+
+    fn solve(&mut self, x: &mut SVector<f64, N>, cx: Context<'_, Const<N>>) {
+        lu_solve(&cx.w.lu, &cx.w.piv, x, 0, N)
+    }
+}
+
+/// A model's [`StructuredJacobian`] as the step loop's linearisation (`∂f/∂t` differenced
+/// unless the model says the system is autonomous).
+struct Supplied<'a, J>(&'a mut J);
+
+impl<Dm: Dim, R: Rhs<Dm>, J: StructuredJacobian<Dm>> Linearisation<Dm, R> for Supplied<'_, J>
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    fn factor(&mut self, f: &mut R, t: f64, y: &OVector<f64, Dm>, f0: &OVector<f64, Dm>, h: f64, hd: f64, ft: &mut OVector<f64, Dm>, n_rhs: &mut u64, _cx: Context<'_, Dm>) -> bool {
+        if self.0.autonomous() {
+            ft.fill(0.0);
+        } else {
+            time_rate_fd(f, t, y, f0, h, ft);
+            *n_rhs += 1;
+        }
+        let before = self.0.rhs_evaluations();
+        let ok = self.0.factor(t, y, f0, hd);
+        *n_rhs += self.0.rhs_evaluations() - before;
+        ok
+    }
+
+    fn solve(&mut self, x: &mut OVector<f64, Dm>, _cx: Context<'_, Dm>) {
+        self.0.solve(x)
+    }
+}
+
+/// What the step loop tells the caller after an accepted step: `(t0, t1, y0, y1, k1, k2)`;
+/// `true` stops the integration after that step.
+trait OnStep<Dm: Dim>
+where
+    DefaultAllocator: Allocator<Dm>,
+{
+    #[allow(clippy::too_many_arguments)]
+    fn accepted(&mut self, t0: f64, t1: f64, y0: &OVector<f64, Dm>, y1: &OVector<f64, Dm>, k1: &OVector<f64, Dm>, k2: &OVector<f64, Dm>) -> bool;
+}
+
+/// No dense output.
+struct Quiet;
+
+impl<Dm: Dim> OnStep<Dm> for Quiet
+where
+    DefaultAllocator: Allocator<Dm>,
+{
+    #[inline(always)]
+    fn accepted(&mut self, _: f64, _: f64, _: &OVector<f64, Dm>, _: &OVector<f64, Dm>, _: &OVector<f64, Dm>, _: &OVector<f64, Dm>) -> bool {
+        false
+    }
+}
+
+impl<Dm: Dim> Rosenbrock<Dm>
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    /// The integrator for tolerances `tol` (the state dimension is that of `tol.abs`).
+    pub fn with_tolerances(tol: Tolerances<Dm>, h_max: f64) -> Self {
+        let d = tol.abs.shape_generic().0;
+        let z = || OVector::<f64, Dm>::zeros_generic(d, U1);
+        Rosenbrock {
+            tol,
+            h_next: 0.0,
+            h_min: 1e-12,
+            h_max,
+            max_steps: 200_000,
+            n_steps: 0,
+            n_rejected: 0,
+            n_rhs: 0,
+            n_jac_analytic: 0,
+            second_order: None,
+            st: Stages { f0: z(), ft: z(), f1: z(), f2: z(), k1: z(), k2: z(), k3: z(), ytmp: z(), ynew: z() },
+            dense: DenseWork { jac: OMatrix::zeros_generic(d, d), lu: OMatrix::zeros_generic(d, d), piv: OVector::from_element_generic(d, U1, 0), yp: z(), fp: z() },
+        }
+    }
+
+    /// Declare the second-order structure (see the field `second_order`) for the difference
+    /// Jacobian path.
+    pub fn with_second_order(mut self, np: usize) -> Self {
+        assert_eq!(2 * np, self.dim(), "second-order structure needs n = 2 np");
+        self.second_order = Some(np);
+        self
+    }
+
+    pub fn dim(&self) -> usize {
+        self.tol.abs.len()
+    }
+
+    /// FMU state of a model whose whole state is `y` and this integrator: `[y, h_next]`.
+    pub fn save_state(&self, y: &OVector<f64, Dm>, out: &mut Vec<f64>) {
+        out.extend_from_slice(y.as_slice());
+        out.push(self.h_next);
+    }
+
+    /// Inverse of [`save_state`](Self::save_state); refuses a buffer of the wrong length.
+    pub fn restore_state(&mut self, y: &mut OVector<f64, Dm>, d: &[f64]) -> Result<(), String> {
+        let n = y.len();
+        if d.len() != n + 1 {
+            return Err(format!("mechanics state has {} numbers, expected {}", d.len(), n + 1));
+        }
+        y.copy_from_slice(&d[..n]);
+        self.h_next = d[n];
+        Ok(())
+    }
+
+    /// `y' = f(t, y)` (written into `out` by `f(t, y, out)`) from `t0` to `t1` with the dense
+    /// difference Jacobian (n + 1 extra evaluations of `f` per step, one of them for ∂f/∂t).
+    /// On error, `y` holds the state at the returned last successful time.
+    pub fn integrate_in_place<F>(&mut self, f: &mut F, t0: f64, t1: f64, y: &mut OVector<f64, Dm>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &OVector<f64, Dm>, &mut OVector<f64, Dm>),
+    {
+        self.integrate_difference(&mut InPlace(f), t0, t1, y)
+    }
+
+    fn integrate_difference<R: Rhs<Dm>>(&mut self, f: &mut R, t0: f64, t1: f64, y: &mut OVector<f64, Dm>) -> Result<(), (SolveError, f64)> {
+        self.run(f, &mut DifferenceJacobian { hd: 0.0 }, &mut Quiet, t0, t1, y).map(|_| ())
+    }
+
+    /// As the difference-Jacobian integration (same method, step control and saved state), but
+    /// `W` is built and solved by the model's `jac`: no difference Jacobian (only `∂f/∂t` is
+    /// differenced, unless `jac` says the system is autonomous), and the dense work is unused.
+    pub fn integrate_structured<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut OVector<f64, Dm>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &OVector<f64, Dm>, &mut OVector<f64, Dm>),
+        J: StructuredJacobian<Dm>,
+    {
+        self.run(&mut InPlace(f), &mut Supplied(jac), &mut Quiet, t0, t1, y).map(|_| ())
+    }
+
+    /// The Rosenbrock 2(3) step loop with its step-size control, for any linearisation. After
+    /// every accepted step `on_step` gets the step; `true` stops the integration after that
+    /// step (returned as `Ok(true)`).
+    fn run<R, L, C>(&mut self, f: &mut R, lin: &mut L, on_step: &mut C, t0: f64, t1: f64, y: &mut OVector<f64, Dm>) -> Result<bool, (SolveError, f64)>
+    where
+        R: Rhs<Dm>,
+        L: Linearisation<Dm, R>,
+        C: OnStep<Dm>,
+    {
+        let n = self.tol.abs.len();
+        assert_eq!(y.len(), n, "state dimension does not match the integrator");
+        let (rel, h_min, h_max, max_steps) = (self.tol.rel, self.h_min, self.h_max, self.max_steps);
+        let mut t = t0;
+        let span = t1 - t0;
+        if span <= 0.0 {
+            return Ok(false);
+        }
+        let mut h = control::first_step(self.h_next, span, h_max);
+        let Rosenbrock { tol, n_steps, n_rejected, n_rhs, n_jac_analytic, st: ws, h_next, dense, second_order, .. } = self;
+        let (second_order, tol) = (*second_order, &*tol);
+        macro_rules! cx {
+            () => {
+                Context { tol, second_order, w: &mut *dense }
+            };
+        }
+        let abs = &tol.abs;
+        f.eval(t, y, &mut ws.f0);
+        *n_rhs += 1;
+        if !ws.f0.iter().all(|x| x.is_finite()) {
+            return Err((SolveError::NonFinite { time: t }, t));
+        }
+        let mut steps = 0usize;
+        while t < t1 {
+            let remaining = t1 - t;
+            let (h_try, clipped) = control::step_to_try(h, remaining);
+            steps += 1;
+            if steps > max_steps {
+                return Err((SolveError::TooManySteps { time: t, steps: max_steps }, t));
+            }
+            let hd = h_try * D;
+            // Jacobian (W factorised) and df/dt.
+            let ok = lin.factor(f, t, y, &ws.f0, h_try, hd, &mut ws.ft, n_rhs, cx!());
+            if L::ANALYTIC {
+                *n_jac_analytic += 1;
+            }
+            let errn = if ok {
+                // k1 = W^-1 (f0 + h d ft)
+                // (element-wise loops on slices: no index checks, same arithmetic)
+                for ((k1, f0), ft) in ws.k1.as_mut_slice().iter_mut().zip(ws.f0.as_slice()).zip(ws.ft.as_slice()) {
+                    *k1 = f0 + ft * hd;
+                }
+                lin.solve(&mut ws.k1, cx!());
+                for ((yt, yi), k1) in ws.ytmp.as_mut_slice().iter_mut().zip(y.as_slice()).zip(ws.k1.as_slice()) {
+                    *yt = yi + k1 * (0.5 * h_try);
+                }
+                f.eval(t + 0.5 * h_try, &ws.ytmp, &mut ws.f1);
+                // k2 = W^-1 (f1 - k1) + k1
+                for ((k2, f1), k1) in ws.k2.as_mut_slice().iter_mut().zip(ws.f1.as_slice()).zip(ws.k1.as_slice()) {
+                    *k2 = f1 - k1;
+                }
+                lin.solve(&mut ws.k2, cx!());
+                for (((k2, k1), yn), yi) in ws.k2.as_mut_slice().iter_mut().zip(ws.k1.as_slice()).zip(ws.ynew.as_mut_slice()).zip(y.as_slice()) {
+                    *k2 += k1;
+                    *yn = yi + *k2 * h_try;
+                }
+                f.eval(t + h_try, &ws.ynew, &mut ws.f2);
+                {
+                    let (k1, k2, f0, f1, f2, ft) = (&ws.k1.as_slice()[..n], &ws.k2.as_slice()[..n], &ws.f0.as_slice()[..n], &ws.f1.as_slice()[..n], &ws.f2.as_slice()[..n], &ws.ft.as_slice()[..n]);
+                    for (i, k3) in ws.k3.as_mut_slice()[..n].iter_mut().enumerate() {
+                        *k3 = f2[i] - (k2[i] - f1[i]) * E32 - (k1[i] - f0[i]) * 2.0 + ft[i] * hd;
+                    }
+                }
+                lin.solve(&mut ws.k3, cx!());
+                *n_rhs += 2;
+                let mut s = 0.0;
+                let mut finite = true;
+                let (k1, k2, k3, yn, f2, ab, yo) = (&ws.k1.as_slice()[..n], &ws.k2.as_slice()[..n], &ws.k3.as_slice()[..n], &ws.ynew.as_slice()[..n], &ws.f2.as_slice()[..n], &abs.as_slice()[..n], &y.as_slice()[..n]);
+                for i in 0..n {
+                    let e = (k1[i] - k2[i] * 2.0 + k3[i]) * (h_try / 6.0);
+                    let sc = ab[i] + rel * yo[i].abs().max(yn[i].abs());
+                    s += (e / sc) * (e / sc);
+                    finite &= yn[i].is_finite() && f2[i].is_finite();
+                }
+                let e = (s / n as f64).sqrt();
+                if finite && e.is_finite() {
+                    e
+                } else {
+                    f64::INFINITY
+                }
+            } else {
+                f64::INFINITY
+            };
+            if errn <= 1.0 {
+                let t_new = if clipped && h_try == remaining { t1 } else { t + h_try };
+                let stop = on_step.accepted(t, t_new, y, &ws.ynew, &ws.k1, &ws.k2);
+                t = t_new;
+                // A state decaying to zero (a chamber drained to tank) would pass through the
+                // subnormal numbers, where every operation costs ~100× more: below 2.2e-308 it
+                // is zero.
+                for (yi, yn) in y.as_mut_slice().iter_mut().zip(ws.ynew.as_slice()) {
+                    *yi = if yn.is_subnormal() { 0.0 } else { *yn };
+                }
+                std::mem::swap(&mut ws.f0, &mut ws.f2);
+                *n_steps += 1;
+                h = control::after_accept(h, h_try, errn, clipped, h_max);
+                if stop {
+                    *h_next = h;
+                    return Ok(true);
+                }
+            } else {
+                *n_rejected += 1;
+                h = control::after_reject(h_try, errn);
+                if h < h_min {
+                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
+                }
+            }
+        }
+        *h_next = h;
+        Ok(false)
+    }
+}
+
+impl<const N: usize> Rosenbrock23<N> {
+    pub fn new(tol: Tolerances<Const<N>>, h_max: f64) -> Self {
+        Self::with_tolerances(tol, h_max)
     }
 
     /// Integrate `y' = f(t, y)` from `t0` to `t1`. On error, `y` holds the state at the
@@ -77,25 +548,12 @@ impl<const N: usize> Rosenbrock23<N> {
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
-        let tol = self.tol;
-        let mut jac = |f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64| {
-            let mut j = SMatrix::<f64, N, N>::zeros();
-            for c in 0..N {
-                let dy = 1e-7 * y[c].abs().max(tol.abs[c] / tol.rel.max(1e-14) * 1e-2).max(1e-10);
-                let mut yp = *y;
-                yp[c] += dy;
-                let fp = f(t, &yp);
-                let col = (fp - f0) / dy;
-                j.set_column(c, &col);
-            }
-            (j, Self::time_derivative_fd(f, t, y, f0, h), N as u64 + 1)
-        };
-        self.integrate_core(f, &mut jac, t0, t1, y)
+        self.integrate_difference(&mut ByValue(f), t0, t1, y)
     }
 
     /// [`integrate`](Self::integrate) with the Jacobian from the caller:
-    /// `jac(t, y, f(t, y), h)` returns `(∂f/∂y, ∂f/∂t)` at `(t, y)` (`h` is the step about to
-    /// be taken; [`time_derivative_fd`](Self::time_derivative_fd) gives ∂f/∂t by the same
+    /// `jac(f, t, y, f(t, y), h)` returns `(∂f/∂y, ∂f/∂t)` at `(t, y)` (`h` is the step about
+    /// to be taken; [`time_derivative_fd`](Self::time_derivative_fd) gives ∂f/∂t by the same
     /// forward difference as `integrate`). A Jacobian is evaluated once per step, like the
     /// finite-difference one: the solver keeps no Jacobian between steps, so its state
     /// remains the state vector and `h_next`.
@@ -104,11 +562,25 @@ impl<const N: usize> Rosenbrock23<N> {
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
         J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
     {
-        let mut j = |f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64| {
-            let (a, b) = jac(f, t, y, f0, h);
-            (a, b, 0)
-        };
-        self.integrate_core_counted(f, &mut j, t0, t1, y, true, &mut |_: &DenseStep<N>| false).map(|_| ())
+        self.run(&mut ByValue(f), &mut CallerJacobian(jac), &mut Quiet, t0, t1, y).map(|_| ())
+    }
+
+    /// [`integrate_with_jacobian`](Self::integrate_with_jacobian) without stopping at output
+    /// points: after every accepted step `on_step` receives the step with its continuous
+    /// extension ([`DenseStep`]), from which the caller fills its output grid. When `on_step`
+    /// returns `true` (e.g. an event lies in the step) integration stops after that step and
+    /// `Ok(Some(step))` is returned with `y` at the step's end; otherwise `y` is the state at
+    /// `t1` and `Ok(None)` is returned. Same step loop as `integrate_with_jacobian`, so the
+    /// FMUs' results do not depend on this method.
+    pub fn integrate_dense_with_jacobian<F, J, C>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, on_step: &mut C) -> Result<Option<DenseStep<N>>, (SolveError, f64)>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
+        C: FnMut(&DenseStep<N>) -> bool,
+    {
+        let mut dense = Dense { on_step, hit: None };
+        let stopped = self.run(&mut ByValue(f), &mut CallerJacobian(jac), &mut dense, t0, t1, y)?;
+        Ok(if stopped { dense.hit } else { None })
     }
 
     /// ∂f/∂t at `(t, y)` by a forward difference (one evaluation of `f`), `f0 = f(t, y)`.
@@ -116,104 +588,30 @@ impl<const N: usize> Rosenbrock23<N> {
     where
         F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
-        let dt = 1e-7 * t.abs().max(h).max(1e-9);
-        (f(t + dt, y) - f0) / dt
-    }
-
-    fn integrate_core<F, J>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>) -> Result<(), (SolveError, f64)>
-    where
-        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
-        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>, u64),
-    {
-        self.integrate_core_counted(f, jac, t0, t1, y, false, &mut |_: &DenseStep<N>| false).map(|_| ())
-    }
-
-    /// The one step loop. After every accepted step `on_step` gets the step with its continuous
-    /// extension; `true` stops the integration after that step (returned as `Ok(Some(step))`).
-    #[allow(clippy::too_many_arguments)]
-    fn integrate_core_counted<F, J, C>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, analytic: bool, on_step: &mut C) -> Result<Option<DenseStep<N>>, (SolveError, f64)>
-    where
-        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
-        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>, u64),
-        C: FnMut(&DenseStep<N>) -> bool,
-    {
-        let mut t = t0;
-        let span = t1 - t0;
-        if span <= 0.0 {
-            return Ok(None);
-        }
-        let mut h = control::first_step(self.h_next, span, self.h_max);
-        let mut f0 = f(t, y);
-        self.n_rhs += 1;
-        if !f0.iter().all(|x| x.is_finite()) {
-            return Err((SolveError::NonFinite { time: t }, t));
-        }
-        let mut steps = 0usize;
-        while t < t1 {
-            let remaining = t1 - t;
-            let (h_try, clipped) = control::step_to_try(h, remaining);
-            steps += 1;
-            if steps > self.max_steps {
-                return Err((SolveError::TooManySteps { time: t, steps: self.max_steps }, t));
-            }
-            // Jacobian and df/dt (forward differences, or the caller's).
-            let (jac, ft, n_f) = jac(f, t, y, &f0, h_try);
-            self.n_rhs += n_f;
-            if analytic {
-                self.n_jac_analytic += 1;
-            }
-
-            let w = SMatrix::<f64, N, N>::identity() - jac * (h_try * D);
-            let lu = Lu::new(w);
-            let ok = (|| {
-                let k1 = lu.solve(&(f0 + ft * (h_try * D)))?;
-                let f1 = f(t + 0.5 * h_try, &(*y + k1 * (0.5 * h_try)));
-                let k2 = lu.solve(&(f1 - k1))? + k1;
-                let ynew = *y + k2 * h_try;
-                let f2 = f(t + h_try, &ynew);
-                let k3 = lu.solve(&(f2 - (k2 - f1) * E32 - (k1 - f0) * 2.0 + ft * (h_try * D)))?;
-                let err = (k1 - k2 * 2.0 + k3) * (h_try / 6.0);
-                Some((ynew, f2, err, k1, k2))
-            })();
-            self.n_rhs += 2;
-            let (ynew, f2, errn, k1, k2) = match ok {
-                Some((ynew, f2, err, k1, k2)) => {
-                    let e = self.err_norm(&err, y, &ynew);
-                    let finite = ynew.iter().all(|x| x.is_finite()) && f2.iter().all(|x| x.is_finite());
-                    (ynew, f2, if finite && e.is_finite() { e } else { f64::INFINITY }, k1, k2)
-                }
-                None => (*y, f0, f64::INFINITY, f0, f0),
-            };
-            if errn <= 1.0 {
-                let t_new = if clipped && h_try == remaining { t1 } else { t + h_try };
-                let step = DenseStep { t0: t, t1: t_new, y0: *y, y1: ynew, k1, k2 };
-                t = t_new;
-                // A state decaying to zero (a chamber drained to tank) would pass through the
-                // subnormal numbers, where every operation costs ~100× more: below 2.2e-308 it
-                // is zero.
-                *y = ynew.map(|x| if x.is_subnormal() { 0.0 } else { x });
-                f0 = f2;
-                self.n_steps += 1;
-                h = control::after_accept(h, h_try, errn, clipped, self.h_max);
-                if on_step(&step) {
-                    self.h_next = h;
-                    return Ok(Some(step));
-                }
-            } else {
-                self.n_rejected += 1;
-                h = control::after_reject(h_try, errn);
-                if h < self.h_min {
-                    return Err((SolveError::StepTooSmall { time: t, step: h }, t));
-                }
-            }
-        }
-        self.h_next = h;
-        Ok(None)
+        let mut ft = SVector::zeros();
+        time_rate_fd(&mut ByValue(f), t, y, f0, h, &mut ft);
+        ft
     }
 }
 
-/// Step-size control shared by [`Rosenbrock23`] and `Rosenbrock23Dyn` (one definition, so both
-/// take the same steps).
+impl Rosenbrock23Dyn {
+    /// `abs[i] = rel * nominal[i]`.
+    pub fn new(rel: f64, nominal: &[f64], h_max: f64) -> Self {
+        let abs = OVector::<f64, Dyn>::from_iterator(nominal.len(), nominal.iter().map(|x| x * rel));
+        Self::with_tolerances(Tolerances { rel, abs }, h_max)
+    }
+
+    /// Integrate `y' = f(t, y)` (`f(t, y, out)`) from `t0` to `t1` with the dense difference
+    /// Jacobian ([`integrate_in_place`](Self::integrate_in_place)).
+    pub fn integrate<F>(&mut self, f: &mut F, t0: f64, t1: f64, y: &mut OVector<f64, Dyn>) -> Result<(), (SolveError, f64)>
+    where
+        F: FnMut(f64, &OVector<f64, Dyn>, &mut OVector<f64, Dyn>),
+    {
+        self.integrate_in_place(f, t0, t1, y)
+    }
+}
+
+/// Step-size control of the step loop.
 pub(super) mod control {
     use crate::portable_math::PortableMath;
     /// First step of a call: the saved proposal, else a tenth of the span; at most `h_max`.
@@ -303,98 +701,101 @@ impl<const N: usize> DenseStep<N> {
     }
 }
 
-impl<const N: usize> Rosenbrock23<N> {
-    /// [`integrate_with_jacobian`](Self::integrate_with_jacobian) without stopping at output
-    /// points: after every accepted step `on_step` receives the step with its continuous
-    /// extension ([`DenseStep`]), from which the caller fills its output grid. When `on_step`
-    /// returns `true` (e.g. an event lies in the step) integration stops after that step and
-    /// `Ok(Some(step))` is returned with `y` at the step's end; otherwise `y` is the state at
-    /// `t1` and `Ok(None)` is returned. Same step-size control as `integrate_with_jacobian`
-    /// (the same step loop, so the FMUs' results do not depend on this method).
-    pub fn integrate_dense_with_jacobian<F, J, C>(&mut self, f: &mut F, jac: &mut J, t0: f64, t1: f64, y: &mut SVector<f64, N>, on_step: &mut C) -> Result<Option<DenseStep<N>>, (SolveError, f64)>
-    where
-        F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
-        J: FnMut(&mut F, f64, &SVector<f64, N>, &SVector<f64, N>, f64) -> (SMatrix<f64, N, N>, SVector<f64, N>),
-        C: FnMut(&DenseStep<N>) -> bool,
-    {
-        let mut j = |f: &mut F, t: f64, y: &SVector<f64, N>, f0: &SVector<f64, N>, h: f64| {
-            let (a, b) = jac(f, t, y, f0, h);
-            (a, b, 0)
-        };
-        self.integrate_core_counted(f, &mut j, t0, t1, y, true, on_step)
+/// The caller's `on_step` of the dense integration, and the step it stopped at.
+struct Dense<'a, C, const N: usize> {
+    on_step: &'a mut C,
+    hit: Option<DenseStep<N>>,
+}
+
+impl<C: FnMut(&DenseStep<N>) -> bool, const N: usize> OnStep<Const<N>> for Dense<'_, C, N> {
+    fn accepted(&mut self, t0: f64, t1: f64, y0: &SVector<f64, N>, y1: &SVector<f64, N>, k1: &SVector<f64, N>, k2: &SVector<f64, N>) -> bool {
+        let step = DenseStep { t0, t1, y0: *y0, y1: *y1, k1: *k1, k2: *k2 };
+        let stop = (self.on_step)(&step);
+        if stop {
+            self.hit = Some(step);
+        }
+        stop
     }
 }
 
-/// Dense LU with partial pivoting on a fixed-size matrix (stack only, no allocation).
-/// nalgebra's own `lu()` needs type-level dimension bounds that a `const N` generic cannot
-/// name, so the few lines are written here.
-struct Lu<const N: usize> {
-    a: SMatrix<f64, N, N>,
-    piv: [usize; N],
-    singular: bool,
+/// `lu ← W = I − hd·J` (`−hd·J`, then 1 added on the diagonal).
+#[inline]
+fn w_from_jacobian<Dm: Dim>(jac: &OMatrix<f64, Dm, Dm>, hd: f64, lu: &mut OMatrix<f64, Dm, Dm>)
+where
+    DefaultAllocator: Allocator<Dm, Dm>,
+{
+    for (l, j) in lu.as_mut_slice().iter_mut().zip(jac.as_slice()) {
+        *l = -hd * j;
+    }
+    for j in 0..jac.nrows() {
+        lu[(j, j)] += 1.0;
+    }
 }
 
-impl<const N: usize> Lu<N> {
-    fn new(mut a: SMatrix<f64, N, N>) -> Self {
-        let mut piv = [0usize; N];
-        let mut singular = false;
-        for k in 0..N {
-            let mut p = k;
-            let mut best = a[(k, k)].abs();
-            for i in k + 1..N {
-                if a[(i, k)].abs() > best {
-                    best = a[(i, k)].abs();
-                    p = i;
-                }
+/// In-place LU with partial pivoting of the leading `m × m` block of `a` (stack only for a
+/// fixed size, no allocation). Returns false when singular.
+fn lu_factor<Dm: Dim>(a: &mut OMatrix<f64, Dm, Dm>, piv: &mut OVector<usize, Dm>, m: usize) -> bool
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    for k in 0..m {
+        let mut p = k;
+        let mut best = a[(k, k)].abs();
+        for i in k + 1..m {
+            let v = a[(i, k)].abs();
+            if v > best {
+                best = v;
+                p = i;
             }
-            piv[k] = p;
-            if !(best > 0.0) || !best.is_finite() {
-                singular = true;
-                break;
-            }
-            if p != k {
-                a.swap_rows(k, p);
-            }
-            let d = a[(k, k)];
-            for i in k + 1..N {
-                let l = a[(i, k)] / d;
-                a[(i, k)] = l;
-                // structurally sparse Jacobians (block-coupled components): a zero multiplier
-                // leaves the row unchanged, so skipping it gives the same factors
-                if l == 0.0 {
-                    continue;
-                }
-                for j in k + 1..N {
-                    a[(i, j)] -= l * a[(k, j)];
+        }
+        piv[k] = p;
+        if !(best > 0.0) || !best.is_finite() {
+            return false;
+        }
+        if p != k {
+            a.swap_rows(k, p);
+        }
+        let d = a[(k, k)];
+        for i in k + 1..m {
+            a[(i, k)] /= d;
+        }
+        // column by column (contiguous in nalgebra's column-major storage); a zero entry of
+        // the pivot row (structurally sparse Jacobians) leaves its column unchanged
+        for j in k + 1..m {
+            let akj = a[(k, j)];
+            if akj != 0.0 {
+                for i in k + 1..m {
+                    let l = a[(i, k)];
+                    a[(i, j)] -= l * akj;
                 }
             }
         }
-        Lu { a, piv, singular }
     }
+    true
+}
 
-    fn solve(&self, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
-        if self.singular {
-            return None;
+/// Solve with the factors of [`lu_factor`] (size `m`) for the sub-vector `x[off..off+m]`.
+fn lu_solve<Dm: Dim>(a: &OMatrix<f64, Dm, Dm>, piv: &OVector<usize, Dm>, x: &mut OVector<f64, Dm>, off: usize, m: usize)
+where
+    DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
+{
+    for k in 0..m {
+        x.swap_rows(off + k, off + piv[k]);
+    }
+    // forward (unit lower) and backward substitution, row by row
+    for i in 0..m {
+        let mut s = x[off + i];
+        for j in 0..i {
+            s -= a[(i, j)] * x[off + j];
         }
-        let mut x = *b;
-        for k in 0..N {
-            x.swap_rows(k, self.piv[k]);
+        x[off + i] = s;
+    }
+    for i in (0..m).rev() {
+        let mut s = x[off + i];
+        for j in i + 1..m {
+            s -= a[(i, j)] * x[off + j];
         }
-        for i in 0..N {
-            let mut s = x[i];
-            for j in 0..i {
-                s -= self.a[(i, j)] * x[j];
-            }
-            x[i] = s;
-        }
-        for i in (0..N).rev() {
-            let mut s = x[i];
-            for j in i + 1..N {
-                s -= self.a[(i, j)] * x[j];
-            }
-            x[i] = s / self.a[(i, i)];
-        }
-        Some(x)
+        x[off + i] = s / a[(i, i)];
     }
 }
 
@@ -427,15 +828,24 @@ mod tests {
     }
 
     #[test]
-    fn lu_solves_a_pivoting_system() {
+    fn lu_solves_a_pivoting_system_in_both_storages() {
         let a = SMatrix::<f64, 3, 3>::new(0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0);
         let x = SVector::<f64, 3>::new(1.0, -2.0, 0.5);
-        let b = a * x;
-        let y = Lu::new(a).solve(&b).unwrap();
-        assert!((y - x).norm() < 1e-12);
+        let mut b = a * x;
+        let (mut f, mut piv) = (a, OVector::<usize, Const<3>>::zeros());
+        assert!(lu_factor(&mut f, &mut piv, 3));
+        lu_solve(&f, &piv, &mut b, 0, 3);
+        assert!((b - x).norm() < 1e-12);
+        let mut bd = DVector::from_column_slice((a * x).as_slice());
+        let mut fd = DMatrix::from_column_slice(3, 3, a.as_slice());
+        let mut pd = OVector::<usize, Dyn>::from_element(3, 0);
+        assert!(lu_factor(&mut fd, &mut pd, 3));
+        lu_solve(&fd, &pd, &mut bd, 0, 3);
+        assert_eq!(bd.as_slice(), b.as_slice(), "same arithmetic in both storages");
     }
 
     use super::*;
+    use nalgebra::{DMatrix, DVector};
 
     #[test]
     fn stiff_linear_decay_is_stable_and_accurate() {
@@ -542,5 +952,68 @@ mod tests {
         assert_eq!(st.t1, steps[2].t1);
         assert!(st.t1 < 10.0);
         assert_eq!(y, st.y1);
+    }
+
+    #[test]
+    fn fixed_and_dynamic_storage_take_the_same_steps_bit_for_bit() {
+        let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(1e-6, [1.0, 1.0]), 1.0);
+        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
+        let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -1e3 * y[0] - 0.3 * y[1]);
+        s.integrate(&mut f, 0.0, 1.0, &mut y).unwrap();
+        let mut d = Rosenbrock23Dyn::new(1e-6, &[1.0, 1.0], 1.0);
+        let mut yd = DVector::from_vec(vec![1.0, 0.0]);
+        let mut g = |_t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
+            out[0] = y[1];
+            out[1] = -1e3 * y[0] - 0.3 * y[1];
+        };
+        d.integrate(&mut g, 0.0, 1.0, &mut yd).unwrap();
+        // one implementation: the storage changes nothing, down to the last bit
+        assert_eq!((d.n_steps, d.n_rejected, d.n_rhs), (s.n_steps, s.n_rejected, s.n_rhs));
+        assert_eq!(yd.as_slice(), y.as_slice());
+    }
+
+    #[test]
+    fn second_order_schur_solve_matches_the_dense_solve() {
+        // damped oscillator chain written as y = [p, v]
+        let f = |_t: f64, y: &DVector<f64>, o: &mut DVector<f64>| {
+            let (p, v) = (&y.as_slice()[..3], &y.as_slice()[3..]);
+            o[0] = v[0];
+            o[1] = v[1];
+            o[2] = v[2];
+            o[3] = -2e4 * p[0] + 1e4 * p[1] - 0.5 * v[0] + (p[0] * p[0]).sin();
+            o[4] = 1e4 * p[0] - 2e4 * p[1] + 1e4 * p[2] - 0.1 * v[1];
+            o[5] = 1e4 * p[1] - 1e4 * p[2] - 3.0 * v[2];
+        };
+        let y0 = DVector::from_vec(vec![0.1, -0.05, 0.02, 0.0, 1.0, 0.0]);
+        let mut a = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0);
+        let mut b = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0).with_second_order(3);
+        let (mut ya, mut yb) = (y0.clone(), y0.clone());
+        a.integrate(&mut f.clone(), 0.0, 0.5, &mut ya).unwrap();
+        b.integrate(&mut f.clone(), 0.0, 0.5, &mut yb).unwrap();
+        assert!((&ya - &yb).amax() < 1e-9, "{} vs {}", ya, yb);
+        assert!(b.n_rhs == a.n_rhs);
+    }
+
+    #[test]
+    fn stiff_decay_and_split_determinism() {
+        let run = |n: usize| {
+            let mut s = Rosenbrock23Dyn::new(1e-6, &[1.0], 1.0);
+            let mut y = DVector::from_vec(vec![1.0]);
+            let mut f = |t: f64, y: &DVector<f64>, o: &mut DVector<f64>| o[0] = -1000.0 * (y[0] - t.cos());
+            for k in 0..n {
+                s.integrate(&mut f, k as f64 * 2.0 / n as f64, (k + 1) as f64 * 2.0 / n as f64, &mut y).unwrap();
+            }
+            (y[0], s.n_steps)
+        };
+        let exact = (1e6 * 2f64.cos() + 1e3 * 2f64.sin()) / (1e6 + 1.0);
+        let (a, steps) = run(1);
+        let mut s = Rosenbrock23::<1>::new(Tolerances::from_nominal(1e-6, [1.0]), 1.0);
+        let mut y = SVector::<f64, 1>::new(1.0);
+        let mut f = |t: f64, y: &SVector<f64, 1>| SVector::<f64, 1>::new(-1000.0 * (y[0] - t.cos()));
+        s.integrate(&mut f, 0.0, 2.0, &mut y).unwrap();
+        assert!((a - exact).abs() < 1e-5 && steps < 1000, "{} vs {} in {} steps", a, exact, steps);
+        assert_eq!(steps, s.n_steps, "same method, same steps as the fixed-size integrator");
+        assert_eq!(a, y[0]);
+        assert_eq!(run(20), run(20));
     }
 }

@@ -1,18 +1,23 @@
-//! Structured path of `Rosenbrock23Dyn` ([`super::Rosenbrock23Dyn::integrate_structured`]):
+//! Structured path of the Rosenbrock integrator ([`super::Rosenbrock::integrate_structured`]):
 //! the model supplies `W = I − h·d·J` as a factorisation it builds itself (analytic or partly
 //! differenced Jacobian, banded or bordered solve), instead of the dense column-by-column
 //! difference Jacobian and dense LU of [`super::Rosenbrock23Dyn::integrate`]. Same step loop,
 //! same step-size control, same saved state.
 
-use nalgebra::DVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, Dyn, OVector};
 
-/// The model's linear algebra for the Rosenbrock stages.
-pub trait StructuredJacobian {
+/// The model's linear algebra for the Rosenbrock stages, over the state storage `D`
+/// (run-time size unless given).
+pub trait StructuredJacobian<D: Dim = Dyn>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// Build and factorise `W = I − hd·∂f/∂y` at `(t, y)` (`f0 = f(t, y)`); false if singular.
-    fn factor(&mut self, t: f64, y: &DVector<f64>, f0: &DVector<f64>, hd: f64) -> bool;
+    fn factor(&mut self, t: f64, y: &OVector<f64, D>, f0: &OVector<f64, D>, hd: f64) -> bool;
     /// `x ← W⁻¹ x` with the last factorisation (a model that needs `hd` here keeps it from
     /// `factor`).
-    fn solve(&mut self, x: &mut DVector<f64>);
+    fn solve(&mut self, x: &mut OVector<f64, D>);
     /// True if f does not depend on t explicitly (then ∂f/∂t = 0 and is not differenced).
     fn autonomous(&self) -> bool {
         false
@@ -27,7 +32,7 @@ pub trait StructuredJacobian {
 mod tests {
     use super::*;
     use crate::solver::Rosenbrock23Dyn;
-    use nalgebra::DMatrix;
+    use nalgebra::{DMatrix, DVector};
 
     /// Dense exact Jacobian of a linear system, as a structured solver: same steps as the
     /// difference-Jacobian path.
