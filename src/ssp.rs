@@ -212,7 +212,7 @@ fn units<'a>(w: &mut W, container: &str, names: impl IntoIterator<Item = &'a str
     start(w, container, &[]);
     for name in names {
         start(w, "ssc:Unit", &[("name", name.into())]);
-        empty(w, "ssc:BaseUnit", &base_unit_attrs(name));
+        empty(w, "ssc:BaseUnit", &base_unit_attrs(&crate::models::units::DOMAIN, name));
         end(w, "ssc:Unit");
     }
     end(w, container);

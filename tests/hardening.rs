@@ -536,6 +536,7 @@ static PANICKY: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(Panicky { at: v.integer(1) })),
     equations_html: "",
     capabilities: Capabilities::BASIC,
+    domain: &crane_fmu::models::units::DOMAIN,
 };
 
 fn panicky(at: i32) -> (b::fmi2Component, Box<b::fmi2CallbackFunctions>) {

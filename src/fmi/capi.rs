@@ -22,8 +22,8 @@ struct Handle {
     magic: u64,
     inst: Instance,
 }
-const HANDLE_MAGIC: u64 = 0x4352_414e_4546_4d55; // "CRANEFMU"
-const STATE_MAGIC: u64 = 0x4352_414e_4553_5441; // "CRANESTA"
+const HANDLE_MAGIC: u64 = 0x4352_414e_4546_4d55; // "CRANEFMU", the library's tag (its crate name)
+const STATE_MAGIC: u64 = 0x4352_414e_4553_5441; // "CRANESTA" (the same tag)
 /// Largest serialized state `fmi2DeSerializeFMUstate` reads (the states of these FMUs are a few
 /// kilobytes: the values of all variables plus the model's integrator states).
 pub const MAX_STATE_BYTES: usize = 16 << 20;

@@ -78,9 +78,10 @@ pub mod mask {
     pub const GET_STATUS: u8 = C | F | T;
 }
 
-/// Log categories declared in every `modelDescription.xml`.
+/// Log categories declared in every `modelDescription.xml` (the XML states the model's own
+/// description of its discrete events, `Domain::events`, for `logEvents`).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Discrete events: valve latches, end stops, parameter changes"),
+    ("logEvents", "Discrete events of the model"),
     ("logStatusWarning", "Calls answered fmi2Warning"),
     ("logStatusDiscard", "Calls answered fmi2Discard"),
     ("logStatusError", "Calls answered fmi2Error"),
@@ -104,6 +105,8 @@ impl Logger {
     }
 }
 
+/// Header of a serialized state (format 1; "CRANE" from the crate name, kept so states saved by
+/// earlier builds still load).
 const STATE_MAGIC: &[u8; 8] = b"CRANEST1";
 
 /// A saved FMU state: the self-contained serialized bytes (no pointers).
@@ -780,8 +783,8 @@ impl Instance {
         // The seed is normalised (d / |d|max): a seed of 1e300 perturbs the inputs as much as a
         // seed of 1, and the result is scaled back by |d|max at the end.
         let eps = 1e-6 * scale.max(1e-3);
-        // Central differences, one-sided where an input sits at its min/max (e.g. a valve
-        // command at full opening), so the derivative is the one inside the range.
+        // Central differences, one-sided where an input sits at its min/max (e.g. a command at
+        // its full value), so the derivative is the one inside the range.
         let outside = |sign: f64| {
             known.iter().zip(dv_known).any(|(&vr, &d)| {
                 let var = &self.info.variables[vr as usize];

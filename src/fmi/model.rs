@@ -5,6 +5,7 @@
 //! restore its states as plain `f64`s (for `fmi2GetFMUstate` and serialisation). It knows nothing
 //! about C, the state machine or XML.
 
+use super::units::Domain;
 use super::vars::{Causality, Kind, Start, Var};
 
 /// Values of all variables of one instance, indexed by value reference (= table index).
@@ -148,6 +149,8 @@ pub struct ModelInfo {
     /// HTML fragment with the equations (for `documentation/index.html`).
     pub equations_html: &'static str,
     pub capabilities: Capabilities,
+    /// The model's units, display units and event words (supplied by the models).
+    pub domain: &'static Domain,
 }
 
 impl ModelInfo {
@@ -188,11 +191,11 @@ impl ModelInfo {
                     return Err(format!("{}: dependency of {} must be an input", self.model_name, v.name));
                 }
             }
-            if !v.unit.is_empty() && super::units::unit(v.unit).is_none() {
+            if !v.unit.is_empty() && self.domain.unit(v.unit).is_none() {
                 return Err(format!("{}: unknown unit {} of {}", self.model_name, v.unit, v.name));
             }
             if !v.display_unit.is_empty() {
-                match super::units::display_unit(v.display_unit) {
+                match self.domain.display_unit(v.display_unit) {
                     Some(d) if d.unit == v.unit => {}
                     _ => return Err(format!("{}: display unit {} does not fit {} of {}", self.model_name, v.display_unit, v.unit, v.name)),
                 }

@@ -1,7 +1,9 @@
-//! SI units and display units known to the XML generator.
+//! SI units and display units in `modelDescription.xml` (FMI 2.0, section 2.2.2
+//! `UnitDefinitions`): the mechanism only. The models supply their table ([`Domain`], referenced
+//! by every `ModelInfo`), so a new unit never edits this layer.
 //!
-//! Inside the crate every value is SI. Display units (bar, MPa, deg, L/min, kN, ...) exist only
-//! in `modelDescription.xml`: `display = factor * value + offset` (FMI 2.0, section 2.2.2).
+//! Inside the crate every value is SI. Display units exist only in `modelDescription.xml`:
+//! `display = factor * value + offset`.
 
 /// An SI unit with its base-unit exponents (kg, m, s, A, K, mol, cd, rad).
 pub struct Unit {
@@ -9,83 +11,36 @@ pub struct Unit {
     pub exponents: [i32; 8],
 }
 
+impl Unit {
+    /// A unit of mass, length, time and angle exponents only.
+    pub const fn mechanical(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
+        Unit { name, exponents: [kg, m, s, 0, 0, 0, 0, rad] }
+    }
+}
+
 pub struct DisplayUnit {
     pub name: &'static str,
+    /// The SI unit it displays.
     pub unit: &'static str,
     pub factor: f64,
 }
 
-const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
-    Unit { name, exponents: [kg, m, s, 0, 0, 0, 0, rad] }
+/// What the generic layer needs of a model's domain: the units its variables may use, their
+/// display units, and the words describing its discrete events (the description of the
+/// `logEvents` log category).
+pub struct Domain {
+    pub units: &'static [Unit],
+    /// In the order the XML lists them under their unit.
+    pub display_units: &'static [DisplayUnit],
+    pub events: &'static str,
 }
 
-pub const UNITS: &[Unit] = &[
-    u("s", 0, 0, 1, 0),
-    u("m", 0, 1, 0, 0),
-    u("m/s", 0, 1, -1, 0),
-    u("m/s2", 0, 1, -2, 0),
-    u("m2", 0, 2, 0, 0),
-    u("m3", 0, 3, 0, 0),
-    u("m3/s", 0, 3, -1, 0),
-    u("m3/rad", 0, 3, 0, -1),
-    u("rad", 0, 0, 0, 1),
-    u("rad/s", 0, 0, -1, 1),
-    u("rad/s2", 0, 0, -2, 1),
-    u("kg", 1, 0, 0, 0),
-    u("kg.m2", 1, 2, 0, 0),
-    u("kg/m3", 1, -3, 0, 0),
-    u("N", 1, 1, -2, 0),
-    u("N.m", 1, 2, -2, 0),
-    u("N/m", 1, 0, -2, 0),
-    u("N.s/m", 1, 0, -1, 0),
-    u("N.m/rad", 1, 2, -2, -1),
-    u("N.m.s/rad", 1, 2, -1, -1),
-    u("Pa", 1, -1, -2, 0),
-    u("Pa.s/m3", 1, -4, -1, 0),
-    u("J", 1, 2, -2, 0),
-    u("W", 1, 2, -3, 0),
-    u("Hz", 0, 0, -1, 0),
-    u("N.m2", 1, 3, -2, 0),
-    u("m/rad", 0, 1, 0, -1),
-    u("m3/Pa", -1, 4, 2, 0),
-    u("m3/(s.Pa)", -1, 4, 1, 0),
-    u("s/rad", 0, 0, 1, -1),
-    u("N.m.s", 1, 2, -1, 0),
-    u("N/s", 1, 1, -3, 0),
-    u("kg/m", 1, -1, 0, 0),
-    u("m4", 0, 4, 0, 0),
-];
+impl Domain {
+    pub fn unit(&self, name: &str) -> Option<&'static Unit> {
+        self.units.iter().find(|u| u.name == name)
+    }
 
-const RAD2DEG: f64 = 57.295_779_513_082_32;
-const RADS2RPM: f64 = 9.549_296_585_513_72; // 60 / (2 pi)
-
-pub const DISPLAY_UNITS: &[DisplayUnit] = &[
-    DisplayUnit { name: "deg", unit: "rad", factor: RAD2DEG },
-    DisplayUnit { name: "deg/s", unit: "rad/s", factor: RAD2DEG },
-    DisplayUnit { name: "rpm", unit: "rad/s", factor: RADS2RPM },
-    DisplayUnit { name: "bar", unit: "Pa", factor: 1e-5 },
-    DisplayUnit { name: "MPa", unit: "Pa", factor: 1e-6 },
-    DisplayUnit { name: "kN", unit: "N", factor: 1e-3 },
-    DisplayUnit { name: "kN.m", unit: "N.m", factor: 1e-3 },
-    DisplayUnit { name: "L/min", unit: "m3/s", factor: 60_000.0 },
-    DisplayUnit { name: "L", unit: "m3", factor: 1000.0 },
-    DisplayUnit { name: "mm2", unit: "m2", factor: 1e6 },
-    DisplayUnit { name: "mm", unit: "m", factor: 1000.0 },
-    DisplayUnit { name: "mm/s", unit: "m/s", factor: 1000.0 },
-    DisplayUnit { name: "ml/rev", unit: "m3/rad", factor: 6_283_185.307_179_586 }, // 1e6 * 2 pi
-    DisplayUnit { name: "kW", unit: "W", factor: 1e-3 },
-    DisplayUnit { name: "kJ", unit: "J", factor: 1e-3 },
-    DisplayUnit { name: "cm3/bar", unit: "m3/Pa", factor: 1e11 },
-    DisplayUnit { name: "cm3/(s.bar)", unit: "m3/(s.Pa)", factor: 1e11 },
-    DisplayUnit { name: "N/mm", unit: "N/m", factor: 1e-3 },
-    DisplayUnit { name: "cm2", unit: "m2", factor: 1e4 },
-    DisplayUnit { name: "cm3", unit: "m3", factor: 1e6 },
-];
-
-pub fn unit(name: &str) -> Option<&'static Unit> {
-    UNITS.iter().find(|u| u.name == name)
-}
-
-pub fn display_unit(name: &str) -> Option<&'static DisplayUnit> {
-    DISPLAY_UNITS.iter().find(|d| d.name == name)
+    pub fn display_unit(&self, name: &str) -> Option<&'static DisplayUnit> {
+        self.display_units.iter().find(|d| d.name == name)
+    }
 }

@@ -82,9 +82,9 @@ pub struct Var {
 /// `[smallest, largest]`), every real output with `[-largest, largest]`, so that no value of
 /// 1e300 or 1e-300 reaches the equations and no output of that size is answered fmi2OK; a table
 /// line narrows the range where the physics is known (`.range`, `.min`, `.max`). The bounds are
-/// generous for machines of crane size (a 100 000 t mass, 1000 km, 1000 TPa), so that the tests'
-/// idealised limits (a rigid boom of 1e14 Pa, a superstructure with a 1e5 m radius of gyration, a
-/// relative tolerance of 1e-17 that makes the integrator fail) stay expressible.
+/// generous for any machine on the human scale (a 100 000 t mass, 1000 km, 1000 TPa), so that
+/// idealised limits (an almost rigid part of 1e14 Pa, a radius of gyration of 1e5 m, a relative
+/// tolerance of 1e-17 that makes an integrator fail) stay expressible.
 const ENVELOPES: &[(&str, f64, f64)] = &[
     ("", 1e-18, 1e12),
     ("s", 1e-9, 1e7),
@@ -123,9 +123,8 @@ const ENVELOPES: &[(&str, f64, f64)] = &[
     ("m4", 1e-12, 1e3),
 ];
 
-/// Gauge pressure outputs: not below -2e5 Pa (twice absolute zero, the cavitation limit of the
-/// drives is -1e5 Pa) and not above 100 MPa (four times the highest relief setting of any drive,
-/// 28 MPa): beyond that the hydraulic circuit would have burst.
+/// Pressure outputs are gauge pressures: not below -2e5 Pa (twice absolute zero, -1e5 Pa) and
+/// not above 100 MPa (beyond that any liquid-filled vessel would have burst).
 pub const PRESSURE_OUTPUT_RANGE: (f64, f64) = (-2e5, 1e8);
 
 const fn same(a: &str, b: &str) -> bool {

@@ -2,7 +2,7 @@
 
 use super::instance::LOG_CATEGORIES;
 use super::model::ModelInfo;
-use super::units::{display_unit, unit, DISPLAY_UNITS};
+use super::units::Domain;
 use super::vars::{Causality, Kind, Start, Var, Variability};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
@@ -81,8 +81,8 @@ pub(crate) fn end(w: &mut W, name: &str) {
 }
 
 /// The SI exponents of a unit as `BaseUnit` attributes (FMI 2.0 and SSP 1.0 use the same names).
-pub(crate) fn base_unit_attrs(name: &str) -> Vec<(&'static str, String)> {
-    let u = unit(name).expect("unit checked by the table");
+pub(crate) fn base_unit_attrs(domain: &Domain, name: &str) -> Vec<(&'static str, String)> {
+    let u = domain.unit(name).expect("unit checked by the table");
     let labels = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
     labels.iter().zip(u.exponents).filter(|(_, e)| *e != 0).map(|(l, e)| (*l, e.to_string())).collect()
 }
@@ -100,9 +100,9 @@ pub fn model_description(m: &ModelInfo) -> String {
             ("modelName", m.model_name.into()),
             ("guid", m.guid()),
             ("description", m.description.into()),
-            ("author", "crane_fmu".into()),
+            ("author", env!("CARGO_PKG_NAME").into()),
             ("version", env!("CARGO_PKG_VERSION").into()),
-            ("generationTool", format!("crane_fmu {} (Rust)", env!("CARGO_PKG_VERSION"))),
+            ("generationTool", format!("{} {} (Rust)", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION"))),
             ("variableNamingConvention", "structured".into()),
             ("numberOfEventIndicators", "0".into()),
         ],
@@ -133,8 +133,8 @@ pub fn model_description(m: &ModelInfo) -> String {
     start(&mut w, "UnitDefinitions", &[]);
     for name in &used {
         start(&mut w, "Unit", &[("name", (*name).into())]);
-        empty(&mut w, "BaseUnit", &base_unit_attrs(name));
-        for d in DISPLAY_UNITS.iter().filter(|d| d.unit == *name && used_display.contains(d.name)) {
+        empty(&mut w, "BaseUnit", &base_unit_attrs(m.domain, name));
+        for d in m.domain.display_units.iter().filter(|d| d.unit == *name && used_display.contains(d.name)) {
             empty(&mut w, "DisplayUnit", &[("name", d.name.into()), ("factor", fmt_real(d.factor))]);
         }
         end(&mut w, "Unit");
@@ -143,6 +143,8 @@ pub fn model_description(m: &ModelInfo) -> String {
 
     start(&mut w, "LogCategories", &[]);
     for (name, desc) in LOG_CATEGORIES {
+        // the model says what its discrete events are
+        let desc = if *name == "logEvents" { m.domain.events } else { desc };
         empty(&mut w, "Category", &[("name", (*name).into()), ("description", (*desc).into())]);
     }
     end(&mut w, "LogCategories");
@@ -175,7 +177,7 @@ pub fn model_description(m: &ModelInfo) -> String {
                     ta.push(("unit", v.unit.into()));
                 }
                 if !v.display_unit.is_empty() {
-                    debug_assert!(display_unit(v.display_unit).is_some());
+                    debug_assert!(m.domain.display_unit(v.display_unit).is_some());
                     ta.push(("displayUnit", v.display_unit.into()));
                 }
                 if let Some(lo) = v.min {

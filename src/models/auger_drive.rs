@@ -178,6 +178,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <p>Inside a step the piston position follows the velocity, x(t) = x0 + v0&tau; + dv&tau;&sup2;/2 (dv from fmi2SetRealInputDerivatives, else 0). fmi2GetRealOutputDerivatives gives dF/dt; fmi2GetDirectionalDerivative gives &part;F/&part;v = &minus;r<sub>f</sub>.</p>\
 <p>interface.mode = 1 (TLM delay line, src/components/tlm_interface.rs): massless piston against the line, v = (A<sub>pis</sub>p3 &minus; A<sub>ann</sub>p4 &minus; c<sub>d</sub>)/(Z<sub>c</sub> + r<sub>f</sub>) with the wave c<sub>d</sub> = tlm.wave_to_drive, F = c<sub>d</sub> + Z<sub>c</sub>v, output wave a = F + Z<sub>c</sub>v. cylinder.velocity is then ignored (and tlm.wave_to_drive in mode 0).</p>",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 /// Inputs held over one communication step.

@@ -119,6 +119,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <p>With fmi2SetRealInputDerivatives the force is extrapolated linearly inside the step; fmi2GetRealOutputDerivatives gives d/dt of piston velocity, position, boom angle and rate.</p>\
 <p>interface.mode = 1 (TLM delay line, src/components/tlm_interface.rs): F = c<sub>m</sub> &minus; Z<sub>c</sub>&middot;v with the wave c<sub>m</sub> = tlm.wave_to_mechanics, solved implicitly with the equation of motion; output wave b = F &minus; Z<sub>c</sub>&middot;v. cylinder.force is then ignored (and tlm.wave_to_mechanics in mode 0).</p>",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 #[derive(Clone, Debug)]

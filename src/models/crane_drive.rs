@@ -142,6 +142,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <li>chambers (eq. 24): p<sub>a</sub>' = (Q<sub>a</sub> &minus; A<sub>a</sub>v &minus; Q<sub>r1</sub>)/C<sub>a</sub>, p<sub>b</sub>' = (A<sub>b</sub>v &minus; Q<sub>b</sub> &minus; Q<sub>r2</sub>)/C<sub>b</sub>, C = V(x)/E</li>\
 <li>force (eq. 27): F<sub>k</sub> = p<sub>a</sub>A<sub>a</sub> &minus; p<sub>b</sub>A<sub>b</sub> &minus; c&middot;v</li></ul>",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Inputs held over one communication step.

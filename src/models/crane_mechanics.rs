@@ -149,6 +149,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <li>cylinder (virtual work, eq. 7-18): Q = F&middot;&part;l/&part;g, l = |P &minus; C|, P = R(&theta;)(s<sub>P</sub> &minus; d<sub>P</sub>w'(s<sub>P</sub>), d<sub>P</sub> + w(s<sub>P</sub>))</li>\
 <li>rope: T = max(0, k(l<sub>r</sub> &minus; l<sub>0</sub>) + d l<sub>r</sub>'), k = EA/l<sub>0</sub>, between the tip R(&theta;)(L, w(L)) and the payload</li></ul>",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Everything the equations give at one state.

@@ -10,6 +10,7 @@ pub mod pile_luffing_drive;
 pub mod pile_luffing_mechanics;
 pub mod slewing_drive;
 pub mod slewing_mechanics;
+pub mod units;
 
 use crate::fmi::model::ModelInfo;
 

@@ -26,6 +26,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |_| Ok(Box::new(PassThrough)),
     equations_html: "<p>y = u</p>",
     capabilities: Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 pub struct PassThrough;

@@ -173,6 +173,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <p>Opening: smoothstep start over &tau;, stop u = &radic;(x/(v&tau;)) (uniform deceleration). Strategy 1: rear, then front; 2: front, then rear; 3: both; 0: external.</p>\
 <p>Holding valves (optional): on each line a counterbalance valve piloted from the other line, x = clamp((p<sub>load</sub> + a p<sub>pilot</sub> &minus; p<sub>crack</sub>)/&Delta;p), draining flow x(p &minus; p<sub>m</sub>)/R = C<sub>d</sub>A&radic;(2p<sub>m</sub>/&rho;) through the meter-out orifice; neutral: pilots vented, chambers locked.</p>",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 #[derive(Clone, Copy, Debug, Default)]

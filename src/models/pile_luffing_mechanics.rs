@@ -195,6 +195,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <p>M(q)q'' + h(q,q') = Q<sub>g</sub>(q) + J<sup>T</sup>(F + F<sub>stop</sub>), M = &Sigma; m<sub>i</sub>J<sub>Gi</sub><sup>T</sup>J<sub>Gi</sub> + I<sub>i</sub>J<sub>&theta;i</sub><sup>T</sup>J<sub>&theta;i</sub> over the six bodies.</p>\
 <p>Hinge forces from the Newton&ndash;Euler equations of each body (eq. 29&ndash;35): cylinder block and rod (pins, sliding-pair force and moment), mast (B), pin E (&Sigma; = 0), frame (C). Real cylinder forces: rear F2/2, front F1/(2cos&gamma;).</p>",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 /// Everything the equations give at one state.

@@ -171,6 +171,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <li>Regulator (eq. 37&ndash;40): p<sub>a</sub>' = E/v<sub>a</sub>(Q<sub>1</sub> &minus; Q<sub>2</sub> &minus; A<sub>s</sub>x<sub>s</sub>'), p<sub>b</sub>' = E/v<sub>b</sub>(Q<sub>4</sub> &minus; Q<sub>3</sub> + A<sub>s</sub>x<sub>s</sub>'), m<sub>s</sub>x<sub>s</sub>'' = (p<sub>a</sub>&minus;p<sub>b</sub>)A<sub>s</sub> &minus; d<sub>s</sub>x<sub>s</sub>' &minus; c<sub>s</sub>x<sub>s</sub> &minus; f<sub>0</sub>sign(x<sub>s</sub>).</li>\
 <li>PID (eq. 44&ndash;46): x<sub>d</sub> = k(w &minus; n<sub>2</sub>/i), f<sub>R</sub> = K<sub>p</sub>(x<sub>d</sub> + x<sub>i</sub>/T<sub>p</sub> + T<sub>v</sub>x<sub>d</sub>'), x<sub>i</sub>' = x<sub>d</sub>; x<sub>d</sub>' by a filtered differentiator of &minus;k&Omega; (or of x<sub>d</sub>).</li></ul>",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Inputs held over one communication step.

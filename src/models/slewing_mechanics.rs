@@ -208,6 +208,7 @@ pub static INFO: ModelInfo = ModelInfo {
 <li>(J<sub>s</sub> + J<sub>b</sub> + q<sup>T</sup>Mq + m(x&sup2;+y&sup2;))&alpha; + c<sup>T</sup>q'' + m(xy'' &minus; yx'') + 2&Omega;(q<sup>T</sup>Mq' + m(xx'+yy')) = i&middot;M<sub>2</sub></li>\
 <li>rope: T = max(0, EA/l<sub>0</sub>&middot;(l &minus; l<sub>0</sub>) + d&middot;l'); motor speed n<sub>2</sub> = i&middot;&Omega;</li></ul>",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Parameters and precomputed matrices (immutable during a run).

@@ -88,7 +88,7 @@ where
 
 /// Rosenbrock 2(3) integrator over the state storage `D` (see the module documentation).
 #[derive(Clone, Debug)]
-pub struct Rosenbrock<D: Dim>
+pub struct Rosenbrock<D: Storage>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -110,8 +110,8 @@ where
     /// Jacobian are formed and `W` is solved through its half-size Schur complement
     /// `S = I − hd·A_v − (hd)²·A_p` (8× fewer flops for the factorisation).
     second_order: Option<usize>,
-    st: Stages<D>,
-    dense: DenseWork<D>,
+    /// The step loop's workspace where the storage keeps it ([`Storage`]).
+    keep: D::Keep,
 }
 
 /// Fixed-size instance (state on the stack).
@@ -119,6 +119,70 @@ pub type Rosenbrock23<const N: usize> = Rosenbrock<Const<N>>;
 /// Run-time-size instance (state dimension chosen by a parameter, e.g. the number of beam
 /// elements), with its workspace allocated once at construction.
 pub type Rosenbrock23Dyn = Rosenbrock<Dyn>;
+
+/// The step loop's workspace: stage vectors and the dense paths' matrices.
+#[derive(Clone, Debug)]
+pub struct Work<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    st: Stages<D>,
+    dense: DenseWork<D>,
+}
+
+impl<D: Dim> Work<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    #[inline(always)]
+    fn zeros(d: D) -> Self {
+        let z = || OVector::<f64, D>::zeros_generic(d, U1);
+        Work {
+            st: Stages { f0: z(), ft: z(), f1: z(), f2: z(), k1: z(), k2: z(), k3: z(), ytmp: z(), ynew: z() },
+            dense: DenseWork { jac: OMatrix::zeros_generic(d, d), lu: OMatrix::zeros_generic(d, d), piv: OVector::from_element_generic(d, U1, 0), yp: z(), fp: z() },
+        }
+    }
+}
+
+/// Where a storage keeps the step loop's [`Work`]: on the stack of each call for a fixed size
+/// (the integrator stays a few numbers, so the models' copies of it per communication step
+/// stay cheap: measured, a workspace inside it cost the fixed-size drives 5–20 % more
+/// instructions per step), inside the integrator for a run-time size (allocated once at
+/// construction, so a step allocates nothing).
+pub trait Storage: Dim
+where
+    DefaultAllocator: Allocator<Self> + Allocator<Self, Self>,
+{
+    type Keep: Clone + std::fmt::Debug;
+    fn keep(d: Self) -> Self::Keep;
+    fn with_work<R>(keep: &mut Self::Keep, d: Self, f: impl FnOnce(&mut Work<Self>) -> R) -> R;
+}
+
+impl<const N: usize> Storage for Const<N> {
+    type Keep = ();
+    fn keep(_: Self) {}
+    #[inline(always)]
+    fn with_work<R>(_: &mut (), d: Self, f: impl FnOnce(&mut Work<Self>) -> R) -> R {
+        let _ = d;
+        // SAFETY: a `Work<Const<N>>` is f64 and usize arrays only (nalgebra's `ArrayStorage`),
+        // for which all-zero bytes are valid values (0.0, 0). Zeroed in place: built through
+        // `zeros_generic`, the workspace was assembled elsewhere and copied, 3 % more
+        // instructions per step of the five-state crane drive (callgrind).
+        let mut w: Work<Self> = unsafe { std::mem::zeroed() };
+        f(&mut w)
+    }
+}
+
+impl Storage for Dyn {
+    type Keep = Work<Dyn>;
+    fn keep(d: Self) -> Work<Dyn> {
+        Work::zeros(d)
+    }
+    #[inline(always)]
+    fn with_work<R>(keep: &mut Work<Dyn>, _: Self, f: impl FnOnce(&mut Work<Self>) -> R) -> R {
+        f(keep)
+    }
+}
 
 const D: f64 = 0.292_893_218_813_452_5; // 1 / (2 + sqrt 2)
 const E32: f64 = 7.414_213_562_373_095; // 6 + sqrt 2
@@ -336,14 +400,13 @@ where
     }
 }
 
-impl<Dm: Dim> Rosenbrock<Dm>
+impl<Dm: Storage> Rosenbrock<Dm>
 where
     DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
 {
     /// The integrator for tolerances `tol` (the state dimension is that of `tol.abs`).
     pub fn with_tolerances(tol: Tolerances<Dm>, h_max: f64) -> Self {
         let d = tol.abs.shape_generic().0;
-        let z = || OVector::<f64, Dm>::zeros_generic(d, U1);
         Rosenbrock {
             tol,
             h_next: 0.0,
@@ -355,8 +418,7 @@ where
             n_rhs: 0,
             n_jac_analytic: 0,
             second_order: None,
-            st: Stages { f0: z(), ft: z(), f1: z(), f2: z(), k1: z(), k2: z(), k3: z(), ytmp: z(), ynew: z() },
-            dense: DenseWork { jac: OMatrix::zeros_generic(d, d), lu: OMatrix::zeros_generic(d, d), piv: OVector::from_element_generic(d, U1, 0), yp: z(), fp: z() },
+            keep: Dm::keep(d),
         }
     }
 
@@ -432,8 +494,10 @@ where
             return Ok(false);
         }
         let mut h = control::first_step(self.h_next, span, h_max);
-        let Rosenbrock { tol, n_steps, n_rejected, n_rhs, n_jac_analytic, st: ws, h_next, dense, second_order, .. } = self;
+        let Rosenbrock { tol, n_steps, n_rejected, n_rhs, n_jac_analytic, keep, h_next, second_order, .. } = self;
         let (second_order, tol) = (*second_order, &*tol);
+        Dm::with_work(keep, tol.abs.shape_generic().0, |work| {
+        let Work { st: ws, dense } = work;
         macro_rules! cx {
             () => {
                 Context { tol, second_order, w: &mut *dense }
@@ -533,6 +597,7 @@ where
         }
         *h_next = h;
         Ok(false)
+        })
     }
 }
 
@@ -734,17 +799,18 @@ where
 
 /// In-place LU with partial pivoting of the leading `m × m` block of `a` (stack only for a
 /// fixed size, no allocation). Returns false when singular.
+#[inline(always)]
 fn lu_factor<Dm: Dim>(a: &mut OMatrix<f64, Dm, Dm>, piv: &mut OVector<usize, Dm>, m: usize) -> bool
 where
     DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
 {
+    assert!(m <= a.nrows() && m <= a.ncols() && m <= piv.len());
     for k in 0..m {
         let mut p = k;
         let mut best = a[(k, k)].abs();
         for i in k + 1..m {
-            let v = a[(i, k)].abs();
-            if v > best {
-                best = v;
+            if a[(i, k)].abs() > best {
+                best = a[(i, k)].abs();
                 p = i;
             }
         }
@@ -757,17 +823,15 @@ where
         }
         let d = a[(k, k)];
         for i in k + 1..m {
-            a[(i, k)] /= d;
-        }
-        // column by column (contiguous in nalgebra's column-major storage); a zero entry of
-        // the pivot row (structurally sparse Jacobians) leaves its column unchanged
-        for j in k + 1..m {
-            let akj = a[(k, j)];
-            if akj != 0.0 {
-                for i in k + 1..m {
-                    let l = a[(i, k)];
-                    a[(i, j)] -= l * akj;
-                }
+            let l = a[(i, k)] / d;
+            a[(i, k)] = l;
+            // structurally sparse Jacobians (block-coupled components): a zero multiplier
+            // leaves the row unchanged, so skipping it gives the same factors
+            if l == 0.0 {
+                continue;
+            }
+            for j in k + 1..m {
+                a[(i, j)] -= l * a[(k, j)];
             }
         }
     }
@@ -775,10 +839,12 @@ where
 }
 
 /// Solve with the factors of [`lu_factor`] (size `m`) for the sub-vector `x[off..off+m]`.
+#[inline(always)]
 fn lu_solve<Dm: Dim>(a: &OMatrix<f64, Dm, Dm>, piv: &OVector<usize, Dm>, x: &mut OVector<f64, Dm>, off: usize, m: usize)
 where
     DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
 {
+    assert!(m <= a.nrows() && m <= a.ncols() && m <= piv.len() && off + m <= x.len());
     for k in 0..m {
         x.swap_rows(off + k, off + piv[k]);
     }
