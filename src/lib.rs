@@ -12,3 +12,6 @@ pub mod reference;
 pub mod solver;
 pub mod ssp;
 pub mod portable_math;
+
+// fmi2Instantiate over the FMUs of this library (the generic FMI layer names no model).
+export_models!(models::ALL);

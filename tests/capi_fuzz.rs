@@ -11,6 +11,7 @@
 //! `CRANE_FUZZ_SEQUENCES=200000 cargo test --release --test capi_fuzz -- --nocapture`.
 
 use crane_fmu::fmi::capi::*;
+use crane_fmu::fmi2Instantiate;
 use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::fmi::model::Fnv128;
 use crane_fmu::fmi::vars::{Causality, Kind};

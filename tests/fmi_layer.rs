@@ -245,16 +245,16 @@ fn instances_are_independent_and_deterministic_across_threads() {
 #[test]
 fn guid_selects_the_model_and_a_wrong_guid_is_refused() {
     for info in ALL {
-        assert!(std::ptr::eq(select_model(&info.guid(), None).ok().unwrap(), *info));
-        assert!(std::ptr::eq(select_model(&info.guid(), Some(info.identifier)).ok().unwrap(), *info));
-        let e = select_model("{00000000-0000-0000-0000-000000000000}", Some(info.identifier)).err().unwrap();
+        assert!(std::ptr::eq(select_model(ALL, &info.guid(), None).ok().unwrap(), *info));
+        assert!(std::ptr::eq(select_model(ALL, &info.guid(), Some(info.identifier)).ok().unwrap(), *info));
+        let e = select_model(ALL, "{00000000-0000-0000-0000-000000000000}", Some(info.identifier)).err().unwrap();
         assert!(e.contains("wrong GUID"));
         for other in ALL.iter().filter(|o| o.guid() != info.guid()) {
             // the library file of one FMU refuses the GUID of another
-            assert!(select_model(&other.guid(), Some(info.identifier)).is_err());
+            assert!(select_model(ALL, &other.guid(), Some(info.identifier)).is_err());
         }
     }
-    assert!(select_model("nonsense", None).is_err());
+    assert!(select_model(ALL, "nonsense", None).is_err());
 }
 
 #[test]

@@ -10,6 +10,7 @@
 //! through the exported `fmi2*` functions.
 
 use crane_fmu::fmi::capi::*;
+use crane_fmu::fmi2Instantiate;
 use crane_fmu::fmi::model::{Capabilities, Experiment, Fnv128, Model, ModelInfo, StepOutcome, Values};
 use crane_fmu::fmi::vars::{Causality, Kind, Var, Variability};
 use crane_fmu::fmi::xml::model_description;

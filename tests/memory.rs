@@ -4,6 +4,7 @@
 //! from /proc/self/statm (Linux).
 
 use crane_fmu::fmi::capi::*;
+use crane_fmu::fmi2Instantiate;
 use crane_fmu::models::ALL;
 use fmi::fmi2::binding as b;
 use std::ffi::CString;

@@ -89,18 +89,13 @@ impl CLogger {
     }
 }
 
-/// All models in this library (the same shared object is packaged into every FMU).
-fn models() -> &'static [&'static ModelInfo] {
-    crate::models::ALL
-}
-
 /// File stem of the shared library this code was loaded from (`dladdr`), which FMI 2.0 makes
 /// equal to the `modelIdentifier` of the FMU it was unpacked from.
 #[cfg(not(windows))]
 fn library_stem() -> Option<String> {
     unsafe {
         let mut info: libc::Dl_info = std::mem::zeroed();
-        if libc::dladdr(fmi2Instantiate as *const c_void, &mut info) == 0 || info.dli_fname.is_null() {
+        if libc::dladdr(fmi2GetVersion as *const c_void, &mut info) == 0 || info.dli_fname.is_null() {
             return None;
         }
         let path = CStr::from_ptr(info.dli_fname).to_string_lossy().into_owned();
@@ -123,7 +118,7 @@ fn library_stem() -> Option<String> {
     const UNCHANGED_REFCOUNT: u32 = 0x2; // GET_MODULE_HANDLE_EX_FLAG_UNCHANGED_REFCOUNT
     unsafe {
         let mut module: Hmodule = std::ptr::null_mut();
-        if GetModuleHandleExW(FROM_ADDRESS | UNCHANGED_REFCOUNT, fmi2Instantiate as *const u16, &mut module) == 0 {
+        if GetModuleHandleExW(FROM_ADDRESS | UNCHANGED_REFCOUNT, fmi2GetVersion as *const u16, &mut module) == 0 {
             return None;
         }
         let mut buf = vec![0u16; 32768];
@@ -136,13 +131,13 @@ fn library_stem() -> Option<String> {
     }
 }
 
-/// Pick the model for a GUID; `Err` explains why the GUID is refused.
-pub fn select_model(guid: &str, library: Option<&str>) -> Result<&'static ModelInfo, String> {
-    let by_lib = library.and_then(|l| models().iter().find(|m| m.identifier == l));
+/// Pick the model for a GUID among `models`; `Err` explains why the GUID is refused.
+pub fn select_model(models: &[&'static ModelInfo], guid: &str, library: Option<&str>) -> Result<&'static ModelInfo, String> {
+    let by_lib = library.and_then(|l| models.iter().find(|m| m.identifier == l));
     match by_lib {
         Some(m) if m.guid() == guid => Ok(m),
         Some(m) => Err(format!("wrong GUID {}: this is FMU {} with GUID {}", guid, m.identifier, m.guid())),
-        None => models()
+        None => models
             .iter()
             .find(|m| m.guid() == guid)
             .copied()
@@ -244,8 +239,11 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(c: b::fmi2Component, logging_on: b:
 }
 const _: b::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+/// `fmi2Instantiate` over the library's `models`: the exported C function is generated in the
+/// library's root by [`export_models!`](crate::export_models), so this layer names no model.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate(
+    models: &'static [&'static ModelInfo],
     instance_name: b::fmi2String,
     fmu_type: b::fmi2Type,
     guid: b::fmi2String,
@@ -274,7 +272,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return refuse(format!("fmuType = {} is not supported: these FMUs are co-simulation only", fmu_type));
         }
         let Some(guid) = str_arg(guid) else { return refuse("fmuGUID is null or not UTF-8".into()) };
-        let info = match select_model(guid, library_stem().as_deref()) {
+        let info = match select_model(models, guid, library_stem().as_deref()) {
             Ok(m) => m,
             Err(e) => return refuse(e),
         };
@@ -297,7 +295,6 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
     }
 }
-const _: b::fmi2InstantiateTYPE = Some(fmi2Instantiate);
 
 /// Create and register the instance of a selected model.
 fn register(info: &'static ModelInfo, name: &str, logger: CLogger, logging_on: b::fmi2Boolean) -> b::fmi2Component {
@@ -312,7 +309,7 @@ fn register(info: &'static ModelInfo, name: &str, logger: CLogger, logging_on: b
     }
 }
 
-/// Instantiate a model that is not in [`crate::models::ALL`] (a Rust-only entry, not exported to
+/// Instantiate a model that is not among the exported ones (a Rust-only entry, not exported to
 /// C): lets tests drive a test-only model, e.g. one that panics, through the exported
 /// functions above. Returns NULL when `functions` has no logger.
 #[doc(hidden)]

@@ -22,6 +22,7 @@
 #![allow(dead_code)]
 
 use crane_fmu::fmi::capi::*;
+use crane_fmu::fmi2Instantiate;
 use crane_fmu::fmi::model::ModelInfo;
 use crane_fmu::fmi::vars::{Causality, Kind, OutOfRange, Var, Variability};
 use crane_fmu::models::ALL;
