@@ -145,10 +145,9 @@ where
 }
 
 /// Where a storage keeps the step loop's [`Work`]: on the stack of each call for a fixed size
-/// (the integrator stays a few numbers, so the models' copies of it per communication step
-/// stay cheap: measured, a workspace inside it cost the fixed-size drives 5–20 % more
-/// instructions per step), inside the integrator for a run-time size (allocated once at
-/// construction, so a step allocates nothing).
+/// (the integrator stays a few numbers: three drives copy theirs in every communication step,
+/// which with the workspace inside was a copy of 1–2.5 kB each time), inside the integrator for
+/// a run-time size (allocated once at construction, so a step allocates nothing).
 pub trait Storage: Dim
 where
     DefaultAllocator: Allocator<Self> + Allocator<Self, Self>,
@@ -165,9 +164,9 @@ impl<const N: usize> Storage for Const<N> {
     fn with_work<R>(_: &mut (), d: Self, f: impl FnOnce(&mut Work<Self>) -> R) -> R {
         let _ = d;
         // SAFETY: a `Work<Const<N>>` is f64 and usize arrays only (nalgebra's `ArrayStorage`),
-        // for which all-zero bytes are valid values (0.0, 0). Zeroed in place: built through
-        // `zeros_generic`, the workspace was assembled elsewhere and copied, 3 % more
-        // instructions per step of the five-state crane drive (callgrind).
+        // for which all-zero bytes are valid values (0.0, 0). Zeroed in place: built with
+        // `Work::zeros` (or from zero arrays) it was assembled and then copied, 3 % more
+        // instructions per step of the five-state crane drive (callgrind, 4676 vs 4530).
         let mut w: Work<Self> = unsafe { std::mem::zeroed() };
         f(&mut w)
     }
