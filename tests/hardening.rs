@@ -10,6 +10,7 @@
 //! through the exported `fmi2*` functions.
 
 use crane_fmu::fmi::capi::*;
+use crane_fmu::fmi2Instantiate;
 use crane_fmu::fmi::model::{Capabilities, Experiment, Fnv128, Model, ModelInfo, StepOutcome, Values};
 use crane_fmu::fmi::vars::{Causality, Kind, Var, Variability};
 use crane_fmu::fmi::xml::model_description;
@@ -536,6 +537,7 @@ static PANICKY: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(Panicky { at: v.integer(1) })),
     run_alone: "",
     capabilities: Capabilities::BASIC,
+    domain: &crane_fmu::models::units::DOMAIN,
 };
 
 fn panicky(at: i32) -> (b::fmi2Component, Box<b::fmi2CallbackFunctions>) {

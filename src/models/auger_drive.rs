@@ -101,6 +101,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(AugerDrive::new(v)?)),
     run_alone: "piston blocked (velocity 0), boom at 0°, valve.command = 1: the valve opens over 2 s and the pump fills the cap chamber up to the unloading setting (≈25 MPa, force ≈640 kN); nothing moves. The luffing needs the mechanics FMU.",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 /// Inputs held over one communication step.

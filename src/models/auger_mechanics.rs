@@ -68,6 +68,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(AugerMechanics::new(v)?)),
     run_alone: "cylinder.force = 0: the boom stays on its transport rest at 0° for the whole 300 s; the rest carries the gravity moment (≈540 kN·m) and joint A the weight (≈93 kN). The luffing needs the drive FMU (seed scenario: both FMUs, Gauss-Seidel, 1 ms).",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 #[derive(Clone, Debug)]

@@ -86,6 +86,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(CraneDrive::new(v)?)),
     run_alone: "boom held at its start angle 10° with boom.desired_angle equal to it: the PI controller holds, the chambers keep the static holding force (≈1.1 MN); nothing moves. The luff needs the mechanics FMU and a desired-angle profile.",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Inputs held over one communication step.

@@ -106,6 +106,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(CraneMechanics::new(v)?)),
     run_alone: "cylinder.force = 0: nothing holds the boom, it falls from 10° onto the cylinder's retracted end stop and the payload swings. The luff needs the drive FMU and a desired-angle profile (seed scenario: 10→60° at 0.8°/s from 1 s, 80.5 s).",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Everything the equations give at one state.

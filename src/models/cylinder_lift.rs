@@ -64,6 +64,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(CylinderLift::new(v)?)),
     run_alone: "valve.command = 0: the valve is closed, the load hangs still on the oil column at the holding pressure m·g/A (39 bar) and the whole pump flow goes over the relief valve at its setting (about 102 bar); nothing moves. Set valve.command = 1 to lift at about 49 mm/s, -1 to lower.",
     capabilities: Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 #[derive(Clone, Debug)]

@@ -12,6 +12,7 @@ pub mod pile_luffing_mechanics;
 pub mod slewing_drive;
 pub mod slewing_mechanics;
 pub mod tlm_port;
+pub mod units;
 
 use crate::fmi::model::ModelInfo;
 

@@ -19,6 +19,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |_| Ok(Box::new(PassThrough)),
     run_alone: "y = u: the output equals the input at every communication point (u starts at 0, so y stays 0).",
     capabilities: Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 pub struct PassThrough;

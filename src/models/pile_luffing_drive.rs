@@ -104,6 +104,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(PileDrive::new(v)?)),
     run_alone: "pistons blocked at the start posture (fully extended): strategy 2 opens the front section at 1 s and its rod pressure rises to the supply limit against the blocked piston; the rear section keeps its holding pressure. The luffing needs the mechanics FMU.",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 #[derive(Clone, Copy, Debug, Default)]

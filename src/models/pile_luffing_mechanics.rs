@@ -111,6 +111,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(PileMechanics::new(v)?)),
     run_alone: "front.force = rear.force = 0: the fully extended cylinder pairs rest on their end stops (a few mm) and the hinges carry the weight; nothing luffs. The luffing needs the drive FMU (seed scenario: strategy 2, Gauss-Seidel, 5 ms, 140 s).",
     capabilities: Capabilities::COUPLING,
+    domain: &super::units::DOMAIN,
 };
 
 /// Everything the equations give at one state.

@@ -103,6 +103,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(SlewingDrive::new(v)?)),
     run_alone: "motor blocked (motor.speed = 0) with the 0.5 rpm setpoint: the PID strokes the pump out, the high-pressure side rises to the relief setting (≈32 MPa) and the pump flow goes over the relief valve. The slewing needs the mechanics FMU.",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 /// Inputs held over one communication step.

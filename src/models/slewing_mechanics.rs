@@ -137,6 +137,7 @@ pub static INFO: ModelInfo = ModelInfo {
     create: |v| Ok(Box::new(SlewingMechanics::new(v)?)),
     run_alone: "motor.torque = 0: the superstructure stays at rest, the boom in its static in-plane state under the load; the slewing needs the drive FMU (seed scenario: rotary 1, 40 s, 2 ms).",
     capabilities: crate::fmi::model::Capabilities::BASIC,
+    domain: &super::units::DOMAIN,
 };
 
 #[derive(Clone, Debug)]
