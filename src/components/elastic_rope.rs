@@ -51,26 +51,3 @@ impl ElasticRope {
         self.length + t / self.stiffness
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Hand values: E·A/l0 = 1e11·2e-4/10 = 2e6 N/m; 5 mm stretch carries 10 kN, a shortening
-    /// rate adds −d·v; slack gives 0; the energy ½k·d² = 25 J; rounding only inside ±width.
-    #[test]
-    fn the_rope_law_by_hand() {
-        let r = ElasticRope::new(10.0, 2e-4, 1e11, 2e3);
-        assert!((r.stiffness - 2e6).abs() < 1e-6);
-        assert!((r.tension(10.005, 0.0) - 1e4).abs() < 1e-6); // 10.005 is stored to ~2e-15 m
-        assert!((r.tension(10.005, -0.5) - 9e3).abs() < 1e-6);
-        assert_eq!(r.tension(9.9, 0.0), 0.0);
-        assert!((r.energy(10.005) - 25.0).abs() < 1e-9);
-        assert_eq!(r.energy(9.0), 0.0);
-        assert!((r.static_length(1e4) - 10.005).abs() < 1e-12);
-        let s = r.with_slack_width(1.0);
-        assert_eq!(s.tension(10.005, 0.0), r.tension(10.005, 0.0));
-        assert_eq!(s.tension(10.0, 0.0), 0.25); // (0 + 1)²/(4·1) at the kink
-        assert_eq!(s.tension(9.9, 0.0), 0.0);
-    }
-}

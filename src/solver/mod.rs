@@ -11,11 +11,11 @@
 //! parameter, e.g. the number of beam elements, workspace allocated once at construction); a
 //! step allocates nothing in either.
 
-mod rosenbrock;
+pub mod rosenbrock;
 pub use rosenbrock::{DenseStep, Rosenbrock, Rosenbrock23, Rosenbrock23Dyn, SolveError, Tolerances};
 
 /// The model-supplied linear algebra of the structured path.
-mod structured;
+pub mod structured;
 pub use structured::StructuredJacobian;
 
 /// Band and bordered-band (arrow) solves for flexible-body models.

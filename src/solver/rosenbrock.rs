@@ -676,7 +676,8 @@ impl Rosenbrock23Dyn {
 }
 
 /// Step-size control of the step loop.
-pub(super) mod control {
+#[doc(hidden)]
+pub mod control {
     use crate::portable_math::PortableMath;
     /// First step of a call: the saved proposal, else a tenth of the span; at most `h_max`.
     #[inline]
@@ -799,7 +800,8 @@ where
 /// In-place LU with partial pivoting of the leading `m × m` block of `a` (stack only for a
 /// fixed size, no allocation). Returns false when singular.
 #[inline(always)]
-fn lu_factor<Dm: Dim>(a: &mut OMatrix<f64, Dm, Dm>, piv: &mut OVector<usize, Dm>, m: usize) -> bool
+#[doc(hidden)]
+pub fn lu_factor<Dm: Dim>(a: &mut OMatrix<f64, Dm, Dm>, piv: &mut OVector<usize, Dm>, m: usize) -> bool
 where
     DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
 {
@@ -839,7 +841,8 @@ where
 
 /// Solve with the factors of [`lu_factor`] (size `m`) for the sub-vector `x[off..off+m]`.
 #[inline(always)]
-fn lu_solve<Dm: Dim>(a: &OMatrix<f64, Dm, Dm>, piv: &OVector<usize, Dm>, x: &mut OVector<f64, Dm>, off: usize, m: usize)
+#[doc(hidden)]
+pub fn lu_solve<Dm: Dim>(a: &OMatrix<f64, Dm, Dm>, piv: &OVector<usize, Dm>, x: &mut OVector<f64, Dm>, off: usize, m: usize)
 where
     DefaultAllocator: Allocator<Dm> + Allocator<Dm, Dm>,
 {
@@ -861,224 +864,5 @@ where
             s -= a[(i, j)] * x[off + j];
         }
         x[off + i] = s / a[(i, i)];
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn inverse_cube_root_matches_pow() {
-        for k in -400..=400 {
-            let x = 10f64.powf(k as f64 * 0.04) * 1.37;
-            let want = x.powf(-1.0 / 3.0);
-            assert!((super::control::inv_cbrt(x) / want - 1.0).abs() < 5e-13, "x = {:e}", x);
-        }
-        assert_eq!(super::control::inv_cbrt(0.0), f64::INFINITY);
-        assert!((super::control::inv_cbrt(1e-300) / 1e100 - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn a_state_decaying_to_zero_skips_the_subnormal_range() {
-        // y' = −y from 1e-305 (far below the absolute tolerance), stepped like doSteps of 1 s:
-        // the decay passes 2.2e-308 within a few steps; the state never is a subnormal number
-        // (where every operation on it costs ~100× more) but becomes and stays 0.
-        let mut s = Rosenbrock23::<1>::new(Tolerances::from_nominal(1e-6, [1.0]), 1.0);
-        let mut y = SVector::<f64, 1>::new(1e-305);
-        let mut f = |_: f64, y: &SVector<f64, 1>| -y;
-        for k in 0..60 {
-            s.integrate(&mut f, k as f64, k as f64 + 1.0, &mut y).unwrap();
-            assert!(!y[0].is_subnormal(), "t = {}: {:e}", k + 1, y[0]);
-        }
-        assert_eq!(y[0], 0.0);
-    }
-
-    #[test]
-    fn lu_solves_a_pivoting_system_in_both_storages() {
-        let a = SMatrix::<f64, 3, 3>::new(0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0);
-        let x = SVector::<f64, 3>::new(1.0, -2.0, 0.5);
-        let mut b = a * x;
-        let (mut f, mut piv) = (a, OVector::<usize, Const<3>>::zeros());
-        assert!(lu_factor(&mut f, &mut piv, 3));
-        lu_solve(&f, &piv, &mut b, 0, 3);
-        assert!((b - x).norm() < 1e-12);
-        let mut bd = DVector::from_column_slice((a * x).as_slice());
-        let mut fd = DMatrix::from_column_slice(3, 3, a.as_slice());
-        let mut pd = OVector::<usize, Dyn>::from_element(3, 0);
-        assert!(lu_factor(&mut fd, &mut pd, 3));
-        lu_solve(&fd, &pd, &mut bd, 0, 3);
-        assert_eq!(bd.as_slice(), b.as_slice(), "same arithmetic in both storages");
-    }
-
-    use super::*;
-    use nalgebra::{DMatrix, DVector};
-
-    #[test]
-    fn stiff_linear_decay_is_stable_and_accurate() {
-        // y' = -1e6 (y - cos t): stiff (an explicit method would need h < 2e-6, i.e. 1e6 steps),
-        // smooth solution close to cos t.
-        let lam = 1e6;
-        let mut s = Rosenbrock23::<1>::new(Tolerances::from_nominal(1e-6, [1.0]), 1.0);
-        let mut y = SVector::<f64, 1>::new(1.0);
-        let mut f = |t: f64, y: &SVector<f64, 1>| SVector::<f64, 1>::new(-lam * (y[0] - t.cos()));
-        s.integrate(&mut f, 0.0, 2.0, &mut y).unwrap();
-        // exact: y = (lam^2 cos t + lam sin t)/(lam^2+1) + C e^{-lam t}
-        let exact = (lam * lam * 2f64.cos() + lam * 2f64.sin()) / (lam * lam + 1.0);
-        assert!((y[0] - exact).abs() < 1e-5, "{} vs {}", y[0], exact);
-        assert!(s.n_steps < 2000, "too many steps for a stiff problem: {}", s.n_steps);
-    }
-
-    #[test]
-    fn harmonic_oscillator_converges_with_tolerance() {
-        let mut errs = vec![];
-        for rel in [1e-4, 1e-6, 1e-8] {
-            let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(rel, [1.0, 1.0]), 1.0);
-            let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-            let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0]);
-            s.integrate(&mut f, 0.0, 10.0, &mut y).unwrap();
-            errs.push((y[0] - 10f64.cos()).abs());
-        }
-        assert!(errs[1] < errs[0] && errs[2] < errs[1], "{:?}", errs);
-        assert!(errs[2] < 2e-5, "{:?}", errs);
-    }
-
-    #[test]
-    fn split_integration_is_deterministic() {
-        // Same result whether integrated in one call or in many (the step size carries over).
-        let run = |n: usize| {
-            let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(1e-6, [1.0, 1.0]), 1.0);
-            let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-            let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0] - 0.1 * y[1]);
-            for k in 0..n {
-                s.integrate(&mut f, k as f64 * 5.0 / n as f64, (k + 1) as f64 * 5.0 / n as f64, &mut y).unwrap();
-            }
-            y
-        };
-        let a = run(50);
-        let b = run(50);
-        assert_eq!(a, b);
-        assert!((run(1)[0] - a[0]).abs() < 1e-4);
-    }
-
-    /// Oscillator y'' = -y with its Jacobian, integrated by the dense method; returns the steps.
-    fn oscillator_steps(rel: f64, stop_after: Option<usize>) -> (Vec<DenseStep<2>>, SVector<f64, 2>, Option<DenseStep<2>>) {
-        let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(rel, [1.0, 1.0]), 1.0);
-        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-        let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0]);
-        let mut jac = |_f: &mut _, _t: f64, _y: &SVector<f64, 2>, _f0: &SVector<f64, 2>, _h: f64| (SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1.0, 0.0), SVector::<f64, 2>::zeros());
-        let mut steps = vec![];
-        let mut on_step = |st: &DenseStep<2>| {
-            steps.push(*st);
-            stop_after.map_or(false, |n| steps.len() >= n)
-        };
-        let hit = s.integrate_dense_with_jacobian(&mut f, &mut jac, 0.0, 10.0, &mut y, &mut on_step).unwrap();
-        (steps, y, hit)
-    }
-
-    #[test]
-    fn dense_output_is_continuous_and_follows_the_solution_between_steps() {
-        let (steps, y, hit) = oscillator_steps(1e-4, None);
-        assert!(hit.is_none());
-        assert!(steps.len() > 10, "{}", steps.len());
-        assert_eq!(steps.last().unwrap().t1, 10.0);
-        assert_eq!(steps.last().unwrap().y1, y);
-        let (mut worst_dense, mut worst_linear, mut worst_end) = (0.0_f64, 0.0_f64, 0.0_f64);
-        for (n, st) in steps.iter().enumerate() {
-            // the interpolant passes through both step ends, and steps join up
-            assert_eq!(st.eval(st.t0), st.y0);
-            assert_eq!(st.eval(st.t1), st.y1);
-            if n > 0 {
-                assert_eq!(steps[n - 1].t1, st.t0);
-                assert_eq!(steps[n - 1].y1, st.y0);
-            }
-            // Against the exact solution from the step's start (local error) at its end and at
-            // interior points: the interpolant's error stays at the level of the step's own
-            // error, while straight lines between the ends would be far worse.
-            let exact = |t: f64| {
-                let (c, s) = ((t - st.t0).cos(), (t - st.t0).sin());
-                SVector::<f64, 2>::new(st.y0[0] * c + st.y0[1] * s, -st.y0[0] * s + st.y0[1] * c)
-            };
-            worst_end = worst_end.max((st.y1 - exact(st.t1)).amax());
-            for q in [0.25, 0.5, 0.75] {
-                let t = st.t0 + q * (st.t1 - st.t0);
-                worst_dense = worst_dense.max((st.eval(t) - exact(t)).amax());
-                let lin = st.y0 + (st.y1 - st.y0) * q;
-                worst_linear = worst_linear.max((lin - exact(t)).amax());
-            }
-        }
-        assert!(worst_dense < 2.0 * worst_end, "dense {worst_dense:e}, step ends {worst_end:e}");
-        assert!(worst_dense < 0.2 * worst_linear, "dense {worst_dense:e}, linear {worst_linear:e}");
-    }
-
-    #[test]
-    fn dense_integration_stops_after_the_step_the_caller_flags() {
-        let (steps, y, hit) = oscillator_steps(1e-6, Some(3));
-        assert_eq!(steps.len(), 3);
-        let st = hit.expect("stopped");
-        assert_eq!(st.t1, steps[2].t1);
-        assert!(st.t1 < 10.0);
-        assert_eq!(y, st.y1);
-    }
-
-    #[test]
-    fn fixed_and_dynamic_storage_take_the_same_steps_bit_for_bit() {
-        let mut s = Rosenbrock23::<2>::new(Tolerances::from_nominal(1e-6, [1.0, 1.0]), 1.0);
-        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-        let mut f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -1e3 * y[0] - 0.3 * y[1]);
-        s.integrate(&mut f, 0.0, 1.0, &mut y).unwrap();
-        let mut d = Rosenbrock23Dyn::new(1e-6, &[1.0, 1.0], 1.0);
-        let mut yd = DVector::from_vec(vec![1.0, 0.0]);
-        let mut g = |_t: f64, y: &DVector<f64>, out: &mut DVector<f64>| {
-            out[0] = y[1];
-            out[1] = -1e3 * y[0] - 0.3 * y[1];
-        };
-        d.integrate(&mut g, 0.0, 1.0, &mut yd).unwrap();
-        // one implementation: the storage changes nothing, down to the last bit
-        assert_eq!((d.n_steps, d.n_rejected, d.n_rhs), (s.n_steps, s.n_rejected, s.n_rhs));
-        assert_eq!(yd.as_slice(), y.as_slice());
-    }
-
-    #[test]
-    fn second_order_schur_solve_matches_the_dense_solve() {
-        // damped oscillator chain written as y = [p, v]
-        let f = |_t: f64, y: &DVector<f64>, o: &mut DVector<f64>| {
-            let (p, v) = (&y.as_slice()[..3], &y.as_slice()[3..]);
-            o[0] = v[0];
-            o[1] = v[1];
-            o[2] = v[2];
-            o[3] = -2e4 * p[0] + 1e4 * p[1] - 0.5 * v[0] + (p[0] * p[0]).sin();
-            o[4] = 1e4 * p[0] - 2e4 * p[1] + 1e4 * p[2] - 0.1 * v[1];
-            o[5] = 1e4 * p[1] - 1e4 * p[2] - 3.0 * v[2];
-        };
-        let y0 = DVector::from_vec(vec![0.1, -0.05, 0.02, 0.0, 1.0, 0.0]);
-        let mut a = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0);
-        let mut b = Rosenbrock23Dyn::new(1e-6, &[1.0; 6], 1.0).with_second_order(3);
-        let (mut ya, mut yb) = (y0.clone(), y0.clone());
-        a.integrate(&mut f.clone(), 0.0, 0.5, &mut ya).unwrap();
-        b.integrate(&mut f.clone(), 0.0, 0.5, &mut yb).unwrap();
-        assert!((&ya - &yb).amax() < 1e-9, "{} vs {}", ya, yb);
-        assert!(b.n_rhs == a.n_rhs);
-    }
-
-    #[test]
-    fn stiff_decay_and_split_determinism() {
-        let run = |n: usize| {
-            let mut s = Rosenbrock23Dyn::new(1e-6, &[1.0], 1.0);
-            let mut y = DVector::from_vec(vec![1.0]);
-            let mut f = |t: f64, y: &DVector<f64>, o: &mut DVector<f64>| o[0] = -1000.0 * (y[0] - t.cos());
-            for k in 0..n {
-                s.integrate(&mut f, k as f64 * 2.0 / n as f64, (k + 1) as f64 * 2.0 / n as f64, &mut y).unwrap();
-            }
-            (y[0], s.n_steps)
-        };
-        let exact = (1e6 * 2f64.cos() + 1e3 * 2f64.sin()) / (1e6 + 1.0);
-        let (a, steps) = run(1);
-        let mut s = Rosenbrock23::<1>::new(Tolerances::from_nominal(1e-6, [1.0]), 1.0);
-        let mut y = SVector::<f64, 1>::new(1.0);
-        let mut f = |t: f64, y: &SVector<f64, 1>| SVector::<f64, 1>::new(-1000.0 * (y[0] - t.cos()));
-        s.integrate(&mut f, 0.0, 2.0, &mut y).unwrap();
-        assert!((a - exact).abs() < 1e-5 && steps < 1000, "{} vs {} in {} steps", a, exact, steps);
-        assert_eq!(steps, s.n_steps, "same method, same steps as the fixed-size integrator");
-        assert_eq!(a, y[0]);
-        assert_eq!(run(20), run(20));
     }
 }
