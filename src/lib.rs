@@ -12,3 +12,4 @@ pub mod reference;
 pub mod solver;
 pub mod ssp;
 pub mod portable_math;
+pub mod dual;

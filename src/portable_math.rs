@@ -3,28 +3,29 @@
 //! and MinGW's sin, cos, atan2, exp and pow differ in the last bit). Written by a mechanical
 //! conversion: `x.sin()` became `x.libm_sin()`, and so on.
 
-/// `libm` versions of the f64 methods the models use.
+/// `libm` versions of the f64 methods the models use (for `f64` here, for the dual numbers
+/// of the derived Jacobians in `crate::dual` by the chain rule on these same values).
 pub trait PortableMath: Sized {
-    fn libm_sin(self) -> f64;
-    fn libm_cos(self) -> f64;
-    fn libm_tan(self) -> f64;
-    fn libm_asin(self) -> f64;
-    fn libm_acos(self) -> f64;
-    fn libm_atan(self) -> f64;
-    fn libm_atan2(self, other: f64) -> f64;
-    fn libm_exp(self) -> f64;
-    fn libm_exp_m1(self) -> f64;
-    fn libm_ln(self) -> f64;
-    fn libm_ln_1p(self) -> f64;
-    fn libm_log10(self) -> f64;
-    fn libm_log2(self) -> f64;
-    fn libm_powf(self, other: f64) -> f64;
-    fn libm_sinh(self) -> f64;
-    fn libm_cosh(self) -> f64;
-    fn libm_tanh(self) -> f64;
-    fn libm_hypot(self, other: f64) -> f64;
-    fn libm_cbrt(self) -> f64;
-    fn libm_sin_cos(self) -> (f64, f64);
+    fn libm_sin(self) -> Self;
+    fn libm_cos(self) -> Self;
+    fn libm_tan(self) -> Self;
+    fn libm_asin(self) -> Self;
+    fn libm_acos(self) -> Self;
+    fn libm_atan(self) -> Self;
+    fn libm_atan2(self, other: Self) -> Self;
+    fn libm_exp(self) -> Self;
+    fn libm_exp_m1(self) -> Self;
+    fn libm_ln(self) -> Self;
+    fn libm_ln_1p(self) -> Self;
+    fn libm_log10(self) -> Self;
+    fn libm_log2(self) -> Self;
+    fn libm_powf(self, other: Self) -> Self;
+    fn libm_sinh(self) -> Self;
+    fn libm_cosh(self) -> Self;
+    fn libm_tanh(self) -> Self;
+    fn libm_hypot(self, other: Self) -> Self;
+    fn libm_cbrt(self) -> Self;
+    fn libm_sin_cos(self) -> (Self, Self);
 }
 
 impl PortableMath for f64 {

@@ -6,6 +6,7 @@
 
 use super::check_valve::CheckValve;
 use super::{smooth_unit, smooth_unit_slope};
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct CounterbalanceValve {
@@ -24,8 +25,8 @@ pub struct CounterbalanceValve {
 impl CounterbalanceValve {
     /// Relative opening 0..1.
     #[inline]
-    pub fn opening(&self, p_load: f64, p_pilot: f64) -> f64 {
-        smooth_unit((p_load + self.pilot_ratio * p_pilot - self.crack_pressure) / self.opening_band, 0.02)
+    pub fn opening<T: Real>(&self, p_load: T, p_pilot: T) -> T {
+        smooth_unit((p_load + p_pilot * self.pilot_ratio - self.crack_pressure) / self.opening_band, 0.02)
     }
     /// `(∂x/∂p_load, ∂x/∂p_pilot)` of [`opening`](Self::opening).
     #[inline]
@@ -35,7 +36,7 @@ impl CounterbalanceValve {
     }
     /// Net flow [m³/s] from the load (cylinder) port to the valve port.
     #[inline]
-    pub fn flow(&self, p_load: f64, p_out: f64, p_pilot: f64) -> f64 {
+    pub fn flow<T: Real>(&self, p_load: T, p_out: T, p_pilot: T) -> T {
         self.opening(p_load, p_pilot) * (p_load - p_out) / self.resistance - self.check.flow(p_out, p_load)
     }
 }

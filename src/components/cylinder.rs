@@ -2,6 +2,8 @@
 //! position and the force `F = p_cap·A_cap − p_rod·A_ann − r_f·v` (eq. 19).
 //! Position x = 0 at the start of the stroke used, v = dx/dt > 0 when extending.
 
+use crate::dual::Real;
+
 #[derive(Clone, Copy, Debug)]
 pub struct Cylinder {
     pub piston_diameter: f64,
@@ -29,17 +31,17 @@ impl Cylinder {
     }
     /// Cap-side volume [m³] at position `x` (clamped to the stroke).
     #[inline]
-    pub fn cap_volume(&self, x: f64) -> f64 {
-        self.cap_dead_volume + self.cap_area() * x.clamp(0.0, self.stroke)
+    pub fn cap_volume<T: Real>(&self, x: T) -> T {
+        T::c(self.cap_dead_volume) + T::c(self.cap_area()) * x.clamp(0.0, self.stroke)
     }
     /// Rod-side volume [m³] at position `x`.
     #[inline]
-    pub fn rod_volume(&self, x: f64) -> f64 {
-        self.rod_dead_volume + self.annulus_area() * (self.stroke - x.clamp(0.0, self.stroke))
+    pub fn rod_volume<T: Real>(&self, x: T) -> T {
+        T::c(self.rod_dead_volume) + T::c(self.annulus_area()) * (T::c(self.stroke) - x.clamp(0.0, self.stroke))
     }
     /// Force on the rod [N], positive pushing (eq. 19).
     #[inline]
-    pub fn force(&self, p_cap: f64, p_rod: f64, v: f64) -> f64 {
-        p_cap * self.cap_area() - p_rod * self.annulus_area() - self.friction * v
+    pub fn force<T: Real>(&self, p_cap: T, p_rod: T, v: T) -> T {
+        p_cap * self.cap_area() - p_rod * self.annulus_area() - v * self.friction
     }
 }

@@ -3,6 +3,7 @@
 //! turbulent orifice whose area is the full area times |u|.
 
 use super::orifice::Orifice;
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct DirectionalValve43 {
@@ -15,23 +16,23 @@ pub struct DirectionalValve43 {
 
 /// Flows through the valve [m³/s], positive in the direction named.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct ValveFlows {
-    pub p_to_a: f64,
-    pub b_to_t: f64,
-    pub p_to_b: f64,
-    pub a_to_t: f64,
+pub struct ValveFlows<T = f64> {
+    pub p_to_a: T,
+    pub b_to_t: T,
+    pub p_to_b: T,
+    pub a_to_t: T,
 }
 
 impl DirectionalValve43 {
     #[inline]
-    pub fn flows(&self, u: f64, p_p: f64, p_a: f64, p_b: f64, p_t: f64) -> ValveFlows {
-        let up = u.max(0.0);
-        let un = (-u).max(0.0);
+    pub fn flows<T: Real>(&self, u: T, p_p: T, p_a: T, p_b: T, p_t: T) -> ValveFlows<T> {
+        // (max(u, 0), max(−u, 0)); an opening u that starts from 0 opens the P→A side.
+        let (up, un) = if u >= 0.0 { (u, T::c(0.0)) } else { (T::c(0.0), -u) };
         ValveFlows {
-            p_to_a: self.orifice.flow(self.inlet_area * up, p_p - p_a),
-            b_to_t: self.orifice.flow(self.outlet_area * up, p_b - p_t),
-            p_to_b: self.orifice.flow(self.inlet_area * un, p_p - p_b),
-            a_to_t: self.orifice.flow(self.outlet_area * un, p_a - p_t),
+            p_to_a: self.orifice.flow(up * self.inlet_area, p_p - p_a),
+            b_to_t: self.orifice.flow(up * self.outlet_area, p_b - p_t),
+            p_to_b: self.orifice.flow(un * self.inlet_area, p_p - p_b),
+            a_to_t: self.orifice.flow(un * self.outlet_area, p_a - p_t),
         }
     }
 }

@@ -1,6 +1,8 @@
 //! Unilateral end stop (penalty spring-damper): force only while in contact and only pushing
 //! back, `F = max(0, k·δ + c·δ')` for penetration δ > 0, else 0.
 
+use crate::dual::Real;
+
 #[derive(Clone, Copy, Debug)]
 pub struct EndStop {
     /// Contact stiffness [N/m] (or [N·m/rad] for an angular stop).
@@ -12,11 +14,11 @@ pub struct EndStop {
 impl EndStop {
     /// Restoring force (≥ 0) for penetration `depth` and penetration rate `rate`.
     #[inline]
-    pub fn force(&self, depth: f64, rate: f64) -> f64 {
+    pub fn force<T: Real>(&self, depth: T, rate: T) -> T {
         if depth <= 0.0 {
-            0.0
+            T::c(0.0)
         } else {
-            (self.stiffness * depth + self.damping * rate).max(0.0)
+            (depth * self.stiffness + rate * self.damping).max(0.0)
         }
     }
     /// Partial derivatives `(∂force/∂depth, ∂force/∂rate)` of [`force`](Self::force)

@@ -3,6 +3,8 @@
 //! pressures in Pa (tank = 0), flows in m³/s, forces in N, lengths in m, angles in rad.
 //! FMUs compose these; the FMI layer knows nothing about them.
 
+use crate::dual::Real;
+
 pub mod check_valve;
 pub mod counterbalance_valve;
 pub mod cylinder;
@@ -34,9 +36,9 @@ pub mod volume;
 /// Ramp `max(0, x)` rounded by a parabola within `|x| < w` (same units as `x`): continuously
 /// differentiable for the implicit integrator, and exact (no leakage) outside the band.
 #[inline]
-pub fn smooth_ramp(x: f64, w: f64) -> f64 {
+pub fn smooth_ramp<T: Real>(x: T, w: f64) -> T {
     if x <= -w {
-        0.0
+        T::c(0.0)
     } else if x >= w {
         x
     } else {
@@ -47,11 +49,11 @@ pub fn smooth_ramp(x: f64, w: f64) -> f64 {
 /// Smooth clamp of `x` to `[0, 1]` with rounding width `w`.
 /// d/dx of [`smooth_ramp`].
 #[inline]
-pub fn smooth_ramp_slope(x: f64, w: f64) -> f64 {
+pub fn smooth_ramp_slope<T: Real>(x: T, w: f64) -> T {
     if x <= -w {
-        0.0
+        T::c(0.0)
     } else if x >= w {
-        1.0
+        T::c(1.0)
     } else {
         (x + w) / (2.0 * w)
     }
@@ -64,6 +66,6 @@ pub fn smooth_unit_slope(x: f64, w: f64) -> f64 {
 }
 
 #[inline]
-pub fn smooth_unit(x: f64, w: f64) -> f64 {
+pub fn smooth_unit<T: Real>(x: T, w: f64) -> T {
     smooth_ramp(x, w) - smooth_ramp(x - 1.0, w)
 }

@@ -3,6 +3,8 @@
 //! Regularised near Δp = 0 by `Q = K·Δp/(Δp² + p_lam²)^¼`, which equals the turbulent law for
 //! |Δp| ≫ p_lam and is laminar (linear) below it, so the flow stays differentiable.
 
+use crate::dual::Real;
+
 #[derive(Clone, Copy, Debug)]
 pub struct Orifice {
     /// Discharge coefficient Cd [-].
@@ -16,8 +18,8 @@ pub struct Orifice {
 impl Orifice {
     /// Flow [m³/s] from port 1 to port 2 through an opening of `area` [m²].
     #[inline]
-    pub fn flow(&self, area: f64, dp: f64) -> f64 {
-        let k = self.discharge_coefficient * area * (2.0 / self.density).sqrt();
+    pub fn flow<T: Real>(&self, area: T, dp: T) -> T {
+        let k = T::c(self.discharge_coefficient) * area * (2.0 / self.density).sqrt();
         k * dp / (dp * dp + self.laminar_pressure * self.laminar_pressure).sqrt().sqrt()
     }
     /// [`flow`](Self::flow) and [`flow_slope`](Self::flow_slope) together (one fourth root;

@@ -1,6 +1,8 @@
 //! Fixed-displacement pump at constant shaft speed with laminar leakage (seed 003, eq. 16):
 //! `Q = ω·Dp − p/R_lk`.
 
+use crate::dual::Real;
+
 #[derive(Clone, Copy, Debug)]
 pub struct FixedPump {
     /// Displacement Dp [m³/rad].
@@ -19,7 +21,7 @@ impl FixedPump {
     }
     /// Leakage flow at outlet pressure `p` [m³/s].
     #[inline]
-    pub fn leakage(&self, p: f64) -> f64 {
+    pub fn leakage<T: Real>(&self, p: T) -> T {
         p / self.leakage_resistance
     }
 }

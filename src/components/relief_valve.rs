@@ -2,6 +2,7 @@
 //! `Q = max(0, p − p_set)/R` (seed 003, eq. 16, read as "flow passes above the setting").
 
 use super::smooth_ramp;
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct ReliefValve {
@@ -14,7 +15,7 @@ pub struct ReliefValve {
 impl ReliefValve {
     /// Flow [m³/s] from the pressure port to tank.
     #[inline]
-    pub fn flow(&self, p: f64, p_tank: f64) -> f64 {
+    pub fn flow<T: Real>(&self, p: T, p_tank: T) -> T {
         smooth_ramp(p - p_tank - self.set_pressure, 1e3) / self.resistance
     }
 }

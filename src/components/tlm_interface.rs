@@ -28,6 +28,8 @@
 //! boom inertia reduced to the piston) balances them.
 
 /// Prefix of the wave ports (`tlm.wave_to_drive`, `tlm.wave_to_mechanics`, `tlm.impedance`).
+use crate::dual::Real;
+
 pub const PORT_PREFIX: &str = "tlm.";
 
 /// Is `name` a TLM port? Such ports are connected through a delay-line master (one step of
@@ -49,8 +51,8 @@ impl TlmLine {
     /// Force of the line on the boom eye: `F_m = c_m − Zc·v_m` (the mechanics solves this
     /// together with its equation of motion, implicitly inside its step).
     #[inline]
-    pub fn mechanics_force(&self, wave_in: f64, velocity: f64) -> f64 {
-        wave_in - self.impedance * velocity
+    pub fn mechanics_force<T: Real>(&self, wave_in: T, velocity: T) -> T {
+        wave_in - velocity * self.impedance
     }
 
     /// Wave the mechanics end sends towards the drive: `b = F_m − Zc·v_m`.
@@ -63,7 +65,7 @@ impl TlmLine {
     /// `A_cap·p3 − A_ann·p4` minus the friction `r_f·v` equals the line force `c_d + Zc·v`, so
     /// `v_d = (F_chamber − c_d) / (Zc + r_f)` (seed 003, eq. 19, with the line as the load).
     #[inline]
-    pub fn drive_velocity(&self, chamber_force: f64, friction: f64, wave_in: f64) -> f64 {
+    pub fn drive_velocity<T: Real>(&self, chamber_force: T, friction: f64, wave_in: T) -> T {
         (chamber_force - wave_in) / (self.impedance + friction)
     }
 

@@ -9,6 +9,7 @@
 //! there instead of becoming arbitrarily negative.
 
 use super::{smooth_ramp, smooth_ramp_slope};
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct Volume {
@@ -21,10 +22,10 @@ pub struct Volume {
 impl Volume {
     /// Effective bulk modulus at gauge pressure `p` [Pa] while the pressure falls.
     #[inline]
-    pub fn effective_bulk_modulus(&self, p: f64) -> f64 {
+    pub fn effective_bulk_modulus<T: Real>(&self, p: T) -> T {
         let band = 1e5;
         let s = ((p - self.cavitation_pressure) / band).clamp(0.0, 1.0);
-        self.bulk_modulus * s * s * (3.0 - 2.0 * s)
+        T::c(self.bulk_modulus) * s * s * (T::c(3.0) - s * 2.0)
     }
     /// Pressure rate [Pa/s] of a volume `v` [m³] with net inflow `q_net` [m³/s] and
     /// volume rate `dv_dt` [m³/s].
@@ -52,9 +53,9 @@ impl Volume {
         }
     }
     #[inline]
-    pub fn pressure_rate(&self, p: f64, v: f64, q_net: f64, dv_dt: f64) -> f64 {
+    pub fn pressure_rate<T: Real>(&self, p: T, v: T, q_net: T, dv_dt: T) -> T {
         let q = q_net - dv_dt;
-        let beta = if q >= 0.0 { self.bulk_modulus } else { self.effective_bulk_modulus(p) };
+        let beta = if q >= 0.0 { T::c(self.bulk_modulus) } else { self.effective_bulk_modulus(p) };
         beta / v * q
     }
 }
@@ -76,12 +77,12 @@ pub const CAVITY_BAND: f64 = 1e4;
 impl Volume {
     /// Gauge pressure [Pa] of the oil state `psi`.
     #[inline]
-    pub fn pressure(&self, psi: f64) -> f64 {
-        self.cavitation_pressure + smooth_ramp(psi - self.cavitation_pressure, CAVITY_BAND)
+    pub fn pressure<T: Real>(&self, psi: T) -> T {
+        T::c(self.cavitation_pressure) + smooth_ramp(psi - self.cavitation_pressure, CAVITY_BAND)
     }
     /// d/dψ of [`pressure`](Self::pressure) (1 liquid, 0 while a cavity exists).
     #[inline]
-    pub fn pressure_slope(&self, psi: f64) -> f64 {
+    pub fn pressure_slope<T: Real>(&self, psi: T) -> T {
         smooth_ramp_slope(psi - self.cavitation_pressure, CAVITY_BAND)
     }
     /// Cavity volume [m³] stored in the oil state `psi` (0 while liquid).
@@ -92,9 +93,9 @@ impl Volume {
     /// Rate [Pa/s] of the oil state of a volume `v` [m³] with net inflow `q_net` and volume
     /// rate `dv_dt` [m³/s].
     #[inline]
-    pub fn state_rate(&self, psi: f64, v: f64, q_net: f64, dv_dt: f64) -> f64 {
+    pub fn state_rate<T: Real>(&self, psi: T, v: T, q_net: T, dv_dt: T) -> T {
         let s = self.pressure_slope(psi);
-        self.bulk_modulus * (s / v + (1.0 - s) / CAVITY_REFERENCE_VOLUME) * (q_net - dv_dt)
+        T::c(self.bulk_modulus) * (s / v + (T::c(1.0) - s) / CAVITY_REFERENCE_VOLUME) * (q_net - dv_dt)
     }
     /// `(∂/∂q_net, ∂/∂ψ)` of [`state_rate`](Self::state_rate).
     #[inline]
