@@ -6,7 +6,8 @@
 //! The centre of gravity G sits at (x_G, y_G) in the boom frame.
 
 use crate::portable_math::PortableMath;
-use nalgebra::Vector2;
+use crate::dual::Real;
+use nalgebra::{Scalar, Vector2};
 
 #[derive(Clone, Copy, Debug)]
 pub struct LuffingGeometry {
@@ -20,18 +21,18 @@ pub struct LuffingGeometry {
 
 /// Cylinder kinematics at one boom angle.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct CylinderKinematics {
+pub struct CylinderKinematics<T: Scalar = f64> {
     /// Pin-to-pin length l = |CP| [m].
-    pub length: f64,
+    pub length: T,
     /// Unit vector from C to P.
-    pub axis: Vector2<f64>,
+    pub axis: Vector2<T>,
     /// Lever arm h = dl/dθ [m]: the moment of a cylinder force F about A is F·h (eq. 11 by
     /// virtual work, l' = h·θ').
-    pub lever_arm: f64,
+    pub lever_arm: T,
     /// Eye position P [m].
-    pub eye: Vector2<f64>,
+    pub eye: Vector2<T>,
     /// (sin θ, cos θ) of the boom angle (evaluated once, reused by the boom's gravity terms).
-    pub sin_cos: (f64, f64),
+    pub sin_cos: (T, T),
 }
 
 impl LuffingGeometry {
@@ -41,12 +42,12 @@ impl LuffingGeometry {
     pub fn eye_p(&self, theta: f64) -> Vector2<f64> {
         Vector2::new(self.r3 * theta.libm_cos(), self.r3 * theta.libm_sin())
     }
-    pub fn cylinder(&self, theta: f64) -> CylinderKinematics {
+    pub fn cylinder<T: Real>(&self, theta: T) -> CylinderKinematics<T> {
         let (s, c) = theta.libm_sin_cos();
-        let p = Vector2::new(self.r3 * c, self.r3 * s);
-        let d = p - self.base_c();
-        let length = d.norm();
-        let axis = d / length;
+        let p = Vector2::new(c * self.r3, s * self.r3);
+        let d = Vector2::new(p.x - self.r1, p.y + self.r4); // P − C
+        let length = (d.x * d.x + d.y * d.y).sqrt();
+        let axis = Vector2::new(d.x / length, d.y / length);
         // Moment arm: z-component of P × axis.
         let lever_arm = p.x * axis.y - p.y * axis.x;
         CylinderKinematics { length, axis, lever_arm, eye: p, sin_cos: (s, c) }
@@ -95,7 +96,7 @@ impl RigidBoom {
     }
     /// [`cg_world`](Self::cg_world) from `(sin θ, cos θ)`.
     #[inline]
-    pub fn cg_world_sc(&self, (s, c): (f64, f64)) -> Vector2<f64> {
+    pub fn cg_world_sc<T: Real>(&self, (s, c): (T, T)) -> Vector2<T> {
         Vector2::new(c * self.cg.x - s * self.cg.y, s * self.cg.x + c * self.cg.y)
     }
     /// Gravity moment about A [N·m] (positive raises the boom).
@@ -104,8 +105,8 @@ impl RigidBoom {
     }
     /// [`gravity_moment`](Self::gravity_moment) from `(sin θ, cos θ)`.
     #[inline]
-    pub fn gravity_moment_sc(&self, sc: (f64, f64)) -> f64 {
-        -self.mass * self.gravity * self.cg_world_sc(sc).x
+    pub fn gravity_moment_sc<T: Real>(&self, sc: (T, T)) -> T {
+        self.cg_world_sc(sc).x * (-self.mass * self.gravity)
     }
     /// Force of joint A on the boom [N] from Newton's law for the centre of gravity (eq. 6):
     /// m·a_G = R_A + F_P + m·g.

@@ -12,6 +12,7 @@ use crate::components::tlm_interface::TlmLine;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{LastEval, Rosenbrock23, Tolerances};
+use crate::dual::{self, Dual, Real};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 pub mod vr {
@@ -149,6 +150,17 @@ pub struct MechanicsState {
     pub joint_c: Vector2<f64>,
 }
 
+/// What one communication step holds fixed: the force (mode 0) or wave (mode 1) at its start
+/// and their rates from the master.
+#[derive(Clone, Copy, Debug)]
+struct StepInputs {
+    time: f64,
+    force: f64,
+    dforce: f64,
+    wave: f64,
+    dwave: f64,
+}
+
 impl AugerMechanics {
     pub fn new(v: &Values) -> Result<Self, String> {
         let geo = LuffingGeometry { r1: v.real(vr::R1), r3: v.real(vr::R3), r4: v.real(vr::R4) };
@@ -218,16 +230,16 @@ impl AugerMechanics {
         MechanicsState { alpha, length: k.length, velocity, lever_arm: k.lever_arm, gravity_moment, stop_moment, joint_a, joint_c: f_p }
     }
 
-    pub fn rhs(&self, y: &SVector<f64, 2>, force: f64) -> SVector<f64, 2> {
+    pub fn rhs<T: Real>(&self, y: &SVector<T, 2>, force: T) -> SVector<T, 2> {
         let k = self.geo.cylinder(y[0]);
-        SVector::<f64, 2>::new(y[1], self.alpha_with(y[0], y[1], force, &k))
+        SVector::<T, 2>::new(y[1], self.alpha_with(y[0], y[1], force, &k))
     }
 
     /// The angular acceleration of [`evaluate`](Self::evaluate) alone, with the cylinder
     /// kinematics `k = geometry().cylinder(theta)` given (the integrator's hot path: no joint
     /// forces, one evaluation of the geometry).
     #[inline]
-    pub fn alpha_with(&self, theta: f64, omega: f64, force: f64, k: &CylinderKinematics) -> f64 {
+    pub fn alpha_with<T: Real>(&self, theta: T, omega: T, force: T, k: &CylinderKinematics<T>) -> T {
         let velocity = k.lever_arm * omega;
         let gravity_moment = self.boom.gravity_moment_sc(k.sin_cos);
         let rest_moment = self.rest.force(-theta, -omega);
@@ -236,32 +248,24 @@ impl AugerMechanics {
         (cyl * k.lever_arm + gravity_moment + rest_moment) / self.inertia_a
     }
 
-    /// Analytic Jacobian of [`rhs`](Self::rhs): `(∂f/∂y, ∂f/∂t)` at `y` under the force
-    /// `force` changing at the rate `dforce` (eq. 6 differentiated: end stops, lever arm
-    /// h(θ), gravity moment; no finite differences).
+    /// Jacobian of [`rhs`](Self::rhs): `(∂f/∂y, ∂f/∂t)` at `y` under the force `force`
+    /// changing at the rate `dforce` (forward-mode dual numbers through eq. 6: end stops,
+    /// lever arm h(θ), gravity moment).
     pub fn jacobian(&self, y: &SVector<f64, 2>, force: f64, dforce: f64) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
-        self.jacobian_with(y, force, dforce, &self.geo.cylinder(y[0]))
+        let yd = dual::seed::<2, 3>(y);
+        let f = dual::var::<3>(0.0, 2) * dforce + force;
+        dual::split_time(&SVector::<Dual<3>, 2>::new(yd[1], self.alpha_with(yd[0], yd[1], f, &self.geo.cylinder(yd[0]))))
     }
 
-    /// [`jacobian`](Self::jacobian) with `k = geometry().cylinder(y[0])`.
-    pub fn jacobian_with(&self, y: &SVector<f64, 2>, force: f64, dforce: f64, k: &CylinderKinematics) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
-        let (theta, omega) = (y[0], y[1]);
-        let h = k.lever_arm;
-        let dh = self.geo.lever_arm_slope(&k);
-        let velocity = h * omega;
-        let depth = k.length - self.l_max;
-        let stop_force = -self.stop.force(depth, velocity);
-        let (sk, sc) = self.stop.force_slopes(depth, velocity);
-        let (rk, rc) = self.rest.force_slopes(-theta, -omega);
-        // ∂(stop force)/∂θ, /∂ω (depth' = h, velocity' = h'ω resp. h)
-        let stop_th = -(sk * h + sc * dh * omega);
-        let stop_om = -sc * h;
-        // dM_g/dθ = m g y_G(θ) (M_g = −m g x_G(θ))
-        let dgrav = self.boom.mass * self.boom.gravity * self.boom.cg_world_sc(k.sin_cos).y;
-        let cyl = force + stop_force;
-        let a_th = (stop_th * h + cyl * dh + dgrav - rk) / self.inertia_a;
-        let a_om = (stop_om * h - rc) / self.inertia_a;
-        (SMatrix::<f64, 2, 2>::new(0.0, 1.0, a_th, a_om), SVector::<f64, 2>::new(0.0, dforce * h / self.inertia_a))
+    /// The state rates inside the step `s` at time `t`, with the cylinder kinematics
+    /// `k = geometry().cylinder(y[0])`: the force held (zero-order hold) or extrapolated with
+    /// its derivative from the master; in TLM mode the wave is, and the line's damper Zc·v
+    /// acts on the state (implicitly).
+    #[inline]
+    fn step_rhs<T: Real>(&self, s: &StepInputs, t: T, y: &SVector<T, 2>, k: &CylinderKinematics<T>) -> SVector<T, 2> {
+        let tau = t - s.time;
+        let force_t = self.applied_force(y, T::c(s.force) + tau * s.dforce, T::c(s.wave) + tau * s.dwave);
+        SVector::<T, 2>::new(y[1], self.alpha_with(y[0], y[1], force_t, k))
     }
 
     pub fn state(&self) -> SVector<f64, 2> {
@@ -302,23 +306,11 @@ impl AugerMechanics {
     /// Force the boom is driven with at state `y`: the force input (mode 0), or the TLM line's
     /// `c_m − Zc·v` with the piston velocity of this state (mode 1), see tlm_interface.rs.
     #[inline]
-    fn applied_force(&self, y: &SVector<f64, 2>, force: f64, wave: f64) -> f64 {
+    fn applied_force<T: Real>(&self, y: &SVector<T, 2>, force: T, wave: T) -> T {
         match &self.tlm {
             None => force,
             Some(l) => l.mechanics_force(wave, self.geo.cylinder(y[0]).lever_arm * y[1]),
         }
-    }
-
-    /// [`jacobian`](Self::jacobian) with the applied force: in TLM mode F = c − Zc·h(θ)·ω adds
-    /// h·∂F/∂y / J_A (∂F/∂θ = −Zc·h'·ω, ∂F/∂ω = −Zc·h) and ∂F/∂t = ċ (the wave's rate).
-    fn interface_jacobian(&self, y: &SVector<f64, 2>, force: f64, dforce: f64, wave: f64, dwave: f64) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
-        let Some(l) = &self.tlm else { return self.jacobian(y, force, dforce) };
-        let k = self.geo.cylinder(y[0]);
-        let (h, dh) = (k.lever_arm, self.geo.lever_arm_slope(&k));
-        let (mut j, jt) = self.jacobian(y, l.mechanics_force(wave, h * y[1]), dwave);
-        j[(1, 0)] -= h * l.impedance * dh * y[1] / self.inertia_a;
-        j[(1, 1)] -= h * l.impedance * h / self.inertia_a;
-        (j, jt)
     }
 
     fn write_outputs(&self, v: &mut Values, force: f64, wave: f64) {
@@ -374,15 +366,12 @@ impl Model for AugerMechanics {
         // evaluations per step become 3 (same numbers).
         let last = LastEval::<f64, CylinderKinematics>::new();
         let kin = |theta: f64| last.get_or(theta, || this.geo.cylinder(theta));
-        // Force held (zero-order hold) or extrapolated with its derivative from the master; in
-        // TLM mode the wave is, and the line's damper Zc·v acts on the state (implicitly).
-        let mut f = |t: f64, y: &SVector<f64, 2>| {
-            let force_t = this.applied_force(y, force + dforce * (t - time), wave + dwave * (t - time));
-            SVector::<f64, 2>::new(y[1], this.alpha_with(y[0], y[1], force_t, &kin(y[0])))
-        };
-        let mut jac = |_: &mut _, t: f64, y: &SVector<f64, 2>, _: &SVector<f64, 2>, _: f64| match this.tlm {
-            None => this.jacobian_with(y, force + dforce * (t - time), dforce, &kin(y[0])),
-            Some(_) => this.interface_jacobian(y, force + dforce * (t - time), dforce, wave + dwave * (t - time), dwave),
+        let s = StepInputs { time, force, dforce, wave, dwave };
+        let mut f = |t: f64, y: &SVector<f64, 2>| this.step_rhs(&s, t, y, &kin(y[0]));
+        // ∂f/∂y and ∂f/∂t in one pass of dual numbers with 3 directions (θ, ω, time).
+        let mut jac = |_: &mut _, t: f64, y: &SVector<f64, 2>, _: &SVector<f64, 2>, _: f64| {
+            let yd = dual::seed::<2, 3>(y);
+            dual::split_time(&this.step_rhs(&s, dual::var::<3>(t, 2), &yd, &this.geo.cylinder(yd[0])))
         };
         let mut solver = self.solver.clone();
         let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut y);
@@ -435,3 +424,53 @@ impl Model for AugerMechanics {
         Ok(())
     }
 }
+
+// TEMP-HAND-BEGIN
+impl AugerMechanics {
+    /// Analytic Jacobian of [`rhs`](Self::rhs): `(∂f/∂y, ∂f/∂t)` at `y` under the force
+    /// `force` changing at the rate `dforce` (eq. 6 differentiated: end stops, lever arm
+    /// h(θ), gravity moment; no finite differences).
+    pub fn jacobian_hand(&self, y: &SVector<f64, 2>, force: f64, dforce: f64) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        self.jacobian_with_hand(y, force, dforce, &self.geo.cylinder(y[0]))
+    }
+
+    /// [`jacobian`](Self::jacobian) with `k = geometry().cylinder(y[0])`.
+    pub fn jacobian_with_hand(&self, y: &SVector<f64, 2>, force: f64, dforce: f64, k: &CylinderKinematics) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        let (theta, omega) = (y[0], y[1]);
+        let h = k.lever_arm;
+        let dh = self.geo.lever_arm_slope(&k);
+        let velocity = h * omega;
+        let depth = k.length - self.l_max;
+        let stop_force = -self.stop.force(depth, velocity);
+        let (sk, sc) = self.stop.force_slopes(depth, velocity);
+        let (rk, rc) = self.rest.force_slopes(-theta, -omega);
+        // ∂(stop force)/∂θ, /∂ω (depth' = h, velocity' = h'ω resp. h)
+        let stop_th = -(sk * h + sc * dh * omega);
+        let stop_om = -sc * h;
+        // dM_g/dθ = m g y_G(θ) (M_g = −m g x_G(θ))
+        let dgrav = self.boom.mass * self.boom.gravity * self.boom.cg_world_sc(k.sin_cos).y;
+        let cyl = force + stop_force;
+        let a_th = (stop_th * h + cyl * dh + dgrav - rk) / self.inertia_a;
+        let a_om = (stop_om * h - rc) / self.inertia_a;
+        (SMatrix::<f64, 2, 2>::new(0.0, 1.0, a_th, a_om), SVector::<f64, 2>::new(0.0, dforce * h / self.inertia_a))
+    }
+
+    /// [`jacobian`](Self::jacobian) with the applied force: in TLM mode F = c − Zc·h(θ)·ω adds
+    /// h·∂F/∂y / J_A (∂F/∂θ = −Zc·h'·ω, ∂F/∂ω = −Zc·h) and ∂F/∂t = ċ (the wave's rate).
+    pub fn interface_jacobian_hand(&self, y: &SVector<f64, 2>, force: f64, dforce: f64, wave: f64, dwave: f64) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        let Some(l) = &self.tlm else { return self.jacobian_hand(y, force, dforce) };
+        let k = self.geo.cylinder(y[0]);
+        let (h, dh) = (k.lever_arm, self.geo.lever_arm_slope(&k));
+        let (mut j, jt) = self.jacobian_hand(y, l.mechanics_force(wave, h * y[1]), dwave);
+        j[(1, 0)] -= h * l.impedance * dh * y[1] / self.inertia_a;
+        j[(1, 1)] -= h * l.impedance * h / self.inertia_a;
+        (j, jt)
+    }
+
+    pub fn tlm_jac_dual(&self, y: &SVector<f64, 2>, force: f64, dforce: f64, wave: f64, dwave: f64) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        let s = StepInputs { time: 0.0, force, dforce, wave, dwave };
+        let yd = dual::seed::<2, 3>(y);
+        dual::split_time(&self.step_rhs(&s, dual::var::<3>(0.0, 2), &yd, &self.geo.cylinder(yd[0])))
+    }
+}
+// TEMP-HAND-END
