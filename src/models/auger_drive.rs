@@ -21,6 +21,7 @@ use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
+use crate::components::{smooth_ramp_slope, smooth_unit_slope};
 use crate::dual::{self, Real};
 use nalgebra::{SMatrix, SVector};
 
@@ -414,181 +415,8 @@ impl AugerDrive {
         ])
     }
 
-    /// Partial derivatives of [`rhs`](Self::rhs) by the oil states, the piston velocity and
-    /// position and time, at time `t` (forward-mode dual numbers through the same equations).
-    pub fn jacobian(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
-        let r = self.rhs_with(dual::var::<9>(t, 8), &dual::seed::<6, 9>(psi), dual::var(inp.velocity, 6), dual::var(x, 7), inp);
-        let d = dual::derivatives(&r);
-        DriveJacobian { dp: d.fixed_view::<6, 6>(0, 0).into_owned(), dv: d.column(6).into_owned(), dx: d.column(7).into_owned(), dt: d.column(8).into_owned() }
-    }
-
-    /// The oil-state rates inside the step `s` at time `t`: the piston position follows the
-    /// velocity, so chamber volumes match the piston flow A·v (no volume drift between
-    /// communication points); the velocity is held or extrapolated with its derivative from
-    /// the master. In TLM mode the velocity comes from the line at these pressures (the line's
-    /// damper acts implicitly) and the chamber volumes follow the velocity of the step start.
-    #[inline]
-    fn step_rhs<T: Real>(&self, s: &StepInputs, t: T, p: &SVector<T, 6>) -> SVector<T, 6> {
-        let tau = t - s.time;
-        if self.tlm.is_some() {
-            let v = self.piston_velocity(p, T::c(0.0), T::c(s.wave) + tau * s.dwave);
-            return self.rhs_with(t, p, v, T::c(s.inp.position) + tau * s.v_start, &s.inp);
-        }
-        let v = T::c(s.inp.velocity) + tau * s.dv;
-        self.rhs_with(t, p, v, T::c(s.inp.position) + tau * s.inp.velocity + tau * (0.5 * s.dv) * tau, &s.inp)
-    }
-
-    /// Cylinder force at oil states `psi` (eq. 19).
-    pub fn force<T: Real>(&self, psi: &SVector<T, 6>, velocity: T) -> T {
-        self.cyl.force(self.oil.pressure(psi[2]), self.oil.pressure(psi[3]), velocity) // eq. 19
-    }
-
-    /// Piston velocity at pressures `p`: the velocity input (mode 0), or the TLM line's
-    /// massless-piston balance `(A_cap·p3 − A_ann·p4 − c_d)/(Zc + r_f)` (mode 1).
-    #[inline]
-    fn piston_velocity<T: Real>(&self, p: &SVector<T, 6>, velocity_in: T, wave: T) -> T {
-        match &self.tlm {
-            None => velocity_in,
-            Some(l) => l.drive_velocity(self.force(p, T::c(0.0)), self.cyl.friction, wave),
-        }
-    }
-
-    /// dF/dt with the inputs held (cylinder.force_rate).
-    fn force_rate(&self, q: &DriveFlows, inp: &DriveInputs) -> f64 {
-        let dpsi = self.rates(q, &self.p, inp.velocity, inp.position);
-        let sp = self.pressure_slopes(&self.p);
-        let rate = self.cyl.cap_area() * sp[2] * dpsi[2] - self.cyl.annulus_area() * sp[3] * dpsi[3];
-        match &self.tlm {
-            None => rate,
-            Some(l) => l.impedance / (l.impedance + self.cyl.friction) * rate,
-        }
-    }
-
-    fn inputs(v: &Values) -> DriveInputs {
-        DriveInputs { velocity: v.real(vr::VELOCITY), position: v.real(vr::POSITION), command: v.real(vr::COMMAND) }
-    }
-
-    fn write_outputs(&self, t: f64, v: &mut Values, inp: &DriveInputs, wave: f64) {
-        let inp = &DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, wave), ..*inp };
-        let q = self.flows(t, &self.p, inp);
-        let force = self.force(&self.p, inp.velocity);
-        v.set_real(vr::FORCE, force);
-        v.set_real(vr::FORCE_RATE, self.force_rate(&q, inp));
-        v.set_real(vr::INTERFACE_VELOCITY, inp.velocity);
-        v.set_real(vr::WAVE_OUT, TlmLine { impedance: v.real(vr::TLM_ZC) }.wave_from_drive(force, inp.velocity));
-        let p = self.pressures();
-        for (k, id) in [vr::P1, vr::P2, vr::P3, vr::P4, vr::P5, vr::P6].iter().enumerate() {
-            v.set_real(*id, p[k]);
-        }
-        v.set_real(vr::Q_PUMP, q.pump);
-        v.set_real(vr::Q_LEAK, q.leakage);
-        v.set_real(vr::Q_RELIEF, q.relief);
-        v.set_real(vr::Q_INLET, q.inlet);
-        v.set_real(vr::Q_CHECK, q.check);
-        v.set_real(vr::Q_CAP, q.check);
-        v.set_real(vr::Q_CBV, q.counterbalance);
-        v.set_real(vr::Q_OUTLET, q.outlet);
-        v.set_real(vr::Q_FILTER, q.filter);
-        v.set_real(vr::OPENING, q.opening);
-        v.set_boolean(vr::CLOSED, self.is_closed(t));
-    }
-}
-
-impl Model for AugerDrive {
-    fn initialize(&mut self, time: f64, v: &mut Values) -> Result<(), String> {
-        self.p = SVector::<f64, 6>::repeat(v.real(vr::P_INIT));
-        self.close_start = f64::NAN;
-        self.start_time = time;
-        self.update_latch(time, v.real(vr::ANGLE));
-        let inp = Self::inputs(v);
-        self.write_outputs(time, v, &inp, v.real(vr::WAVE_IN));
-        Ok(())
-    }
-
-    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
-        let inp = Self::inputs(v);
-        let dv = v.real_derivative(vr::VELOCITY);
-        let (wave, dwave) = (v.real(vr::WAVE_IN), v.real_derivative(vr::WAVE_IN));
-        // TLM mode: the chamber volumes follow the piston velocity of the step start.
-        let v_start = self.piston_velocity(&self.p, inp.velocity, wave);
-        self.update_latch(time, v.real(vr::ANGLE));
-        let mut p = self.p;
-        let mut solver = self.solver.clone();
-        let this = &*self;
-        let s = StepInputs { time, inp, dv, wave, dwave, v_start };
-        let mut f = |t: f64, p: &SVector<f64, 6>| this.step_rhs(&s, t, p);
-        // ∂ṗ/∂p and the total time rate ∂ṗ/∂t (valve ramps, velocity ramp, piston motion, TLM
-        // wave) in one pass of dual numbers with 7 directions (6 states, time).
-        let mut jac = |_: &mut _, t: f64, p: &SVector<f64, 6>, _: &SVector<f64, 6>, _: f64| dual::split_time(&this.step_rhs(&s, dual::var::<7>(t, 6), &dual::seed::<6, 7>(p)));
-        let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut p);
-        self.solver = solver;
-        self.p = p;
-        let t_end = match &r {
-            Ok(()) => time + step,
-            Err((_, t)) => *t,
-        };
-        let inp_end = DriveInputs { velocity: inp.velocity + dv * (t_end - time), ..inp };
-        self.write_outputs(t_end, v, &inp_end, wave + dwave * (t_end - time));
-        r.into()
-    }
-
-    fn evaluate_outputs(&self, time: f64, v: &mut Values) -> Result<(), String> {
-        let inp = Self::inputs(v);
-        self.write_outputs(time, v, &inp, v.real(vr::WAVE_IN));
-        Ok(())
-    }
-
-    fn output_derivative(&self, time: f64, v: &Values, id: u32, order: i32) -> Result<f64, String> {
-        if order != 1 {
-            return Err(format!("derivative order {} not available", order));
-        }
-        let inp = Self::inputs(v);
-        let inp = DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, v.real(vr::WAVE_IN)), ..inp };
-        let dp = self.rhs(time, &self.p, &inp, inp.position).component_mul(&self.pressure_slopes(&self.p));
-        let k = match id {
-            vr::P1 => 0,
-            vr::P2 => 1,
-            vr::P3 => 2,
-            vr::P4 => 3,
-            vr::P5 => 4,
-            vr::P6 => 5,
-            // dF/dt = A_cap·p3' − A_ann·p4' − r_f·v' (eq. 19; v' from the input derivative)
-            vr::FORCE => {
-                let chamber_rate = self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3];
-                return Ok(match &self.tlm {
-                    None => chamber_rate - self.cyl.friction * v.real_derivative(vr::VELOCITY),
-                    // F_d = c + Zc·v_d, v_d = (F_ch − c)/(Zc + r_f): F_d = (r_f·c + Zc·F_ch)/(Zc + r_f)
-                    Some(l) => (self.cyl.friction * v.real_derivative(vr::WAVE_IN) + l.impedance * chamber_rate) / (l.impedance + self.cyl.friction),
-                });
-            }
-            _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
-        };
-        Ok(dp[k])
-    }
-
-    fn save_state(&self, out: &mut Vec<f64>) {
-        out.extend_from_slice(self.p.as_slice());
-        out.push(self.close_start);
-        out.push(self.solver.h_next);
-        out.push(self.start_time);
-    }
-
-    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
-        if d.len() != 9 {
-            return Err(format!("drive state has {} numbers, expected 9", d.len()));
-        }
-        self.p = SVector::<f64, 6>::from_column_slice(&d[..6]);
-        self.close_start = d[6];
-        self.solver.h_next = d[7];
-        self.start_time = d[8];
-        Ok(())
-    }
-}
-
-
-// TEMP-HAND-BEGIN
-use crate::components::{smooth_ramp_slope, smooth_unit_slope};
-impl AugerDrive {
+    /// d/dt of [`close_factor`](Self::close_factor) (one-sided at the ramp ends, like a
+    /// forward difference), for the hand-written [`jacobian`](Self::jacobian).
     fn close_factor_rate(&self, t: f64) -> f64 {
         let (open, open_rate) = if self.open_time > 0.0 {
             let s = (t - self.start_time) / self.open_time;
@@ -605,7 +433,14 @@ impl AugerDrive {
     }
     /// Analytic partial derivatives of [`rhs`](Self::rhs) with respect to the oil states at
     /// time `t` (eq. 16–22 differentiated flow by flow; no finite differences).
-    pub fn jacobian_hand(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
+    ///
+    /// Kept by hand because it pays (issue 19): the dual-number Jacobian
+    /// [`jacobian_derived`](Self::jacobian_derived) of the same `rhs` agrees with it to
+    /// 4e-15 (largest entry-wise relative difference over 20,000 sampled states, all valve
+    /// regimes; tests/dual_jacobians.rs asserts 1e-12), but costs 2–4× its time per call (644
+    /// vs 340 ns) and made the FMU's doStep 1.5× as expensive (`bench --quick`: 48.5 vs 24–35 ×
+    /// PassThrough, the limit is 1.3×).
+    pub fn jacobian(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
         let q = self.flows(t, psi, inp);
         let p = &self.pressures_of(psi);
         let sp = self.pressure_slopes(psi);
@@ -706,6 +541,195 @@ impl AugerDrive {
         DriveJacobian { dp, dv, dx, dt }
     }
 
-    pub fn set_ramps(&mut self, start: f64, close_start: f64) { self.start_time = start; self.close_start = close_start; }
+    /// Partial derivatives of [`rhs`](Self::rhs) by the oil states, the piston velocity and
+    /// position and time, at time `t` (forward-mode dual numbers through the same equations):
+    /// the exact check of the hand-written [`jacobian`](Self::jacobian).
+    pub fn jacobian_derived(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
+        let r = self.rhs_with(dual::var::<9>(t, 8), &dual::seed::<6, 9>(psi), dual::var(inp.velocity, 6), dual::var(x, 7), inp);
+        let d = dual::derivatives(&r);
+        DriveJacobian { dp: d.fixed_view::<6, 6>(0, 0).into_owned(), dv: d.column(6).into_owned(), dx: d.column(7).into_owned(), dt: d.column(8).into_owned() }
+    }
+
+    /// The oil-state rates inside the step `s` at time `t`: the piston position follows the
+    /// velocity, so chamber volumes match the piston flow A·v (no volume drift between
+    /// communication points); the velocity is held or extrapolated with its derivative from
+    /// the master. In TLM mode the velocity comes from the line at these pressures (the line's
+    /// damper acts implicitly) and the chamber volumes follow the velocity of the step start.
+    #[inline]
+    fn step_rhs<T: Real>(&self, s: &StepInputs, t: T, p: &SVector<T, 6>) -> SVector<T, 6> {
+        let tau = t - s.time;
+        if self.tlm.is_some() {
+            let v = self.piston_velocity(p, T::c(0.0), T::c(s.wave) + tau * s.dwave);
+            return self.rhs_with(t, p, v, T::c(s.inp.position) + tau * s.v_start, &s.inp);
+        }
+        let v = T::c(s.inp.velocity) + tau * s.dv;
+        self.rhs_with(t, p, v, T::c(s.inp.position) + tau * s.inp.velocity + tau * (0.5 * s.dv) * tau, &s.inp)
+    }
+
+    /// Cylinder force at oil states `psi` (eq. 19).
+    pub fn force<T: Real>(&self, psi: &SVector<T, 6>, velocity: T) -> T {
+        self.cyl.force(self.oil.pressure(psi[2]), self.oil.pressure(psi[3]), velocity) // eq. 19
+    }
+
+    /// Piston velocity at pressures `p`: the velocity input (mode 0), or the TLM line's
+    /// massless-piston balance `(A_cap·p3 − A_ann·p4 − c_d)/(Zc + r_f)` (mode 1).
+    #[inline]
+    fn piston_velocity<T: Real>(&self, p: &SVector<T, 6>, velocity_in: T, wave: T) -> T {
+        match &self.tlm {
+            None => velocity_in,
+            Some(l) => l.drive_velocity(self.force(p, T::c(0.0)), self.cyl.friction, wave),
+        }
+    }
+
+    /// dF/dt with the inputs held (cylinder.force_rate).
+    fn force_rate(&self, q: &DriveFlows, inp: &DriveInputs) -> f64 {
+        let dpsi = self.rates(q, &self.p, inp.velocity, inp.position);
+        let sp = self.pressure_slopes(&self.p);
+        let rate = self.cyl.cap_area() * sp[2] * dpsi[2] - self.cyl.annulus_area() * sp[3] * dpsi[3];
+        match &self.tlm {
+            None => rate,
+            Some(l) => l.impedance / (l.impedance + self.cyl.friction) * rate,
+        }
+    }
+
+    fn inputs(v: &Values) -> DriveInputs {
+        DriveInputs { velocity: v.real(vr::VELOCITY), position: v.real(vr::POSITION), command: v.real(vr::COMMAND) }
+    }
+
+    fn write_outputs(&self, t: f64, v: &mut Values, inp: &DriveInputs, wave: f64) {
+        let inp = &DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, wave), ..*inp };
+        let q = self.flows(t, &self.p, inp);
+        let force = self.force(&self.p, inp.velocity);
+        v.set_real(vr::FORCE, force);
+        v.set_real(vr::FORCE_RATE, self.force_rate(&q, inp));
+        v.set_real(vr::INTERFACE_VELOCITY, inp.velocity);
+        v.set_real(vr::WAVE_OUT, TlmLine { impedance: v.real(vr::TLM_ZC) }.wave_from_drive(force, inp.velocity));
+        let p = self.pressures();
+        for (k, id) in [vr::P1, vr::P2, vr::P3, vr::P4, vr::P5, vr::P6].iter().enumerate() {
+            v.set_real(*id, p[k]);
+        }
+        v.set_real(vr::Q_PUMP, q.pump);
+        v.set_real(vr::Q_LEAK, q.leakage);
+        v.set_real(vr::Q_RELIEF, q.relief);
+        v.set_real(vr::Q_INLET, q.inlet);
+        v.set_real(vr::Q_CHECK, q.check);
+        v.set_real(vr::Q_CAP, q.check);
+        v.set_real(vr::Q_CBV, q.counterbalance);
+        v.set_real(vr::Q_OUTLET, q.outlet);
+        v.set_real(vr::Q_FILTER, q.filter);
+        v.set_real(vr::OPENING, q.opening);
+        v.set_boolean(vr::CLOSED, self.is_closed(t));
+    }
 }
-// TEMP-HAND-END
+
+impl Model for AugerDrive {
+    fn initialize(&mut self, time: f64, v: &mut Values) -> Result<(), String> {
+        self.p = SVector::<f64, 6>::repeat(v.real(vr::P_INIT));
+        self.close_start = f64::NAN;
+        self.start_time = time;
+        self.update_latch(time, v.real(vr::ANGLE));
+        let inp = Self::inputs(v);
+        self.write_outputs(time, v, &inp, v.real(vr::WAVE_IN));
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, v: &mut Values) -> StepOutcome {
+        let inp = Self::inputs(v);
+        let dv = v.real_derivative(vr::VELOCITY);
+        let (wave, dwave) = (v.real(vr::WAVE_IN), v.real_derivative(vr::WAVE_IN));
+        // TLM mode: the chamber volumes follow the piston velocity of the step start.
+        let v_start = self.piston_velocity(&self.p, inp.velocity, wave);
+        self.update_latch(time, v.real(vr::ANGLE));
+        let mut p = self.p;
+        let mut solver = self.solver.clone();
+        let this = &*self;
+        let s = StepInputs { time, inp, dv, wave, dwave, v_start };
+        let mut f = |t: f64, p: &SVector<f64, 6>| this.step_rhs(&s, t, p);
+        // Analytic ∂ṗ/∂p and ∂ṗ/∂t (valve ramps, velocity ramp and piston motion:
+        // ∂ṗ/∂t + ∂ṗ/∂v·v̇ + ∂ṗ/∂x·v); in TLM mode ∂ṗ/∂t by one forward difference. (The
+        // dual-number Jacobian of `step_rhs` in 7 directions gives the same to rounding, and
+        // ∂ṗ/∂t exactly in TLM mode, but costs 1.5× per doStep: see `jacobian`.)
+        let mut jac = |f: &mut _, t: f64, p: &SVector<f64, 6>, f0: &SVector<f64, 6>, h: f64| {
+            let tau = t - time;
+            if let Some(l) = &this.tlm {
+                // TLM: v_d = (A_cap·p3 − A_ann·p4 − c)/(Zc + r_f) depends on p3, p4
+                let inp_t = DriveInputs { velocity: this.piston_velocity(p, 0.0, wave + dwave * tau), ..inp };
+                let j = this.jacobian(t, p, &inp_t, inp.position + v_start * tau);
+                let g = 1.0 / (l.impedance + this.cyl.friction);
+                let sp = this.pressure_slopes(p);
+                let mut dp = j.dp;
+                for i in 0..6 {
+                    dp[(i, 2)] += j.dv[i] * this.cyl.cap_area() * sp[2] * g;
+                    dp[(i, 3)] -= j.dv[i] * this.cyl.annulus_area() * sp[3] * g;
+                }
+                return (dp, Rosenbrock23::<6>::time_derivative_fd(f, t, p, f0, h));
+            }
+            let inp_t = DriveInputs { velocity: inp.velocity + dv * tau, ..inp };
+            let j = this.jacobian(t, p, &inp_t, inp.position + inp.velocity * tau + 0.5 * dv * tau * tau);
+            (j.dp, j.dt + j.dv * dv + j.dx * inp_t.velocity)
+        };
+        let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut p);
+        self.solver = solver;
+        self.p = p;
+        let t_end = match &r {
+            Ok(()) => time + step,
+            Err((_, t)) => *t,
+        };
+        let inp_end = DriveInputs { velocity: inp.velocity + dv * (t_end - time), ..inp };
+        self.write_outputs(t_end, v, &inp_end, wave + dwave * (t_end - time));
+        r.into()
+    }
+
+    fn evaluate_outputs(&self, time: f64, v: &mut Values) -> Result<(), String> {
+        let inp = Self::inputs(v);
+        self.write_outputs(time, v, &inp, v.real(vr::WAVE_IN));
+        Ok(())
+    }
+
+    fn output_derivative(&self, time: f64, v: &Values, id: u32, order: i32) -> Result<f64, String> {
+        if order != 1 {
+            return Err(format!("derivative order {} not available", order));
+        }
+        let inp = Self::inputs(v);
+        let inp = DriveInputs { velocity: self.piston_velocity(&self.p, inp.velocity, v.real(vr::WAVE_IN)), ..inp };
+        let dp = self.rhs(time, &self.p, &inp, inp.position).component_mul(&self.pressure_slopes(&self.p));
+        let k = match id {
+            vr::P1 => 0,
+            vr::P2 => 1,
+            vr::P3 => 2,
+            vr::P4 => 3,
+            vr::P5 => 4,
+            vr::P6 => 5,
+            // dF/dt = A_cap·p3' − A_ann·p4' − r_f·v' (eq. 19; v' from the input derivative)
+            vr::FORCE => {
+                let chamber_rate = self.cyl.cap_area() * dp[2] - self.cyl.annulus_area() * dp[3];
+                return Ok(match &self.tlm {
+                    None => chamber_rate - self.cyl.friction * v.real_derivative(vr::VELOCITY),
+                    // F_d = c + Zc·v_d, v_d = (F_ch − c)/(Zc + r_f): F_d = (r_f·c + Zc·F_ch)/(Zc + r_f)
+                    Some(l) => (self.cyl.friction * v.real_derivative(vr::WAVE_IN) + l.impedance * chamber_rate) / (l.impedance + self.cyl.friction),
+                });
+            }
+            _ => return Err(format!("no output derivative for {}", VARIABLES[id as usize].name)),
+        };
+        Ok(dp[k])
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(self.p.as_slice());
+        out.push(self.close_start);
+        out.push(self.solver.h_next);
+        out.push(self.start_time);
+    }
+
+    fn restore_state(&mut self, d: &[f64]) -> Result<(), String> {
+        if d.len() != 9 {
+            return Err(format!("drive state has {} numbers, expected 9", d.len()));
+        }
+        self.p = SVector::<f64, 6>::from_column_slice(&d[..6]);
+        self.close_start = d[6];
+        self.solver.h_next = d[7];
+        self.start_time = d[8];
+        Ok(())
+    }
+}
+
