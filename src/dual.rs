@@ -281,7 +281,9 @@ mod tests {
         let (x, y) = (var::<2>(2.0, 0), var::<2>(3.0, 1));
         let f = x * y / (x + y);
         let d = f.eps.unwrap_generic(Const::<2>, U1);
-        assert_eq!(f.re, 1.2);
+        // (num-dual divides by multiplying with the reciprocal: the value may differ from the
+        // f64 quotient in the last bit; only the derivatives of the dual pass are used)
+        assert!((f.re - 1.2).abs() < 1e-15);
         assert!((d[0] - 9.0 / 25.0).abs() < 1e-15 && (d[1] - 4.0 / 25.0).abs() < 1e-15);
     }
 }
