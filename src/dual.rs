@@ -51,6 +51,10 @@ pub trait Real:
     fn min(self, o: f64) -> Self;
     /// `f64::clamp` with constant bounds (the derivative is 0 outside them and on them).
     fn clamp(self, lo: f64, hi: f64) -> Self;
+    /// The root `x` of `r(x, θ) = 0`, found in `f64` (e.g. by Newton), as a scalar of this
+    /// kind: `residual` = r(x, θ) evaluated with `x` held constant, `slope` = ∂r/∂x at `x`;
+    /// the derivatives by the implicit function theorem, dx = −∂r/∂θ·dθ / (∂r/∂x).
+    fn implicit(x: f64, residual: Self, slope: f64) -> Self;
 }
 
 impl Real for f64 {
@@ -81,6 +85,10 @@ impl Real for f64 {
     #[inline(always)]
     fn clamp(self, lo: f64, hi: f64) -> Self {
         f64::clamp(self, lo, hi)
+    }
+    #[inline(always)]
+    fn implicit(x: f64, _residual: Self, _slope: f64) -> Self {
+        x
     }
 }
 
@@ -124,6 +132,10 @@ impl<const N: usize> Real for Dual<N> {
         } else {
             self
         }
+    }
+    #[inline(always)]
+    fn implicit(x: f64, residual: Self, slope: f64) -> Self {
+        DualVec::new(x, residual.eps * (-1.0 / slope))
     }
 }
 

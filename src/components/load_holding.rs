@@ -14,6 +14,7 @@
 
 use super::counterbalance_valve::CounterbalanceValve;
 use super::ls_valve::LsValveSection;
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct LoadHolding {
@@ -34,8 +35,37 @@ pub struct LoadHolding {
 /// `g·(p − p_m) = k·p_m/√p_lam`; both lie left of the root because the regularised flow is
 /// below `k·√p_m` and below `k·p_m/√p_lam`. Converged to rounding; the result agrees with a bisection
 /// to machine precision (unit test below) at a few percent of its cost.
-fn series_to_tank(section: &LsValveSection, g: f64, area: f64, p: f64) -> f64 {
-    series_to_tank_with_slopes(section, g, area, p).0
+fn series_to_tank<T: Real>(section: &LsValveSection, g: T, area: T, p: T) -> T {
+    if p <= 0.0 || g <= 0.0 || area <= 0.0 {
+        return T::c(0.0);
+    }
+    let o = &section.orifice;
+    let (pm, qo_slope) = series_root(o, g.re(), area.re(), p.re());
+    // g·(p − p_m) = Q_o(p_m): p_m's derivatives by the implicit function theorem
+    let pm_t = T::implicit(pm, g * (p - pm) - o.flow(area, T::c(pm)), -(g.re() + qo_slope));
+    if pm > 0.5 * p.re() { o.flow(area, pm_t) } else { g * (p - pm_t) }
+}
+
+/// The intermediate pressure p_m of [`series_to_tank`] (Newton from below, see there) and the
+/// orifice slope ∂Q_o/∂p_m at it.
+fn series_root(o: &super::orifice::Orifice, g: f64, area: f64, p: f64) -> (f64, f64) {
+    let k = o.discharge_coefficient * area * (2.0 / o.density).sqrt();
+    let s0 = 2.0 * g * p / (k + (k * k + 4.0 * g * g * p).sqrt());
+    let pm_lam = g * p / (g + k / o.laminar_pressure.sqrt());
+    let mut pm = (s0 * s0).max(pm_lam).min(p);
+    let (mut qo, mut qo_slope) = o.flow_and_slope(area, pm);
+    for _ in 0..40 {
+        let step = (g * (p - pm) - qo) / (g + qo_slope);
+        if !(step > 0.0) {
+            break; // at the root to rounding (h ≤ 0 only by rounding from the left)
+        }
+        pm = (pm + step).min(p);
+        (qo, qo_slope) = o.flow_and_slope(area, pm);
+        if step <= 1e-15 * pm {
+            break;
+        }
+    }
+    (pm, qo_slope)
 }
 
 /// [`series_to_tank`] and its partial derivatives `(Q, ∂Q/∂p, ∂Q/∂g, ∂Q/∂area)` (implicit
@@ -74,7 +104,7 @@ pub(crate) fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area:
 impl LoadHolding {
     /// Flows (into cap, into rod) [m³/s] of a section with holding valves at opening `u`
     /// (positive = retract), supply share `share`, chamber pressures.
-    pub fn flows(&self, section: &LsValveSection, u: f64, share: f64, p_cap: f64, p_rod: f64) -> (f64, f64) {
+    pub fn flows<T: Real>(&self, section: &LsValveSection, u: T, share: T, p_cap: T, p_rod: T) -> (T, T) {
         let u = u.clamp(-1.0, 1.0);
         // Meter-in (free flow through the check of the fed line's valve), unchanged; never
         // negative.
@@ -90,7 +120,7 @@ impl LoadHolding {
             (q_in, -q)
         } else {
             // Neutral: pilots vented; the valves only relieve above their crack pressure.
-            (-self.cap.opening(p_cap, 0.0) * p_cap.max(0.0) / self.cap.resistance, -self.rod.opening(p_rod, 0.0) * p_rod.max(0.0) / self.rod.resistance)
+            (-self.cap.opening(p_cap, T::c(0.0)) * p_cap.max(0.0) / self.cap.resistance, -self.rod.opening(p_rod, T::c(0.0)) * p_rod.max(0.0) / self.rod.resistance)
         }
     }
 

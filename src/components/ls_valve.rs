@@ -11,6 +11,7 @@
 
 use super::orifice::Orifice;
 use super::{smooth_unit, smooth_unit_slope};
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct LsValveSection {
@@ -31,7 +32,7 @@ pub struct LsValveSection {
 
 impl LsValveSection {
     /// Flows (into cap, into rod) [m³/s] at opening `u`, supply share `share`, chamber pressures.
-    pub fn flows(&self, u: f64, share: f64, p_cap: f64, p_rod: f64) -> (f64, f64) {
+    pub fn flows<T: Real>(&self, u: T, share: T, p_cap: T, p_rod: T) -> (T, T) {
         let u = u.clamp(-1.0, 1.0);
         let q_in = self.meter_in(u, share, p_cap, p_rod);
         if u > 0.0 {
@@ -41,20 +42,20 @@ impl LsValveSection {
             let q_out = self.orifice.flow(-u * self.meter_out_area_extend, p_rod);
             (q_in, -q_out)
         } else {
-            (0.0, 0.0)
+            (T::c(0.0), T::c(0.0))
         }
     }
     /// Meter-in flow [m³/s] into the fed chamber (rod when `u > 0`, cap when `u < 0`; 0 at
     /// `u = 0`) of [`flows`](Self::flows).
     #[inline]
-    pub fn meter_in(&self, u: f64, share: f64, p_cap: f64, p_rod: f64) -> f64 {
+    pub fn meter_in<T: Real>(&self, u: T, share: T, p_cap: T, p_rod: T) -> T {
         let u = u.clamp(-1.0, 1.0);
         if u > 0.0 {
-            u * self.nominal_flow_retract * share * smooth_unit((self.max_pressure - p_rod) / self.pressure_band, 0.1)
+            u * self.nominal_flow_retract * share * smooth_unit((T::c(self.max_pressure) - p_rod) / self.pressure_band, 0.1)
         } else if u < 0.0 {
-            -u * self.nominal_flow_extend * share * smooth_unit((self.max_pressure - p_cap) / self.pressure_band, 0.1)
+            -u * self.nominal_flow_extend * share * smooth_unit((T::c(self.max_pressure) - p_cap) / self.pressure_band, 0.1)
         } else {
-            0.0
+            T::c(0.0)
         }
     }
     /// Partial derivatives of [`flows`](Self::flows) with respect to the chamber pressures:
@@ -109,7 +110,7 @@ impl LsValveSection {
         }
     }
     /// Meter-in flow demanded at opening `u` (before sharing and pressure fade) [m³/s].
-    pub fn demand(&self, u: f64) -> f64 {
+    pub fn demand<T: Real>(&self, u: T) -> T {
         let u = u.clamp(-1.0, 1.0);
         if u >= 0.0 {
             u * self.nominal_flow_retract

@@ -6,6 +6,8 @@
 //! `√(x / (v·τ))` of the remaining stroke x, i.e. a uniform deceleration that ends at x = 0
 //! after 2τ. The opening is the product of both, in [0, 1].
 
+use crate::dual::Real;
+
 #[derive(Clone, Copy, Debug)]
 pub struct RetractionProfile {
     /// Start/stop time constant τ [s].
@@ -16,12 +18,12 @@ pub struct RetractionProfile {
 
 impl RetractionProfile {
     /// Opening at time `t` for a channel started at `t_start`, with remaining stroke `x` [m].
-    pub fn opening(&self, t: f64, t_start: f64, x: f64) -> f64 {
+    pub fn opening<T: Real>(&self, t: T, t_start: f64, x: T) -> T {
         if !(t >= t_start) {
-            return 0.0;
+            return T::c(0.0);
         }
         let s = ((t - t_start) / self.ramp_time).clamp(0.0, 1.0);
-        let up = s * s * (3.0 - 2.0 * s);
+        let up = s * s * (T::c(3.0) - s * 2.0);
         let brake = self.speed * self.ramp_time;
         let down = (x.max(0.0) / brake).min(1.0).sqrt();
         up * down

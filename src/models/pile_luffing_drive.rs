@@ -25,6 +25,7 @@ use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{LastEval, Rosenbrock23, Tolerances};
+use crate::dual::{self, Real};
 use nalgebra::{SMatrix, SVector};
 
 pub mod vr {
@@ -183,14 +184,14 @@ pub struct DriveInputs {
 }
 
 #[derive(Clone, Copy, Debug, Default)]
-pub struct DriveFlows {
+pub struct DriveFlows<T = f64> {
     /// Valve flow into cap and rod of each pair, relief flows (cap + rod) [m³/s].
-    pub cap: [f64; 2],
-    pub rod: [f64; 2],
-    pub relief_cap: [f64; 2],
-    pub relief_rod: [f64; 2],
-    pub opening: [f64; 2],
-    pub supply: f64,
+    pub cap: [T; 2],
+    pub rod: [T; 2],
+    pub relief_cap: [T; 2],
+    pub relief_rod: [T; 2],
+    pub opening: [T; 2],
+    pub supply: T,
 }
 
 #[derive(Clone, Debug)]
@@ -354,20 +355,21 @@ impl PileDrive {
     }
 
     /// Valve openings at time `t` with stroke positions `x`.
-    pub fn openings(&self, t: f64, inp: &DriveInputs, x: [f64; 2]) -> [f64; 2] {
+    pub fn openings<T: Real>(&self, t: T, inp: &DriveInputs, x: [T; 2]) -> [T; 2] {
         if self.strategy == 0 {
-            return [inp.command[0].clamp(-1.0, 1.0), inp.command[1].clamp(-1.0, 1.0)];
+            return [T::c(inp.command[0].clamp(-1.0, 1.0)), T::c(inp.command[1].clamp(-1.0, 1.0))];
         }
         // Aim the stop half the done tolerance short of the end stop, so the pair comes to rest on
         // oil, not on its mechanical stop.
-        [0, 1].map(|i| if self.done[i] { 0.0 } else { self.profile[i].opening(t, self.t_start[i], x[i] - 0.5 * self.done_tol) })
+        [0, 1].map(|i| if self.done[i] { T::c(0.0) } else { self.profile[i].opening(t, self.t_start[i], x[i] - 0.5 * self.done_tol) })
     }
 
-    pub fn flows(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2]) -> DriveFlows {
+    pub fn flows<T: Real>(&self, t: T, p: &SVector<T, 4>, inp: &DriveInputs, x: [T; 2]) -> DriveFlows<T> {
         let u = self.openings(t, inp, x);
         let demand = self.valve[0].demand(u[0]) + self.valve[1].demand(u[1]);
-        let share = if demand > self.rated_flow { self.rated_flow / demand } else { 1.0 };
-        let mut q = DriveFlows { opening: u, ..Default::default() };
+        let share = if demand > self.rated_flow { T::c(self.rated_flow) / demand } else { T::c(1.0) };
+        let z = T::c(0.0);
+        let mut q = DriveFlows { cap: [z; 2], rod: [z; 2], relief_cap: [z; 2], relief_rod: [z; 2], opening: u, supply: z };
         for i in 0..2 {
             let (qc, qr) = match &self.holding {
                 Some(h) => h.flows(&self.valve[i], u[i], share, p[2 * i], p[2 * i + 1]),
@@ -376,28 +378,45 @@ impl PileDrive {
             q.cap[i] = qc;
             q.rod[i] = qr;
             q.supply += qc.max(0.0) + qr.max(0.0);
-            q.relief_cap[i] = 2.0 * self.relief.flow(p[2 * i], 0.0);
-            q.relief_rod[i] = 2.0 * self.relief.flow(p[2 * i + 1], 0.0);
+            q.relief_cap[i] = self.relief.flow(p[2 * i], z) * 2.0;
+            q.relief_rod[i] = self.relief.flow(p[2 * i + 1], z) * 2.0;
         }
         q
     }
 
     /// Pressure rates; `x` are the planar stroke positions at `t`, `vel` the planar velocities.
-    pub fn rhs(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2]) -> SVector<f64, 4> {
+    pub fn rhs<T: Real>(&self, t: T, p: &SVector<T, 4>, inp: &DriveInputs, x: [T; 2], vel: [T; 2]) -> SVector<T, 4> {
         self.rates(&self.flows(t, p, inp, x), p, x, vel)
     }
 
     /// Pressure rates from the valve flows `q` at pressures `p` ([`rhs`](Self::rhs)).
-    fn rates(&self, q: &DriveFlows, p: &SVector<f64, 4>, x: [f64; 2], vel: [f64; 2]) -> SVector<f64, 4> {
-        let mut dp = SVector::<f64, 4>::zeros();
+    fn rates<T: Real>(&self, q: &DriveFlows<T>, p: &SVector<T, 4>, x: [T; 2], vel: [T; 2]) -> SVector<T, 4> {
+        let mut dp = SVector::<T, 4>::from_element(T::c(0.0));
         for i in 0..2 {
             let c = &self.cyl[i];
-            let xr = self.cos[i] * x[i];
-            let vr_ = self.cos[i] * vel[i];
-            dp[2 * i] = self.oil.pressure_rate(p[2 * i], 2.0 * c.cap_volume(xr), q.cap[i] - q.relief_cap[i], 2.0 * c.cap_area() * vr_);
-            dp[2 * i + 1] = self.oil.pressure_rate(p[2 * i + 1], 2.0 * c.rod_volume(xr), q.rod[i] - q.relief_rod[i], -2.0 * c.annulus_area() * vr_);
+            let xr = x[i] * self.cos[i];
+            let vr_ = vel[i] * self.cos[i];
+            dp[2 * i] = self.oil.pressure_rate(p[2 * i], c.cap_volume(xr) * 2.0, q.cap[i] - q.relief_cap[i], vr_ * (2.0 * c.cap_area()));
+            dp[2 * i + 1] = self.oil.pressure_rate(p[2 * i + 1], c.rod_volume(xr) * 2.0, q.rod[i] - q.relief_rod[i], vr_ * (-2.0 * c.annulus_area()));
         }
         dp
+    }
+
+    /// ∂ṗ/∂p of [`rhs`](Self::rhs) (forward-mode dual numbers through the same equations).
+    pub fn jacobian(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2]) -> SMatrix<f64, 4, 4> {
+        self.jacobian_and_time_rate(t, p, inp, x, vel, [0.0; 2]).0
+    }
+
+    /// [`jacobian`](Self::jacobian) and the time rate ∂ṗ/∂t along the piston motion
+    /// `x' = vel`, `vel' = acc` (the valve opening law, the supply share, the chamber volumes
+    /// and their rates), at fixed pressures: dual numbers with 5 directions (4 pressures, time).
+    #[allow(clippy::too_many_arguments)]
+    pub fn jacobian_and_time_rate(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2], acc: [f64; 2]) -> (SMatrix<f64, 4, 4>, SVector<f64, 4>) {
+        let td = dual::var::<5>(t, 4);
+        let tau = td - t;
+        let xd = [0, 1].map(|i| tau * vel[i] + x[i]);
+        let vd = [0, 1].map(|i| tau * acc[i] + vel[i]);
+        dual::split_time(&self.rhs(td, &dual::seed::<4, 5>(p), inp, xd, vd))
     }
 
     /// Time rates of the valve openings ([`openings`](Self::openings)) when the stroke
@@ -407,65 +426,6 @@ impl PileDrive {
             return [0.0; 2];
         }
         [0, 1].map(|i| if self.done[i] { 0.0 } else { self.profile[i].opening_rate(t, self.t_start[i], x[i] - 0.5 * self.done_tol, vel[i]) })
-    }
-
-    /// Analytic ∂ṗ/∂p of [`rhs`](Self::rhs) (block diagonal: each pair's valves see only its
-    /// own two chambers; the supply share depends on the openings alone). Checked against
-    /// central differences over every valve branch in tests/jacobians.rs.
-    pub fn jacobian(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2]) -> SMatrix<f64, 4, 4> {
-        self.derivatives_at(&self.flows(t, p, inp, x), t, p, x, vel, [0.0; 2]).0
-    }
-
-    /// [`jacobian`](Self::jacobian) and the time rate ∂ṗ/∂t along the piston motion
-    /// `x' = vel`, `vel' = acc` (the valve opening law, the supply share, the chamber volumes
-    /// and their rates), at fixed pressures.
-    #[allow(clippy::too_many_arguments)]
-    pub fn jacobian_and_time_rate(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2], acc: [f64; 2]) -> (SMatrix<f64, 4, 4>, SVector<f64, 4>) {
-        self.derivatives_at(&self.flows(t, p, inp, x), t, p, x, vel, acc)
-    }
-
-    /// [`jacobian_and_time_rate`](Self::jacobian_and_time_rate) from the valve flows `q` at `(t, p)`.
-    fn derivatives_at(&self, q: &DriveFlows, t: f64, p: &SVector<f64, 4>, x: [f64; 2], vel: [f64; 2], acc: [f64; 2]) -> (SMatrix<f64, 4, 4>, SVector<f64, 4>) {
-        let u = q.opening;
-        let du = self.opening_rates(t, x, vel);
-        let demand = self.valve[0].demand(u[0]) + self.valve[1].demand(u[1]);
-        let (share, dshare) = if demand > self.rated_flow {
-            let ddemand = self.valve[0].demand_rate(u[0], du[0]) + self.valve[1].demand_rate(u[1], du[1]);
-            (self.rated_flow / demand, -self.rated_flow / (demand * demand) * ddemand)
-        } else {
-            (1.0, 0.0)
-        };
-        let mut j = SMatrix::<f64, 4, 4>::zeros();
-        let mut ft = SVector::<f64, 4>::zeros();
-        for i in 0..2 {
-            let (ic, ir) = (2 * i, 2 * i + 1);
-            let (pc, pr) = (p[ic], p[ir]);
-            let (dq, (dqc_t, dqr_t)) = match &self.holding {
-                Some(h) => h.flow_derivatives(&self.valve[i], u[i], du[i], share, dshare, pc, pr),
-                None => (self.valve[i].flow_slopes(u[i], share, pc, pr), self.valve[i].flow_rates(u[i], du[i], share, dshare, pc, pr)),
-            };
-            let drelief = |pp: f64| 2.0 * crate::components::smooth_ramp_slope(pp - self.relief.set_pressure, 1e3) / self.relief.resistance;
-            let c = &self.cyl[i];
-            let xr = self.cos[i] * x[i];
-            let vr_ = self.cos[i] * vel[i];
-            let (vc, vrod) = (2.0 * c.cap_volume(xr), 2.0 * c.rod_volume(xr));
-            let (dvc_dt, dvr_dt) = (2.0 * c.cap_area() * vr_, -2.0 * c.annulus_area() * vr_);
-            let (qc_net, qr_net) = (q.cap[i] - q.relief_cap[i], q.rod[i] - q.relief_rod[i]);
-            let (sq_c, sp_c) = self.oil.pressure_rate_slopes(pc, vc, qc_net, dvc_dt);
-            let (sq_r, sp_r) = self.oil.pressure_rate_slopes(pr, vrod, qr_net, dvr_dt);
-            j[(ic, ic)] = sq_c * (dq[0][0] - drelief(pc)) + sp_c;
-            j[(ic, ir)] = sq_c * dq[0][1];
-            j[(ir, ic)] = sq_r * dq[1][0];
-            j[(ir, ir)] = sq_r * (dq[1][1] - drelief(pr)) + sp_r;
-            // ṗ = β/V·(q − V'): d/dt = β/V·(q̇ − V'' − (q − V')·V'/V) with V' = ±2A·c·vel
-            // inside the stroke (the clamped volume is constant outside), V'' = ±2A·c·acc.
-            let inside = xr > 0.0 && xr < c.stroke;
-            let (vc_rate, vr_rate) = if inside { (dvc_dt, dvr_dt) } else { (0.0, 0.0) };
-            let ac = self.cos[i] * acc[i];
-            ft[ic] = sq_c * (dqc_t - 2.0 * c.cap_area() * ac - (qc_net - dvc_dt) * vc_rate / vc);
-            ft[ir] = sq_r * (dqr_t + 2.0 * c.annulus_area() * ac - (qr_net - dvr_dt) * vr_rate / vrod);
-        }
-        (j, ft)
     }
 
     /// Planar pair forces, positive pushing.
@@ -539,10 +499,10 @@ impl Model for PileDrive {
             let (x, vel) = motion(t - time);
             this.rates(&flows_at(t, p, x), p, x, vel)
         };
-        // Analytic ∂ṗ/∂p and ∂ṗ/∂t (valve opening law, piston motion).
+        // ∂ṗ/∂p and ∂ṗ/∂t (valve opening law, supply share, piston motion): dual numbers.
         let mut jac = |_: &mut _, t: f64, p: &SVector<f64, 4>, _: &SVector<f64, 4>, _: f64| {
             let (x, vel) = motion(t - time);
-            this.derivatives_at(&flows_at(t, p, x), t, p, x, vel, dv)
+            this.jacobian_and_time_rate(t, p, &inp, x, vel, dv)
         };
         let r = solver.integrate_with_jacobian(&mut f, &mut jac, time, time + step, &mut p);
         let t_end = match &r {
@@ -611,3 +571,67 @@ impl Model for PileDrive {
         Ok(())
     }
 }
+
+// TEMP-HAND-BEGIN
+impl PileDrive {
+    /// Analytic ∂ṗ/∂p of [`rhs`](Self::rhs) (block diagonal: each pair's valves see only its
+    /// own two chambers; the supply share depends on the openings alone). Checked against
+    /// central differences over every valve branch in tests/jacobians.rs.
+    pub fn jacobian_hand(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2]) -> SMatrix<f64, 4, 4> {
+        self.derivatives_at_hand(&self.flows(t, p, inp, x), t, p, x, vel, [0.0; 2]).0
+    }
+
+    /// [`jacobian`](Self::jacobian) and the time rate ∂ṗ/∂t along the piston motion
+    /// `x' = vel`, `vel' = acc` (the valve opening law, the supply share, the chamber volumes
+    /// and their rates), at fixed pressures.
+    #[allow(clippy::too_many_arguments)]
+    pub fn jacobian_and_time_rate_hand(&self, t: f64, p: &SVector<f64, 4>, inp: &DriveInputs, x: [f64; 2], vel: [f64; 2], acc: [f64; 2]) -> (SMatrix<f64, 4, 4>, SVector<f64, 4>) {
+        self.derivatives_at_hand(&self.flows(t, p, inp, x), t, p, x, vel, acc)
+    }
+
+    /// [`jacobian_and_time_rate`](Self::jacobian_and_time_rate) from the valve flows `q` at `(t, p)`.
+    pub fn derivatives_at_hand(&self, q: &DriveFlows, t: f64, p: &SVector<f64, 4>, x: [f64; 2], vel: [f64; 2], acc: [f64; 2]) -> (SMatrix<f64, 4, 4>, SVector<f64, 4>) {
+        let u = q.opening;
+        let du = self.opening_rates(t, x, vel);
+        let demand = self.valve[0].demand(u[0]) + self.valve[1].demand(u[1]);
+        let (share, dshare) = if demand > self.rated_flow {
+            let ddemand = self.valve[0].demand_rate(u[0], du[0]) + self.valve[1].demand_rate(u[1], du[1]);
+            (self.rated_flow / demand, -self.rated_flow / (demand * demand) * ddemand)
+        } else {
+            (1.0, 0.0)
+        };
+        let mut j = SMatrix::<f64, 4, 4>::zeros();
+        let mut ft = SVector::<f64, 4>::zeros();
+        for i in 0..2 {
+            let (ic, ir) = (2 * i, 2 * i + 1);
+            let (pc, pr) = (p[ic], p[ir]);
+            let (dq, (dqc_t, dqr_t)) = match &self.holding {
+                Some(h) => h.flow_derivatives(&self.valve[i], u[i], du[i], share, dshare, pc, pr),
+                None => (self.valve[i].flow_slopes(u[i], share, pc, pr), self.valve[i].flow_rates(u[i], du[i], share, dshare, pc, pr)),
+            };
+            let drelief = |pp: f64| 2.0 * crate::components::smooth_ramp_slope(pp - self.relief.set_pressure, 1e3) / self.relief.resistance;
+            let c = &self.cyl[i];
+            let xr = self.cos[i] * x[i];
+            let vr_ = self.cos[i] * vel[i];
+            let (vc, vrod) = (2.0 * c.cap_volume(xr), 2.0 * c.rod_volume(xr));
+            let (dvc_dt, dvr_dt) = (2.0 * c.cap_area() * vr_, -2.0 * c.annulus_area() * vr_);
+            let (qc_net, qr_net) = (q.cap[i] - q.relief_cap[i], q.rod[i] - q.relief_rod[i]);
+            let (sq_c, sp_c) = self.oil.pressure_rate_slopes(pc, vc, qc_net, dvc_dt);
+            let (sq_r, sp_r) = self.oil.pressure_rate_slopes(pr, vrod, qr_net, dvr_dt);
+            j[(ic, ic)] = sq_c * (dq[0][0] - drelief(pc)) + sp_c;
+            j[(ic, ir)] = sq_c * dq[0][1];
+            j[(ir, ic)] = sq_r * dq[1][0];
+            j[(ir, ir)] = sq_r * (dq[1][1] - drelief(pr)) + sp_r;
+            // ṗ = β/V·(q − V'): d/dt = β/V·(q̇ − V'' − (q − V')·V'/V) with V' = ±2A·c·vel
+            // inside the stroke (the clamped volume is constant outside), V'' = ±2A·c·acc.
+            let inside = xr > 0.0 && xr < c.stroke;
+            let (vc_rate, vr_rate) = if inside { (dvc_dt, dvr_dt) } else { (0.0, 0.0) };
+            let ac = self.cos[i] * acc[i];
+            ft[ic] = sq_c * (dqc_t - 2.0 * c.cap_area() * ac - (qc_net - dvc_dt) * vc_rate / vc);
+            ft[ir] = sq_r * (dqr_t + 2.0 * c.annulus_area() * ac - (qr_net - dvr_dt) * vr_rate / vrod);
+        }
+        (j, ft)
+    }
+
+}
+// TEMP-HAND-END
