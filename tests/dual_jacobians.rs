@@ -1,7 +1,8 @@
 //! The Jacobians derived by forward-mode dual numbers (src/dual.rs) are exact to rounding:
-//! the seed-003 drive's against its hand-written Jacobian (kept because it pays, see
-//! `AugerDrive::jacobian`), the seed-003 mechanics' against the hand-derived partials of
-//! eq. 6 off the end stops. Finite-difference checks: tests/jacobians.rs.
+//! the seed-003 and seed-001 drives' against their hand-written Jacobians (kept because they
+//! pay, see `AugerDrive::jacobian`, `PileDrive::jacobian`), the seed-003 mechanics' against
+//! the hand-derived partials of eq. 6 off the end stops. Finite-difference checks:
+//! tests/jacobians.rs.
 
 use crane_fmu::fmi::model::Values;
 use crane_fmu::models::auger_drive::{self, AugerDrive, DriveInputs};
@@ -85,4 +86,45 @@ fn mechanics_dual_jacobian_equals_the_hand_derivatives_of_eq6() {
         assert!((j[(1, 0)] - a_th).abs() <= 1e-12 * a_th.abs().max(force * kin.lever_arm / ja_inertia), "θ = {}: {} vs {}", th, j[(1, 0)], a_th);
         assert!((jt[1] - a_t).abs() <= 1e-13 * a_t.abs(), "θ = {}: {} vs {}", th, jt[1], a_t);
     }
+}
+
+#[test]
+fn seed001_drive_dual_jacobian_and_time_rate_equal_the_hand_written_ones_to_rounding() {
+    use crane_fmu::models::pile_luffing_drive::{self as pd, vr, DriveInputs as PdInputs, PileDrive};
+    let mpa = 1e6;
+    let mut seed = 4242u64;
+    let mut worst = 0.0f64;
+    let (mut seen_share, mut seen_rate) = (false, false);
+    for hold in [true, false] {
+        for strategy in 0..4 {
+            let mut v = Values::from_table(pd::VARIABLES);
+            v.bools[vr::HV as usize] = hold;
+            v.ints[vr::STRAT as usize] = strategy;
+            v.reals[vr::QMAX as usize] = if strategy == 3 { 1.0e-3 } else { 1.5e-3 }; // strategy 3: shared supply
+            let mut d = PileDrive::new(&v).unwrap();
+            d.update_schedule(1.0, &PdInputs { velocity: [-0.03; 2], position: [1.0; 2], command: [0.0; 2] });
+            for k in 0..500 {
+                let mut p = SVector::<f64, 4>::zeros();
+                for i in 0..4 {
+                    // cavitation band, relief band at 32 MPa, or 0..31 MPa
+                    let r = lcg(&mut seed);
+                    p[i] = if r < 0.1 { (lcg(&mut seed) - 0.7) * 2e5 } else if r < 0.2 { 32.0 * mpa + (lcg(&mut seed) - 0.5) * 2e3 } else { lcg(&mut seed) * 31.0 * mpa };
+                }
+                let command = [lcg(&mut seed) * 2.0 - 1.0, if k % 3 == 0 { 0.0 } else { lcg(&mut seed) * 2.0 - 1.0 }];
+                let x = [lcg(&mut seed) * 2.0 - 0.01, lcg(&mut seed) * 1.2 - 0.01];
+                let vel = [(lcg(&mut seed) - 0.6) * 0.1, (lcg(&mut seed) - 0.6) * 0.1];
+                let acc = [(lcg(&mut seed) - 0.5) * 0.05, (lcg(&mut seed) - 0.5) * 0.05];
+                let inp = PdInputs { velocity: vel, position: x, command };
+                let t = 1.0 + lcg(&mut seed) * 4.0;
+                let (ja, fa) = d.jacobian_and_time_rate_derived(t, &p, &inp, x, vel, acc);
+                let (jb, fb) = d.jacobian_and_time_rate(t, &p, &inp, x, vel, acc);
+                worst = worst.max(normwise(ja.as_slice(), jb.as_slice())).max(normwise(fa.as_slice(), fb.as_slice()));
+                let u = d.openings(t, &inp, x);
+                seen_share |= d.valve[0].demand(u[0]) + d.valve[1].demand(u[1]) > v.real(vr::QMAX);
+                seen_rate |= strategy != 0 && d.opening_rates(t, x, vel).iter().any(|r| *r != 0.0);
+            }
+        }
+    }
+    assert!(seen_share && seen_rate, "cases must reach the shared supply and the opening ramps: {} {}", seen_share, seen_rate);
+    assert!(worst < 1e-12, "largest normwise relative difference {:e}", worst);
 }
