@@ -1,6 +1,7 @@
 //! The Jacobians derived by forward-mode dual numbers (src/dual.rs) are exact to rounding:
-//! the seed-003 and seed-001 drives' against their hand-written Jacobians (kept because they
-//! pay, see `AugerDrive::jacobian`, `PileDrive::jacobian`), the seed-003 mechanics' against
+//! the seed-003, seed-001 and seed-002 drives' against their hand-written Jacobians (kept
+//! because they pay, see `AugerDrive::jacobian`, `PileDrive::jacobian`,
+//! `SlewingDrive::jacobian`), the seed-003 mechanics' against
 //! the hand-derived partials of eq. 6 off the end stops. Finite-difference checks:
 //! tests/jacobians.rs.
 
@@ -127,4 +128,36 @@ fn seed001_drive_dual_jacobian_and_time_rate_equal_the_hand_written_ones_to_roun
     }
     assert!(seen_share && seen_rate, "cases must reach the shared supply and the opening ramps: {} {}", seen_share, seen_rate);
     assert!(worst < 1e-12, "largest normwise relative difference {:e}", worst);
+}
+
+#[test]
+fn seed002_drive_dual_jacobian_equals_the_hand_written_one_to_rounding() {
+    use crane_fmu::models::slewing_drive::{self as sd, vr, DriveInputs as SdInputs, SlewingDrive};
+    let (bar, x1) = (1e5, 43.62e-3);
+    let mut seed = 77u64;
+    let mut worst = 0.0f64;
+    let mut seen_gate = false;
+    for clamp in [false, true] {
+        for literal in [false, true] {
+            let mut v = Values::from_table(sd::VARIABLES);
+            v.bools[vr::CLAMP as usize] = clamp;
+            v.bools[vr::LITERAL as usize] = literal;
+            let d = SlewingDrive::new(&v).unwrap();
+            for _ in 0..1000 {
+                let mut r = || lcg(&mut seed);
+                // [pA, pB, xs (in and beyond the stops), ẋs, pa, pb, xv, ẋv, xi, z]
+                let s = SVector::<f64, 10>::from([(r() * 340.0 - 20.0) * bar, (r() * 340.0 - 2.0) * bar, (r() * 2.2 - 1.1) * x1, (r() - 0.5) * 0.1, (r() * 101.0 - 1.0) * bar, (r() * 101.0 - 1.0) * bar, (r() - 0.5) * 4e-3, (r() - 0.5) * 0.05, r() * 2.0 - 1.0, r() - 0.5]);
+                let inp = SdInputs { motor_speed: (r() - 0.5) * 300.0, setpoint: (r() - 0.5) * 0.2, external_force: 0.0 };
+                let (a, b) = (d.jacobian_derived(&s, &inp), d.jacobian(&s, &inp));
+                seen_gate |= b[(8, 2)] != 0.0;
+                for row in 0..10 {
+                    let ra: Vec<f64> = (0..10).map(|c| a[(row, c)]).collect();
+                    let rb: Vec<f64> = (0..10).map(|c| b[(row, c)]).collect();
+                    worst = worst.max(normwise(&ra, &rb));
+                }
+            }
+        }
+    }
+    assert!(seen_gate, "some cases must reach the anti-windup gate");
+    assert!(worst < 1e-12, "largest row-normwise relative difference {:e}", worst);
 }

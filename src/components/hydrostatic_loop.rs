@@ -23,6 +23,7 @@
 
 use crate::portable_math::PortableMath;
 use super::{smooth_ramp, smooth_ramp_slope};
+use crate::dual::Real;
 
 /// Absolute zero as gauge pressure [Pa]: the cavitation limit of the lines (two-line form).
 pub const CAVITATION_PRESSURE: f64 = -1e5;
@@ -30,12 +31,12 @@ pub const CAVITATION_PRESSURE: f64 = -1e5;
 /// Factor on a falling line pressure's rate: 1 above 0 Pa gauge, fading smoothly to 0 at
 /// [`CAVITATION_PRESSURE`] (the smoothstep of `Volume::effective_bulk_modulus`).
 #[inline]
-fn cavitation_factor(p: f64, rate: f64) -> f64 {
+fn cavitation_factor<T: Real>(p: T, rate: T) -> T {
     if rate >= 0.0 {
-        return 1.0;
+        return T::c(1.0);
     }
     let s = ((p - CAVITATION_PRESSURE) / 1e5).clamp(0.0, 1.0);
-    s * s * (3.0 - 2.0 * s)
+    s * s * (T::c(3.0) - s * 2.0)
 }
 
 /// ∂/∂p of [`cavitation_factor`] (the switch at zero rate is not differentiated).
@@ -79,22 +80,22 @@ pub struct HydrostaticLoop {
 
 /// Flows [m³/s] of the loop at one state.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct LoopFlows {
-    pub pump: f64,
-    pub motor: f64,
+pub struct LoopFlows<T = f64> {
+    pub pump: T,
+    pub motor: T,
     /// Total relief flow (≥ 0 in the two-line form; signed in the literal form).
-    pub relief: f64,
+    pub relief: T,
     /// Boost flow into the loop (two-line form).
-    pub boost: f64,
-    pub dpa: f64,
-    pub dpb: f64,
+    pub boost: T,
+    pub dpa: T,
+    pub dpb: T,
 }
 
 impl HydrostaticLoop {
     /// Pump flow for regulator stroke `xs` (eq. 29).
     #[inline]
-    pub fn pump_flow(&self, xs: f64) -> f64 {
-        self.pump_speed * self.pump_displacement * xs / self.max_stroke
+    pub fn pump_flow<T: Real>(&self, xs: T) -> T {
+        xs * (self.pump_speed * self.pump_displacement) / self.max_stroke
     }
     /// Motor torque [N·m] (eq. 31).
     #[inline]
@@ -112,18 +113,18 @@ impl HydrostaticLoop {
         }
     }
     /// Flows and pressure rates for line pressures `pa`, `pb`, stroke `xs`, motor speed `n2`.
-    pub fn flows(&self, pa: f64, pb: f64, xs: f64, n2: f64) -> LoopFlows {
+    pub fn flows<T: Real>(&self, pa: T, pb: T, xs: T, n2: f64) -> LoopFlows<T> {
         let q_in = self.pump_flow(xs);
-        let q_m = n2 * self.motor_displacement;
+        let q_m = T::c(n2 * self.motor_displacement);
         let w = 1e3; // smoothing of the relief kink [Pa]
         match self.form {
             LoopForm::TwoLine => {
-                let r_ab = self.relief_coefficient * smooth_ramp(pa - self.relief_pressure, w);
-                let r_ba = self.relief_coefficient * smooth_ramp(pb - self.relief_pressure, w);
+                let r_ab = smooth_ramp(pa - self.relief_pressure, w) * self.relief_coefficient;
+                let r_ba = smooth_ramp(pb - self.relief_pressure, w) * self.relief_coefficient;
                 // shuttle: s = 1 connects B (the lower line) to the boost supply
-                let s = 0.5 + 0.5 * ((pa - pb) / 1e5).libm_tanh();
-                let b_a = self.boost_conductance * (self.low_pressure - pa) * (1.0 - s);
-                let b_b = self.boost_conductance * (self.low_pressure - pb) * s;
+                let s = ((pa - pb) / 1e5).libm_tanh() * 0.5 + 0.5;
+                let b_a = (T::c(self.low_pressure) - pa) * self.boost_conductance * (T::c(1.0) - s);
+                let b_b = (T::c(self.low_pressure) - pb) * self.boost_conductance * s;
                 let dpa = (q_in - q_m - r_ab + r_ba + b_a) / self.capacity;
                 let dpb = (-q_in + q_m + r_ab - r_ba + b_b) / self.capacity;
                 LoopFlows {
@@ -136,8 +137,8 @@ impl HydrostaticLoop {
                 }
             }
             LoopForm::Literal => {
-                let r = self.relief_coefficient * (smooth_ramp(pa - self.relief_pressure, w) - smooth_ramp(-pa - self.relief_pressure, w));
-                LoopFlows { pump: q_in, motor: q_m, relief: r, boost: 0.0, dpa: (q_in - r - q_m) / self.capacity, dpb: 0.0 }
+                let r = (smooth_ramp(pa - self.relief_pressure, w) - smooth_ramp(-pa - self.relief_pressure, w)) * self.relief_coefficient;
+                LoopFlows { pump: q_in, motor: q_m, relief: r, boost: T::c(0.0), dpa: (q_in - r - q_m) / self.capacity, dpb: T::c(0.0) }
             }
         }
     }

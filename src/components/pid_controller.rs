@@ -8,6 +8,8 @@
 //! derivative kick from the command step; the seed's eq. 47 with ẇ = 0 almost everywhere) or the
 //! whole error. Anti-windup: the model passes a gate g ∈ [0, 1] that scales ẋi.
 
+use crate::dual::Real;
+
 #[derive(Clone, Copy, Debug)]
 pub struct PidController {
     pub kp: f64,
@@ -38,9 +40,9 @@ impl PidController {
     }
     /// (fR, ẋi, ż) for integrator state `xi`, filter state `z`, gate `g`.
     #[inline]
-    pub fn evaluate(&self, w: f64, omega: f64, xi: f64, z: f64, gate: f64) -> (f64, f64, f64) {
+    pub fn evaluate<T: Real>(&self, w: f64, omega: f64, xi: T, z: T, gate: T) -> (T, T, T) {
         let xd = self.error(w, omega);
-        let d = (self.derivative_signal(w, omega) - z) / self.filter_time;
-        (self.kp * (xd + xi / self.tp + self.tv * d), xd * gate, d)
+        let d = (T::c(self.derivative_signal(w, omega)) - z) / self.filter_time;
+        ((T::c(xd) + xi / self.tp + d * self.tv) * self.kp, gate * xd, d)
     }
 }

@@ -17,6 +17,7 @@
 use crate::portable_math::PortableMath;
 use super::end_stop::EndStop;
 use super::{smooth_ramp, smooth_ramp_slope};
+use crate::dual::Real;
 use super::hydrostatic_loop::CAVITATION_PRESSURE;
 use super::volume::Volume;
 
@@ -46,16 +47,16 @@ pub struct RegulatorUnit {
 pub type RegulatorState = [f64; 6];
 
 #[derive(Clone, Copy, Debug, Default)]
-pub struct RegulatorFlows {
-    pub q1: f64,
-    pub q2: f64,
-    pub q3: f64,
-    pub q4: f64,
-    pub stop_force: f64,
+pub struct RegulatorFlows<T = f64> {
+    pub q1: T,
+    pub q2: T,
+    pub q3: T,
+    pub q4: T,
+    pub stop_force: T,
 }
 
 #[inline]
-fn signed_sqrt(dp: f64) -> f64 {
+fn signed_sqrt<T: Real>(dp: T) -> T {
     const P_LAM: f64 = 1e4;
     dp / (dp * dp + P_LAM * P_LAM).sqrt().sqrt()
 }
@@ -69,42 +70,42 @@ fn signed_sqrt_slope(dp: f64) -> f64 {
 }
 
 impl RegulatorUnit {
-    pub fn flows(&self, s: &RegulatorState) -> RegulatorFlows {
+    pub fn flows<T: Real>(&self, s: &[T; 6]) -> RegulatorFlows<T> {
         let [xs, vs, pa, pb, xv, _] = *s;
-        let open_p = smooth_ramp(self.lap + xv, 1e-6);
-        let open_n = smooth_ramp(self.lap - xv, 1e-6);
+        let open_p = smooth_ramp(T::c(self.lap) + xv, 1e-6);
+        let open_n = smooth_ramp(T::c(self.lap) - xv, 1e-6);
         let bv = self.flow_coefficient;
         let ps = self.supply_pressure;
         let stop_force = match self.stop {
             Some((lim, es)) => es.force(xs - lim, vs) - es.force(-xs - lim, -vs),
-            None => 0.0,
+            None => T::c(0.0),
         };
         RegulatorFlows {
-            q1: bv * open_p * signed_sqrt(ps - pa),
-            q2: bv * open_n * signed_sqrt(pa),
-            q3: bv * open_p * signed_sqrt(pb),
-            q4: bv * open_n * signed_sqrt(ps - pb),
+            q1: open_p * bv * signed_sqrt(T::c(ps) - pa),
+            q2: open_n * bv * signed_sqrt(pa),
+            q3: open_p * bv * signed_sqrt(pb),
+            q4: open_n * bv * signed_sqrt(T::c(ps) - pb),
             stop_force,
         }
     }
 
     /// State derivative under the regulating force `f_r` [N].
-    pub fn rates(&self, s: &RegulatorState, f_r: f64) -> RegulatorState {
+    pub fn rates<T: Real>(&self, s: &[T; 6], f_r: T) -> [T; 6] {
         let [xs, vs, pa, pb, xv, vv] = *s;
         let q = self.flows(s);
         let a = self.piston_area;
-        let va = self.chamber_volume + a * xs;
-        let vb = self.chamber_volume - a * xs;
-        let spring = self.spring_stiffness * xs + self.spring_preload * (xs / 1e-4).libm_tanh();
+        let va = T::c(self.chamber_volume) + xs * a;
+        let vb = T::c(self.chamber_volume) - xs * a;
+        let spring = xs * self.spring_stiffness + (xs / 1e-4).libm_tanh() * self.spring_preload;
         let oil = Volume { bulk_modulus: self.bulk_modulus, cavitation_pressure: CAVITATION_PRESSURE };
         [
             vs,
-            ((pa - pb) * a - self.piston_damping * vs - spring - q.stop_force) / self.piston_mass,
+            ((pa - pb) * a - vs * self.piston_damping - spring - q.stop_force) / self.piston_mass,
             // chamber continuity with the cavitation limit of an oil volume (absolute zero)
-            oil.pressure_rate(pa, va, q.q1 - q.q2, a * vs),
-            oil.pressure_rate(pb, vb, q.q4 - q.q3, -a * vs),
+            oil.pressure_rate(pa, va, q.q1 - q.q2, vs * a),
+            oil.pressure_rate(pb, vb, q.q4 - q.q3, vs * -a),
             vv,
-            (f_r - self.spool_damping * vv - self.spool_stiffness * xv) / self.spool_mass,
+            (f_r - vv * self.spool_damping - xv * self.spool_stiffness) / self.spool_mass,
         ]
     }
 

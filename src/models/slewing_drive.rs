@@ -22,6 +22,7 @@ use crate::components::regulator_unit::{RegulatorFlows, RegulatorUnit};
 use crate::fmi::model::{Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::fmi::vars::Var;
 use crate::solver::{Rosenbrock23, Tolerances};
+use crate::dual::{self, Real};
 use nalgebra::{SMatrix, SVector};
 
 pub mod vr {
@@ -183,12 +184,12 @@ pub struct DriveInputs {
 
 /// Everything the equations give at one state.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct DriveEval {
-    pub loop_flows: LoopFlows,
-    pub reg: RegulatorFlows,
-    pub force: f64,
+pub struct DriveEval<T = f64> {
+    pub loop_flows: LoopFlows<T>,
+    pub reg: RegulatorFlows<T>,
+    pub force: T,
     pub error: f64,
-    pub gate: f64,
+    pub gate: T,
 }
 
 #[derive(Clone, Debug)]
@@ -317,30 +318,37 @@ impl SlewingDrive {
     }
 
     /// Equations at state `s`.
-    pub fn evaluate(&self, s: &SVector<f64, 10>, inp: &DriveInputs) -> (SVector<f64, 10>, DriveEval) {
+    pub fn evaluate<T: Real>(&self, s: &SVector<T, 10>, inp: &DriveInputs) -> (SVector<T, 10>, DriveEval<T>) {
         let omega = inp.motor_speed / self.gear;
         let rs = [s[2], s[3], s[4], s[5], s[6], s[7]];
         let error = self.pid.error(inp.setpoint, omega);
         // anti-windup gate: stop integrating while the pump sits on its stop and the error
         // pushes it further
-        let gate = if self.clamp && self.anti_windup && error * s[2] > 0.0 {
+        let gate = if self.clamp && self.anti_windup && s[2] * error > 0.0 {
             let x1 = self.hyd.max_stroke;
             let r = (s[2].abs() - 0.99 * x1) / (0.005 * x1);
-            0.5 - 0.5 * r.libm_tanh()
+            T::c(0.5) - r.libm_tanh() * 0.5
         } else {
-            1.0
+            T::c(1.0)
         };
         let (f_pid, xi_dot, z_dot) = self.pid.evaluate(inp.setpoint, omega, s[8], s[9], gate);
-        let force = if self.enabled { f_pid } else { inp.external_force };
+        let force = if self.enabled { f_pid } else { T::c(inp.external_force) };
         let rr = self.reg.rates(&rs, force);
         let lf = self.hyd.flows(s[0], s[1], s[2], inp.motor_speed);
-        let ds = SVector::<f64, 10>::from([lf.dpa, lf.dpb, rr[0], rr[1], rr[2], rr[3], rr[4], rr[5], xi_dot, z_dot]);
+        let ds = SVector::<T, 10>::from([lf.dpa, lf.dpb, rr[0], rr[1], rr[2], rr[3], rr[4], rr[5], xi_dot, z_dot]);
         (ds, DriveEval { loop_flows: lf, reg: self.reg.flows(&rs), force, error, gate })
     }
 
     /// Analytic Jacobian ∂f/∂s of [`evaluate`](Self::evaluate) at state `s` (inputs held, so
     /// f has no explicit time dependence). Replaces the 11 extra evaluations per integrator
     /// step of the forward-difference Jacobian.
+    ///
+    /// Kept by hand because it pays (issue 19): the dual-number Jacobian
+    /// [`jacobian_derived`](Self::jacobian_derived) agrees with it to 6e-16 (row-normwise over
+    /// 20,000 sampled states, both loop forms, clamp on and off; tests/dual_jacobians.rs
+    /// asserts 1e-12) but costs 4.4× its time per call (2722 vs 615 ns) and made the FMU's
+    /// doStep at least 1.5× as expensive (`bench --quick`: 64–167 vs 41–44 × PassThrough;
+    /// the limit is 1.3×).
     pub fn jacobian(&self, s: &SVector<f64, 10>, inp: &DriveInputs) -> SMatrix<f64, 10, 10> {
         let mut j = SMatrix::<f64, 10, 10>::zeros();
         let omega = inp.motor_speed / self.gear;
@@ -373,6 +381,12 @@ impl SlewingDrive {
         }
         j[(9, 9)] = -1.0 / self.pid.filter_time;
         j
+    }
+
+    /// [`jacobian`](Self::jacobian) by forward-mode dual numbers through the same equations as
+    /// [`evaluate`](Self::evaluate) (10 directions): the exact check of the hand-written one.
+    pub fn jacobian_derived(&self, s: &SVector<f64, 10>, inp: &DriveInputs) -> SMatrix<f64, 10, 10> {
+        dual::derivatives(&self.evaluate(&dual::seed::<10, 10>(s), inp).0)
     }
 
     fn write_outputs(&self, v: &mut Values, inp: &DriveInputs) {
