@@ -43,6 +43,7 @@ fn series_to_tank<T: Real>(section: &LsValveSection, g: T, area: T, p: T) -> T {
     let (pm, qo_slope) = series_root(o, g.re(), area.re(), p.re());
     // g·(p − p_m) = Q_o(p_m): p_m's derivatives by the implicit function theorem
     let pm_t = T::implicit(pm, g * (p - pm) - o.flow(area, T::c(pm)), -(g.re() + qo_slope));
+    // Q from the better-conditioned side (g·(p − p_m) cancels when p_m ≈ p)
     if pm > 0.5 * p.re() { o.flow(area, pm_t) } else { g * (p - pm_t) }
 }
 
@@ -50,6 +51,9 @@ fn series_to_tank<T: Real>(section: &LsValveSection, g: T, area: T, p: T) -> T {
 /// orifice slope ∂Q_o/∂p_m at it.
 fn series_root(o: &super::orifice::Orifice, g: f64, area: f64, p: f64) -> (f64, f64) {
     let k = o.discharge_coefficient * area * (2.0 / o.density).sqrt();
+    // Start: the larger of two roots left of the root. Turbulent law g s² + k s − g p = 0,
+    // s = √p_m (rationalised, no cancellation); laminar bound Q_o ≤ k p_m/√p_lam (the
+    // regularised flow is below both), g (p − p_m) = k p_m/√p_lam.
     let s0 = 2.0 * g * p / (k + (k * k + 4.0 * g * g * p).sqrt());
     let pm_lam = g * p / (g + k / o.laminar_pressure.sqrt());
     let mut pm = (s0 * s0).max(pm_lam).min(p);
@@ -76,25 +80,8 @@ pub(crate) fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area:
         return (0.0, 0.0, 0.0, 0.0);
     }
     let o = &section.orifice;
-    let k = o.discharge_coefficient * area * (2.0 / o.density).sqrt();
-    // Start: the larger of two roots left of the root. Turbulent law g s² + k s − g p = 0,
-    // s = √p_m (rationalised, no cancellation); laminar bound Q_o ≤ k p_m/√p_lam (the
-    // regularised flow is below both), g (p − p_m) = k p_m/√p_lam.
-    let s0 = 2.0 * g * p / (k + (k * k + 4.0 * g * g * p).sqrt());
-    let pm_lam = g * p / (g + k / o.laminar_pressure.sqrt());
-    let mut pm = (s0 * s0).max(pm_lam).min(p);
-    let (mut qo, mut qo_slope) = o.flow_and_slope(area, pm);
-    for _ in 0..40 {
-        let step = (g * (p - pm) - qo) / (g + qo_slope);
-        if !(step > 0.0) {
-            break; // at the root to rounding (h ≤ 0 only by rounding from the left)
-        }
-        pm = (pm + step).min(p);
-        (qo, qo_slope) = o.flow_and_slope(area, pm);
-        if step <= 1e-15 * pm {
-            break;
-        }
-    }
+    let (pm, qo_slope) = series_root(o, g, area, p);
+    let qo = o.flow(area, pm);
     let d = g + qo_slope;
     // Q from the better-conditioned side (g·(p − p_m) cancels when p_m ≈ p)
     let q = if pm > 0.5 * p { qo } else { g * (p - pm) };
