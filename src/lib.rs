@@ -12,6 +12,7 @@ pub mod reference;
 pub mod solver;
 pub mod ssp;
 pub mod portable_math;
+pub mod dual;
 
 // fmi2Instantiate over the FMUs of this library (the generic FMI layer names no model).
 export_models!(models::ALL);

@@ -762,3 +762,51 @@ mod elastic_rope {
         assert_eq!(s.tension(9.9, 0.0), 0.0);
     }
 }
+
+/// `src/dual.rs`
+mod dual {
+    use crane_fmu::portable_math::PortableMath;
+    use nalgebra::{Const, U1};
+    use crane_fmu::dual::*;
+
+    /// The chain rules against central differences of the same `libm` functions.
+    #[test]
+    fn elementary_derivatives_match_central_differences() {
+        let fd = |f: &dyn Fn(f64) -> f64, x: f64| {
+            let h = 1e-6 * x.abs().max(1.0);
+            (f(x + h) - f(x - h)) / (2.0 * h)
+        };
+        for &x in &[0.3, 0.7, 1.3, 2.1] {
+            let d = var::<1>(x, 0);
+            let cases: [(Dual<1>, &dyn Fn(f64) -> f64); 10] = [
+                (d.libm_sin(), &|x: f64| x.libm_sin()),
+                (d.libm_cos(), &|x: f64| x.libm_cos()),
+                (d.libm_tanh(), &|x: f64| x.libm_tanh()),
+                (d.libm_exp(), &|x: f64| x.libm_exp()),
+                (d.libm_ln(), &|x: f64| x.libm_ln()),
+                (d.libm_powf(Dual::c(1.7)), &|x: f64| x.libm_powf(1.7)),
+                (d.libm_atan2(Dual::c(0.4)), &|x: f64| x.libm_atan2(0.4)),
+                (Dual::c(0.4).libm_atan2(d), &|x: f64| 0.4f64.libm_atan2(x)),
+                (Real::sqrt(d), &|x: f64| x.sqrt()),
+                (d.libm_hypot(Dual::c(0.9)), &|x: f64| x.libm_hypot(0.9)),
+            ];
+            for (k, (v, f)) in cases.iter().enumerate() {
+                assert_eq!(v.re, f(x), "value of case {}", k);
+                let dv = v.eps.unwrap_generic(Const::<1>, U1)[0];
+                assert!((dv - fd(*f, x)).abs() < 1e-8 * dv.abs().max(1.0), "case {} at {}: {} vs {}", k, x, dv, fd(*f, x));
+            }
+        }
+    }
+
+    /// x·y/(x + y) by hand: ∂/∂x = y²/(x + y)², ∂/∂y = x²/(x + y)².
+    #[test]
+    fn arithmetic_gives_the_hand_derivatives() {
+        let (x, y) = (var::<2>(2.0, 0), var::<2>(3.0, 1));
+        let f = x * y / (x + y);
+        let d = f.eps.unwrap_generic(Const::<2>, U1);
+        // (num-dual divides by multiplying with the reciprocal: the value may differ from the
+        // f64 quotient in the last bit; only the derivatives of the dual pass are used)
+        assert!((f.re - 1.2).abs() < 1e-15);
+        assert!((d[0] - 9.0 / 25.0).abs() < 1e-15 && (d[1] - 4.0 / 25.0).abs() < 1e-15);
+    }
+}

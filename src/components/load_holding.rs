@@ -14,6 +14,7 @@
 
 use super::counterbalance_valve::CounterbalanceValve;
 use super::ls_valve::LsValveSection;
+use crate::dual::Real;
 
 #[derive(Clone, Copy, Debug)]
 pub struct LoadHolding {
@@ -34,18 +35,21 @@ pub struct LoadHolding {
 /// `g·(p − p_m) = k·p_m/√p_lam`; both lie left of the root because the regularised flow is
 /// below `k·√p_m` and below `k·p_m/√p_lam`. Converged to rounding; the result agrees with a bisection
 /// to machine precision (unit test below) at a few percent of its cost.
-pub fn series_to_tank(section: &LsValveSection, g: f64, area: f64, p: f64) -> f64 {
-    series_to_tank_with_slopes(section, g, area, p).0
-}
-
-/// [`series_to_tank`] and its partial derivatives `(Q, ∂Q/∂p, ∂Q/∂g, ∂Q/∂area)` (implicit
-/// function theorem on `h(p_m; p, g, area) = 0`: with `D = g + ∂Q_o/∂p_m`,
-/// `∂Q/∂p = g·Q_o'/D`, `∂Q/∂g = (p − p_m)·Q_o'/D`, `∂Q/∂area = g·(Q_o/area)/D`).
-pub fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area: f64, p: f64) -> (f64, f64, f64, f64) {
+pub fn series_to_tank<T: Real>(section: &LsValveSection, g: T, area: T, p: T) -> T {
     if p <= 0.0 || g <= 0.0 || area <= 0.0 {
-        return (0.0, 0.0, 0.0, 0.0);
+        return T::c(0.0);
     }
     let o = &section.orifice;
+    let (pm, qo_slope) = series_root(o, g.re(), area.re(), p.re());
+    // g·(p − p_m) = Q_o(p_m): p_m's derivatives by the implicit function theorem
+    let pm_t = T::implicit(pm, g * (p - pm) - o.flow(area, T::c(pm)), -(g.re() + qo_slope));
+    // Q from the better-conditioned side (g·(p − p_m) cancels when p_m ≈ p)
+    if pm > 0.5 * p.re() { o.flow(area, pm_t) } else { g * (p - pm_t) }
+}
+
+/// The intermediate pressure p_m of [`series_to_tank`] (Newton from below, see there) and the
+/// orifice slope ∂Q_o/∂p_m at it.
+fn series_root(o: &super::orifice::Orifice, g: f64, area: f64, p: f64) -> (f64, f64) {
     let k = o.discharge_coefficient * area * (2.0 / o.density).sqrt();
     // Start: the larger of two roots left of the root. Turbulent law g s² + k s − g p = 0,
     // s = √p_m (rationalised, no cancellation); laminar bound Q_o ≤ k p_m/√p_lam (the
@@ -65,6 +69,19 @@ pub fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area: f64, p
             break;
         }
     }
+    (pm, qo_slope)
+}
+
+/// [`series_to_tank`] and its partial derivatives `(Q, ∂Q/∂p, ∂Q/∂g, ∂Q/∂area)` (implicit
+/// function theorem on `h(p_m; p, g, area) = 0`: with `D = g + ∂Q_o/∂p_m`,
+/// `∂Q/∂p = g·Q_o'/D`, `∂Q/∂g = (p − p_m)·Q_o'/D`, `∂Q/∂area = g·(Q_o/area)/D`).
+pub fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area: f64, p: f64) -> (f64, f64, f64, f64) {
+    if p <= 0.0 || g <= 0.0 || area <= 0.0 {
+        return (0.0, 0.0, 0.0, 0.0);
+    }
+    let o = &section.orifice;
+    let (pm, qo_slope) = series_root(o, g, area, p);
+    let qo = o.flow(area, pm);
     let d = g + qo_slope;
     // Q from the better-conditioned side (g·(p − p_m) cancels when p_m ≈ p)
     let q = if pm > 0.5 * p { qo } else { g * (p - pm) };
@@ -74,7 +91,7 @@ pub fn series_to_tank_with_slopes(section: &LsValveSection, g: f64, area: f64, p
 impl LoadHolding {
     /// Flows (into cap, into rod) [m³/s] of a section with holding valves at opening `u`
     /// (positive = retract), supply share `share`, chamber pressures.
-    pub fn flows(&self, section: &LsValveSection, u: f64, share: f64, p_cap: f64, p_rod: f64) -> (f64, f64) {
+    pub fn flows<T: Real>(&self, section: &LsValveSection, u: T, share: T, p_cap: T, p_rod: T) -> (T, T) {
         let u = u.clamp(-1.0, 1.0);
         // Meter-in (free flow through the check of the fed line's valve), unchanged; never
         // negative.
@@ -90,7 +107,7 @@ impl LoadHolding {
             (q_in, -q)
         } else {
             // Neutral: pilots vented; the valves only relieve above their crack pressure.
-            (-self.cap.opening(p_cap, 0.0) * p_cap.max(0.0) / self.cap.resistance, -self.rod.opening(p_rod, 0.0) * p_rod.max(0.0) / self.rod.resistance)
+            (-self.cap.opening(p_cap, T::c(0.0)) * p_cap.max(0.0) / self.cap.resistance, -self.rod.opening(p_rod, T::c(0.0)) * p_rod.max(0.0) / self.rod.resistance)
         }
     }
 

@@ -21,7 +21,7 @@ use crate::models::tlm_port;
 use crate::components::volume::Volume;
 use crate::fmi::model::{Capabilities, Experiment, Model, ModelInfo, StepOutcome, Values};
 use crate::solver::{Rosenbrock23, Tolerances};
-use crate::components::{smooth_ramp_slope, smooth_unit_slope};
+use crate::dual::{self, Real};
 use nalgebra::{SMatrix, SVector};
 
 const P: &[u32] = &[vr::VELOCITY, vr::WAVE_IN];
@@ -114,34 +114,35 @@ pub struct DriveInputs {
 
 /// All flows [m³/s] at one state.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct DriveFlows {
-    pub pump: f64,
-    pub leakage: f64,
-    pub relief: f64,
-    pub inlet: f64,
-    pub check: f64,
-    pub counterbalance: f64,
-    pub outlet: f64,
-    pub filter: f64,
+pub struct DriveFlows<T = f64> {
+    pub pump: T,
+    pub leakage: T,
+    pub relief: T,
+    pub inlet: T,
+    pub check: T,
+    pub counterbalance: T,
+    pub outlet: T,
+    pub filter: T,
     /// DCV P→B and A→T (negative command).
-    pub p_to_b: f64,
-    pub a_to_t: f64,
-    pub opening: f64,
+    pub p_to_b: T,
+    pub a_to_t: T,
+    pub opening: T,
 }
 
-/// Partial derivatives of the pressure rates ([`AugerDrive::jacobian`]).
+/// What one communication step holds fixed: the inputs at its start, their rates from the
+/// master, and the piston velocity at the start (TLM mode).
 #[derive(Clone, Copy, Debug)]
-pub struct DriveJacobian {
-    /// ∂ṗ/∂p
-    pub dp: SMatrix<f64, 6, 6>,
-    /// ∂ṗ/∂(piston velocity)
-    pub dv: SVector<f64, 6>,
-    /// ∂ṗ/∂(piston position)
-    pub dx: SVector<f64, 6>,
-    /// ∂ṗ/∂t at fixed pressures, velocity and position: the directional valve's opening and
-    /// closing ramps (zero outside them).
-    pub dt: SVector<f64, 6>,
+struct StepInputs {
+    time: f64,
+    inp: DriveInputs,
+    dv: f64,
+    wave: f64,
+    dwave: f64,
+    v_start: f64,
 }
+
+mod jacobian;
+pub use jacobian::DriveJacobian;
 
 #[derive(Clone, Debug)]
 pub struct AugerDrive {
@@ -232,7 +233,7 @@ impl AugerDrive {
     }
     /// Gauge pressures of the oil states `psi`.
     #[inline]
-    pub fn pressures_of(&self, psi: &SVector<f64, 6>) -> SVector<f64, 6> {
+    pub fn pressures_of<T: Real>(&self, psi: &SVector<T, 6>) -> SVector<T, 6> {
         psi.map(|x| self.oil.pressure(x))
     }
     /// dp/dψ of each volume (1 liquid, 0 cavitating).
@@ -245,31 +246,18 @@ impl AugerDrive {
         self.p.map(|x| self.oil.cavity_volume(x))
     }
 
-    /// Closing factor of the directional valve at time `t` (1 open .. 0 closed).
-    fn close_factor(&self, t: f64) -> f64 {
-        let open = if self.open_time > 0.0 { ((t - self.start_time) / self.open_time).clamp(0.0, 1.0) } else { 1.0 };
+    /// Closing factor of the directional valve at time `t` (1 open .. 0 closed). Its time
+    /// rate is one-sided at the ramp ends like a forward difference (the ramps run over
+    /// 0 <= s < 1).
+    fn close_factor<T: Real>(&self, t: T) -> T {
+        // s.clamp(0, 1), with the ramp's slope at s = 0
+        let ramp = |s: T| if s < 0.0 { T::c(0.0) } else if s >= 1.0 { T::c(1.0) } else { s };
+        let open = if self.open_time > 0.0 { ramp((t - self.start_time) / self.open_time) } else { T::c(1.0) };
         if self.close_start.is_nan() {
             open
         } else {
-            open * (1.0 - ((t - self.close_start) / self.close_time).clamp(0.0, 1.0))
+            open * (T::c(1.0) - ramp((t - self.close_start) / self.close_time))
         }
-    }
-
-    /// d/dt of [`close_factor`](Self::close_factor) (one-sided at the ramp ends, like a
-    /// forward difference).
-    fn close_factor_rate(&self, t: f64) -> f64 {
-        let (open, open_rate) = if self.open_time > 0.0 {
-            let s = (t - self.start_time) / self.open_time;
-            if (0.0..1.0).contains(&s) { (s, 1.0 / self.open_time) } else { (s.clamp(0.0, 1.0), 0.0) }
-        } else {
-            (1.0, 0.0)
-        };
-        if self.close_start.is_nan() {
-            return open_rate;
-        }
-        let s = (t - self.close_start) / self.close_time;
-        let (close, close_rate) = if (0.0..1.0).contains(&s) { (1.0 - s, -1.0 / self.close_time) } else { (1.0 - s.clamp(0.0, 1.0), 0.0) };
-        open_rate * close + open * close_rate
     }
 
     /// Latch the valve closure when the boom reaches the target angle (checked at
@@ -286,15 +274,15 @@ impl AugerDrive {
     }
 
     /// Flows at time `t`, oil states `psi` (seed 003, eq. 16–22).
-    pub fn flows(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs) -> DriveFlows {
+    pub fn flows<T: Real>(&self, t: T, psi: &SVector<T, 6>, inp: &DriveInputs) -> DriveFlows<T> {
         let p = &self.pressures_of(psi);
         let u = inp.command.clamp(-1.0, 1.0);
-        let opening = if u > 0.0 { u * self.close_factor(t) } else { u };
+        let opening = if u > 0.0 { self.close_factor(t) * u } else { T::c(u) };
         let dcv = self.valve.flows(opening, p[0], p[1], p[4], p[5]);
         DriveFlows {
-            pump: self.pump.ideal_flow(),
+            pump: T::c(self.pump.ideal_flow()),
             leakage: self.pump.leakage(p[0]),
-            relief: self.unloading.flow(p[0], 0.0),
+            relief: self.unloading.flow(p[0], T::c(0.0)),
             inlet: dcv.p_to_a,
             check: self.check.flow(p[1], p[2]),
             counterbalance: self.cbv.flow(p[3], p[4], p[1]),
@@ -308,140 +296,61 @@ impl AugerDrive {
 
     /// Oil-state rates at time `t`; `x` is the piston position at `t`.
     pub fn rhs(&self, t: f64, p: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> SVector<f64, 6> {
-        self.rates(&self.flows(t, p, inp), p, inp.velocity, x)
+        self.rhs_with(t, p, inp.velocity, x, inp)
+    }
+
+    /// [`rhs`](Self::rhs) in any scalar, piston velocity `v` and position `x` (the command
+    /// from `inp`): with dual numbers it gives the Jacobian ([`jacobian`](Self::jacobian)).
+    #[inline]
+    pub fn rhs_with<T: Real>(&self, t: T, p: &SVector<T, 6>, v: T, x: T, inp: &DriveInputs) -> SVector<T, 6> {
+        self.rates(&self.flows(t, p, inp), p, v, x)
     }
 
     /// Oil-state rates from the flows `q` at oil states `p`, piston velocity `v` and position `x`.
     #[inline]
-    fn rates(&self, q: &DriveFlows, p: &SVector<f64, 6>, v: f64, x: f64) -> SVector<f64, 6> {
-        let [v1, v2, v5, v6] = self.pipe_volumes;
+    fn rates<T: Real>(&self, q: &DriveFlows<T>, p: &SVector<T, 6>, v: T, x: T) -> SVector<T, 6> {
+        let [v1, v2, v5, v6] = self.pipe_volumes.map(T::c);
         let a_cap = self.cyl.cap_area();
         let a_ann = self.cyl.annulus_area();
-        SVector::<f64, 6>::from([
-            self.oil.state_rate(p[0], v1, q.pump - q.leakage - q.relief - q.inlet - q.p_to_b, 0.0), // eq. 16
-            self.oil.state_rate(p[1], v2, q.inlet - q.check - q.a_to_t, 0.0),                       // eq. 17
-            self.oil.state_rate(p[2], self.cyl.cap_volume(x), q.check, a_cap * v),                   // eq. 18
-            self.oil.state_rate(p[3], self.cyl.rod_volume(x), -q.counterbalance, -a_ann * v),        // eq. 20
-            self.oil.state_rate(p[4], v5, q.counterbalance - q.outlet + q.p_to_b, 0.0),              // eq. 21
-            self.oil.state_rate(p[5], v6, q.outlet + q.a_to_t - q.filter, 0.0),                      // eq. 22
+        let zero = T::c(0.0);
+        SVector::<T, 6>::from([
+            self.oil.state_rate(p[0], v1, q.pump - q.leakage - q.relief - q.inlet - q.p_to_b, zero), // eq. 16
+            self.oil.state_rate(p[1], v2, q.inlet - q.check - q.a_to_t, zero),                       // eq. 17
+            self.oil.state_rate(p[2], self.cyl.cap_volume(x), q.check, v * a_cap),                   // eq. 18
+            self.oil.state_rate(p[3], self.cyl.rod_volume(x), -q.counterbalance, v * -a_ann),        // eq. 20
+            self.oil.state_rate(p[4], v5, q.counterbalance - q.outlet + q.p_to_b, zero),             // eq. 21
+            self.oil.state_rate(p[5], v6, q.outlet + q.a_to_t - q.filter, zero),                     // eq. 22
         ])
     }
 
-    /// Analytic partial derivatives of [`rhs`](Self::rhs) with respect to the oil states at
-    /// time `t` (eq. 16–22 differentiated flow by flow; no finite differences).
-    pub fn jacobian(&self, t: f64, psi: &SVector<f64, 6>, inp: &DriveInputs, x: f64) -> DriveJacobian {
-        let q = self.flows(t, psi, inp);
-        let p = &self.pressures_of(psi);
-        let sp = self.pressure_slopes(psi);
-        let o = q.opening;
-        let (up, un) = (o.max(0.0), (-o).max(0.0));
-        let orf = &self.valve.orifice;
-        let g_in = orf.flow_slope(self.valve.inlet_area * up, p[0] - p[1]);
-        let g_out = orf.flow_slope(self.valve.outlet_area * up, p[4] - p[5]);
-        let g_pb = orf.flow_slope(self.valve.inlet_area * un, p[0] - p[4]);
-        let g_at = orf.flow_slope(self.valve.outlet_area * un, p[1] - p[5]);
-        let g_leak = 1.0 / self.pump.leakage_resistance;
-        let g_rel = smooth_ramp_slope(p[0] - self.unloading.set_pressure, 1e3) / self.unloading.resistance;
-        let g_cv = smooth_ramp_slope(p[1] - p[2] - self.check.cracking_pressure, 1e3) / self.check.resistance;
-        // counterbalance valve: x(p4 + a·p2)·(p4 − p5)/R − check(p5 → p4)
-        let cbv = &self.cbv;
-        let z = (p[3] + cbv.pilot_ratio * p[1] - cbv.crack_pressure) / cbv.opening_band;
-        let xo = cbv.opening(p[3], p[1]);
-        let dxo = smooth_unit_slope(z, 0.02) / cbv.opening_band;
-        let g_cbck = smooth_ramp_slope(p[4] - p[3] - cbv.check.cracking_pressure, 1e3) / cbv.check.resistance;
-        let d_cbv_p4 = dxo * (p[3] - p[4]) / cbv.resistance + xo / cbv.resistance + g_cbck;
-        let d_cbv_p5 = -xo / cbv.resistance - g_cbck;
-        let d_cbv_p2 = cbv.pilot_ratio * dxo * (p[3] - p[4]) / cbv.resistance;
-        let g_fil = 1.0 / self.filter_resistance;
-        // ∂(net flow into volume i)/∂p_j
-        let mut gq = SMatrix::<f64, 6, 6>::zeros();
-        gq[(0, 0)] = -g_leak - g_rel - g_in - g_pb;
-        gq[(0, 1)] = g_in;
-        gq[(0, 4)] = g_pb;
-        gq[(1, 0)] = g_in;
-        gq[(1, 1)] = -g_in - g_cv - g_at;
-        gq[(1, 2)] = g_cv;
-        gq[(1, 5)] = g_at;
-        gq[(2, 1)] = g_cv;
-        gq[(2, 2)] = -g_cv;
-        gq[(3, 1)] = -d_cbv_p2;
-        gq[(3, 3)] = -d_cbv_p4;
-        gq[(3, 4)] = -d_cbv_p5;
-        gq[(4, 0)] = g_pb;
-        gq[(4, 1)] = d_cbv_p2;
-        gq[(4, 3)] = d_cbv_p4;
-        gq[(4, 4)] = d_cbv_p5 - g_out - g_pb;
-        gq[(4, 5)] = g_out;
-        gq[(5, 1)] = g_at;
-        gq[(5, 4)] = g_out;
-        gq[(5, 5)] = -g_out - g_at - g_fil;
-        let v = inp.velocity;
-        let [v1, v2, v5, v6] = self.pipe_volumes;
-        let a_cap = self.cyl.cap_area();
-        let a_ann = self.cyl.annulus_area();
-        let (vcap, vrod) = (self.cyl.cap_volume(x), self.cyl.rod_volume(x));
-        let vols = [v1, v2, vcap, vrod, v5, v6];
-        let net = [
-            q.pump - q.leakage - q.relief - q.inlet - q.p_to_b,
-            q.inlet - q.check - q.a_to_t,
-            q.check,
-            -q.counterbalance,
-            q.counterbalance - q.outlet + q.p_to_b,
-            q.outlet + q.a_to_t - q.filter,
-        ];
-        let dvdt = [0.0, 0.0, a_cap * v, -a_ann * v, 0.0, 0.0];
-        let mut dp = SMatrix::<f64, 6, 6>::zeros();
-        let mut dv = SVector::<f64, 6>::zeros();
-        let mut dx = SVector::<f64, 6>::zeros();
-        let mut dt = SVector::<f64, 6>::zeros();
-        // Opening ramp (u > 0 only): the orifice flows are proportional to the area, so
-        // ∂(P→A)/∂opening = Q(full inlet area), ∂(B→T)/∂opening = Q(full outlet area).
-        let u = inp.command.clamp(-1.0, 1.0);
-        let opening_rate = if u > 0.0 { u * self.close_factor_rate(t) } else { 0.0 };
-        let dnet_dt = if opening_rate != 0.0 {
-            let q_in = orf.flow(self.valve.inlet_area, p[0] - p[1]) * opening_rate;
-            let q_out = orf.flow(self.valve.outlet_area, p[4] - p[5]) * opening_rate;
-            [-q_in, q_in, 0.0, 0.0, -q_out, q_out]
-        } else {
-            [0.0; 6]
-        };
-        let inside = x > 0.0 && x < self.cyl.stroke;
-        for i in 0..6 {
-            let (a, b) = self.oil.state_rate_slopes(psi[i], vols[i], net[i], dvdt[i]);
-            dt[i] = a * dnet_dt[i];
-            for j in 0..6 {
-                dp[(i, j)] = a * gq[(i, j)] * sp[j];
-            }
-            dp[(i, i)] += b;
-            // ∂/∂V of β·s/V·(ΣQ − V') (the cavity part does not depend on V)
-            let dvol = -self.oil.bulk_modulus * sp[i] / (vols[i] * vols[i]) * (net[i] - dvdt[i]);
-            if i == 2 {
-                dv[i] = -a * a_cap;
-                if inside {
-                    dx[i] = dvol * a_cap;
-                }
-            } else if i == 3 {
-                dv[i] = a * a_ann;
-                if inside {
-                    dx[i] = -dvol * a_ann;
-                }
-            }
+    /// The oil-state rates inside the step `s` at time `t`: the piston position follows the
+    /// velocity, so chamber volumes match the piston flow A·v (no volume drift between
+    /// communication points); the velocity is held or extrapolated with its derivative from
+    /// the master. In TLM mode the velocity comes from the line at these pressures (the line's
+    /// damper acts implicitly) and the chamber volumes follow the velocity of the step start.
+    #[inline]
+    fn step_rhs<T: Real>(&self, s: &StepInputs, t: T, p: &SVector<T, 6>) -> SVector<T, 6> {
+        let tau = t - s.time;
+        if self.tlm.is_some() {
+            let v = self.piston_velocity(p, T::c(0.0), T::c(s.wave) + tau * s.dwave);
+            return self.rhs_with(t, p, v, T::c(s.inp.position) + tau * s.v_start, &s.inp);
         }
-        DriveJacobian { dp, dv, dx, dt }
+        let v = T::c(s.inp.velocity) + tau * s.dv;
+        self.rhs_with(t, p, v, T::c(s.inp.position) + tau * s.inp.velocity + tau * (0.5 * s.dv) * tau, &s.inp)
     }
 
     /// Cylinder force at oil states `psi` (eq. 19).
-    pub fn force(&self, psi: &SVector<f64, 6>, velocity: f64) -> f64 {
+    pub fn force<T: Real>(&self, psi: &SVector<T, 6>, velocity: T) -> T {
         self.cyl.force(self.oil.pressure(psi[2]), self.oil.pressure(psi[3]), velocity) // eq. 19
     }
 
     /// Piston velocity at pressures `p`: the velocity input (mode 0), or the TLM line's
     /// massless-piston balance `(A_cap·p3 − A_ann·p4 − c_d)/(Zc + r_f)` (mode 1).
     #[inline]
-    fn piston_velocity(&self, p: &SVector<f64, 6>, velocity_in: f64, wave: f64) -> f64 {
+    fn piston_velocity<T: Real>(&self, p: &SVector<T, 6>, velocity_in: T, wave: T) -> T {
         match &self.tlm {
             None => velocity_in,
-            Some(l) => l.drive_velocity(self.force(p, 0.0), self.cyl.friction, wave),
+            Some(l) => l.drive_velocity(self.force(p, T::c(0.0)), self.cyl.friction, wave),
         }
     }
 
@@ -507,21 +416,12 @@ impl Model for AugerDrive {
         let mut p = self.p;
         let mut solver = self.solver.clone();
         let this = &*self;
-        // The position follows the velocity inside the step, so chamber volumes match the
-        // piston flow A·v (no volume drift between communication points); the velocity is held
-        // or extrapolated with its derivative from the master.
-        let mut f = |t: f64, p: &SVector<f64, 6>| {
-            let tau = t - time;
-            if this.tlm.is_some() {
-                // velocity from the line at these pressures (the line's damper acts implicitly)
-                let inp_t = DriveInputs { velocity: this.piston_velocity(p, 0.0, wave + dwave * tau), ..inp };
-                return this.rhs(t, p, &inp_t, inp.position + v_start * tau);
-            }
-            let inp_t = DriveInputs { velocity: inp.velocity + dv * tau, ..inp };
-            this.rhs(t, p, &inp_t, inp.position + inp.velocity * tau + 0.5 * dv * tau * tau)
-        };
+        let s = StepInputs { time, inp, dv, wave, dwave, v_start };
+        let mut f = |t: f64, p: &SVector<f64, 6>| this.step_rhs(&s, t, p);
         // Analytic ∂ṗ/∂p and ∂ṗ/∂t (valve ramps, velocity ramp and piston motion:
-        // ∂ṗ/∂t + ∂ṗ/∂v·v̇ + ∂ṗ/∂x·v); in TLM mode ∂ṗ/∂t by one forward difference.
+        // ∂ṗ/∂t + ∂ṗ/∂v·v̇ + ∂ṗ/∂x·v); in TLM mode ∂ṗ/∂t by one forward difference. (The
+        // dual-number Jacobian of `step_rhs` in 7 directions gives the same to rounding, and
+        // ∂ṗ/∂t exactly in TLM mode, but costs 1.5× per doStep: see `jacobian`.)
         let mut jac = |f: &mut _, t: f64, p: &SVector<f64, 6>, f0: &SVector<f64, 6>, h: f64| {
             let tau = t - time;
             if let Some(l) = &this.tlm {
