@@ -94,6 +94,7 @@ crate::variables! {
     ROPE_K: calculated("rope.stiffness", "N/m", "Rope stiffness E*A/l0"),
     PEND_L: calculated("payload.pendulum_length", "m", "Statically stretched rope length l0 + m*g/k (pendulum length)"),
     BOOM_ZETA: param("boom.damping_ratio", 0.015, "", "Structural damping of the boom: ratio of critical damping of its first clamped bending mode, stiffness-proportional (Rayleigh, C = beta*K with beta = 2*zeta/omega_1; higher modes more). Assumption: 1.5 %, typical of welded steel booms; 0 = undamped (seed assumption (2), energy checks)").range(0.0, 0.5),
+    STRUCTURED: bool_param("solver.structured_jacobian", true, "Local Jacobian with the arrow/band solve of the iteration matrix (cost linear in the element count); false = the Jacobian differenced column by column with a dense solve (reference path)"),
 }
 
 pub static INFO: ModelInfo = ModelInfo {
@@ -170,6 +171,8 @@ pub struct CraneMechanics {
     y: DVector<f64>,
     solver: Rosenbrock23Dyn,
     work: Work,
+    /// false: the dense difference-Jacobian path of the integrator (reference for the structured one).
+    structured: bool,
 }
 
 #[inline]
@@ -289,6 +292,7 @@ impl CraneMechanics {
             y: DVector::zeros(2 * ng),
             solver: Rosenbrock23Dyn::new(rtol, &nominal, 0.05),
             work: Work { qb: DVector::zeros(nb), acc: DVector::zeros(nb), kq: DVector::zeros(nq) },
+            structured: v.boolean(vr::STRUCTURED),
         };
         m.frequencies = m.boom.clamped_frequencies();
         // Rayleigh: ζ_k = β ω_k / 2, so β = 2 ζ_1 / ω_1.
@@ -370,8 +374,12 @@ impl Model for CraneMechanics {
         let r = {
             let this = &*self;
             let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| this.rhs(y, force, dy, &mut work);
-            let mut jac = MechJacobian { m: this, w: &mut jw, force };
-            solver.integrate_structured(&mut f, &mut jac, time, time + step, &mut y)
+            if this.structured {
+                let mut jac = MechJacobian { m: this, w: &mut jw, force };
+                solver.integrate_structured(&mut f, &mut jac, time, time + step, &mut y)
+            } else {
+                solver.integrate(&mut f, time, time + step, &mut y)
+            }
         };
         self.solver = solver;
         self.work = work;

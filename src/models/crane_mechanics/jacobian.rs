@@ -169,48 +169,43 @@ impl StructuredJacobian for MechJacobian<'_> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::super::{vr, VARIABLES};
-    use super::*;
-    use crate::fmi::model::{Model, StepOutcome, Values};
-
-    fn model(n: i32, swing_deg: f64) -> CraneMechanics {
-        let mut v = Values::from_table(VARIABLES);
-        v.ints[vr::ELEMENTS as usize] = n;
-        v.set_real(vr::SWING0, swing_deg.to_radians());
-        CraneMechanics::new(&v).unwrap()
-    }
-
-    /// The structured Jacobian path (local differences, bordered-band solve) gives the same
-    /// trajectory as the dense difference-Jacobian path of Rosenbrock23Dyn::integrate, with
-    /// about the same number of steps.
-    #[test]
-    fn structured_jacobian_matches_the_dense_difference_jacobian() {
-        for n in [1, 3, 6] {
-            let mut a = model(n, 3.0);
-            let mut b = a.clone();
-            let force = a.initial_force() * 1.02; // the boom starts to rise and vibrate
-            let mut va = Values::from_table(VARIABLES);
-            va.set_real(vr::FORCE, force);
-            let (mut t, h) = (0.0, 1e-3);
-            for _ in 0..1500 {
-                assert_eq!(a.do_step(t, h, &mut va), StepOutcome::Ok);
-                // dense path on b
-                let mut y = b.y.clone();
-                let mut w = b.work.clone();
-                let this = b.clone();
-                let mut f = |_t: f64, y: &DVector<f64>, dy: &mut DVector<f64>| this.rhs(y, force, dy, &mut w);
-                b.solver.integrate(&mut f, t, t + h, &mut y).unwrap();
-                b.y = y;
-                t += h;
-            }
-            let (sa, sb) = (a.solver_stats(), b.solver_stats());
-            let d = (&a.y - &b.y).component_div(&DVector::from_iterator(a.y.len(), a.nominal.iter().copied())).amax();
-            eprintln!("n = {}: max scaled difference {:.2e}; steps {:?} vs {:?}", n, d, sa, sb);
-            assert!(d < 1e-5, "n = {}: {}", n, d);
-            assert!(a.y[0] > a.theta0 + 1e-3, "the boom moved");
-            assert!((sa.0 as f64) < 1.2 * sb.0 as f64 + 5.0, "steps {:?} vs {:?}", sa, sb);
+impl CraneMechanics {
+    /// Check hook for `tests/structured_jacobians.rs` (not part of the FMU): the relative error
+    /// of the structured solve of W·k = b (W = I − hd·J) against a dense solve with the Jacobian
+    /// differenced column by column, at this model's state moved off equilibrium, under `force`.
+    #[doc(hidden)]
+    pub fn structured_solve_error(&self, force: f64, hd: f64) -> f64 {
+        use nalgebra::DMatrix;
+        let n = self.y.len();
+        let mut y = self.y.clone();
+        for i in 0..n {
+            y[i] += 1e-3 * ((i as f64) * 0.77).sin() * self.nominal[i];
         }
+        let mut work = self.work.clone();
+        let mut f0 = DVector::zeros(n);
+        self.rhs(&y, force, &mut f0, &mut work);
+        let mut jac = DMatrix::zeros(n, n);
+        let mut fp = DVector::zeros(n);
+        let mut fm = DVector::zeros(n);
+        for j in 0..n {
+            let h = 1e-5 * y[j].abs().max(self.nominal[j]);
+            let mut yp = y.clone();
+            yp[j] += h;
+            self.rhs(&yp, force, &mut fp, &mut work);
+            yp[j] -= 2.0 * h;
+            self.rhs(&yp, force, &mut fm, &mut work);
+            jac.set_column(j, &((&fp - &fm) / (2.0 * h)));
+        }
+        let w = DMatrix::identity(n, n) - &jac * hd;
+        let b = DVector::from_iterator(n, (0..n).map(|i| ((i as f64) * 1.3).cos()));
+        let dense = w.lu().solve(&b).expect("dense W regular");
+        let mut jw = self.jw.clone().expect("Jacobian work present between steps");
+        let mut lin = MechJacobian { m: self, w: &mut jw, force };
+        if !lin.factor(0.0, &y, &f0, hd) {
+            return f64::INFINITY;
+        }
+        let mut k = b.clone();
+        lin.solve(&mut k);
+        (&k - &dense).amax() / dense.amax()
     }
 }

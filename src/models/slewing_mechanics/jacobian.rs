@@ -261,56 +261,48 @@ impl StructuredJacobian for Structured<'_> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::super::{vr, SlewingMechanics, VARIABLES};
-    use super::*;
-    use crate::fmi::model::Values;
-    use nalgebra::DMatrix;
-
-    /// The structured solve of W·k = b equals a dense solve with the Jacobian differenced
-    /// column by column, on a moving, swinging, deflected state (driven and forced).
-    #[test]
-    fn structured_solve_matches_the_differenced_dense_jacobian() {
-        for (forcing, hd) in [(false, 0.003), (false, 0.1), (true, 0.003), (true, 0.1)] {
-            let mut v = Values::from_table(VARIABLES);
-            v.set_boolean(vr::FORCING, forcing);
-            let mut me = SlewingMechanics::new(&v).unwrap();
-            let n = me.y.len();
-            let np = n / 2;
-            let nq = me.sys.nq();
-            let mut y = me.y.clone();
-            for i in 0..n {
-                y[i] += 1e-2 * ((i as f64) * 0.77).sin() * if i < np { 1.0 } else { 0.3 };
-            }
-            y[np] = 0.05; // Ω
-            y[1 + nq] += 0.8; // radial swing
-            let (torque, t) = (120.0, 3.0);
-            let sys = me.sys.clone();
-            let mut sc = me.sc.clone();
-            let mut f0 = DVector::zeros(n);
-            sys.rhs(&mut sc, t, y.as_slice(), torque, 0.0, f0.as_mut_slice());
-            let mut jac = DMatrix::zeros(n, n);
-            let mut fp = DVector::zeros(n);
-            let mut fm = DVector::zeros(n);
-            for j in 0..n {
-                let h = 1e-4 * y[j].abs().max(1e-3); // central: truncation ~1e-8, round-off small
-                let mut yp = y.clone();
-                yp[j] += h;
-                sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fp.as_mut_slice());
-                yp[j] -= 2.0 * h;
-                sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fm.as_mut_slice());
-                jac.set_column(j, &((&fp - &fm) / (2.0 * h)));
-            }
-            let w = DMatrix::identity(n, n) - &jac * hd;
-            let b = DVector::from_iterator(n, (0..n).map(|i| ((i as f64) * 1.3).cos()));
-            let dense = w.lu().solve(&b).unwrap();
-            let mut lin = Structured { sys: &sys, ws: &mut me.jac };
-            assert!(lin.factor(t, &y, &f0, hd));
-            let mut k = b.clone();
-            lin.solve(&mut k);
-            let err = (&k - &dense).amax() / dense.amax();
-            assert!(err < 1e-6, "forcing {}: structured vs dense relative error {:e}", forcing, err);
+impl super::SlewingMechanics {
+    /// Check hook for `tests/structured_jacobians.rs` (not part of the FMU): the relative error
+    /// of the structured solve of W·k = b (W = I − hd·J) against a dense solve with the Jacobian
+    /// differenced column by column, on this model's state moved, swinging and deflected.
+    #[doc(hidden)]
+    pub fn structured_solve_error(&mut self, hd: f64) -> f64 {
+        use nalgebra::DMatrix;
+        let n = self.y.len();
+        let np = n / 2;
+        let nq = self.sys.nq();
+        let mut y = self.y.clone();
+        for i in 0..n {
+            y[i] += 1e-2 * ((i as f64) * 0.77).sin() * if i < np { 1.0 } else { 0.3 };
         }
+        y[np] = 0.05; // Ω
+        y[1 + nq] += 0.8; // radial swing
+        let (torque, t) = (120.0, 3.0);
+        let sys = self.sys.clone();
+        let mut sc = self.sc.clone();
+        let mut f0 = DVector::zeros(n);
+        sys.rhs(&mut sc, t, y.as_slice(), torque, 0.0, f0.as_mut_slice());
+        let mut jac = DMatrix::zeros(n, n);
+        let mut fp = DVector::zeros(n);
+        let mut fm = DVector::zeros(n);
+        for j in 0..n {
+            let h = 1e-4 * y[j].abs().max(1e-3); // central: truncation ~1e-8, round-off small
+            let mut yp = y.clone();
+            yp[j] += h;
+            sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fp.as_mut_slice());
+            yp[j] -= 2.0 * h;
+            sys.rhs(&mut sc, t, yp.as_slice(), torque, 0.0, fm.as_mut_slice());
+            jac.set_column(j, &((&fp - &fm) / (2.0 * h)));
+        }
+        let w = DMatrix::identity(n, n) - &jac * hd;
+        let b = DVector::from_iterator(n, (0..n).map(|i| ((i as f64) * 1.3).cos()));
+        let dense = w.lu().solve(&b).expect("dense W regular");
+        let mut lin = Structured { sys: &sys, ws: &mut self.jac };
+        if !lin.factor(t, &y, &f0, hd) {
+            return f64::INFINITY;
+        }
+        let mut k = b.clone();
+        lin.solve(&mut k);
+        (&k - &dense).amax() / dense.amax()
     }
 }
