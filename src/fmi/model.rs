@@ -140,7 +140,7 @@ pub struct ModelInfo {
     /// `modelIdentifier`: the name of the shared library inside the FMU.
     pub identifier: &'static str,
     pub description: &'static str,
-    /// Which seed paper the equations come from (for documentation).
+    /// Where the equations come from (a paper, a standard; for documentation).
     pub source: &'static str,
     pub variables: &'static [Var],
     pub experiment: Experiment,
