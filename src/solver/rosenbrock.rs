@@ -167,6 +167,9 @@ impl<const N: usize> Storage for Const<N> {
         // for which all-zero bytes are valid values (0.0, 0). Zeroed in place: built with
         // `Work::zeros` (or from zero arrays) it was assembled and then copied, 3 % more
         // instructions per step of the five-state crane drive (callgrind, 4676 vs 4530).
+        // The compiler holds the first half of that: no field of Work may own memory or have a
+        // destructor (a Vec, a Box), whose all-zero bytes would be invalid.
+        const { assert!(!std::mem::needs_drop::<Work<Const<N>>>(), "Work<Const<N>> must stay plain arrays of numbers for mem::zeroed") };
         let mut w: Work<Self> = unsafe { std::mem::zeroed() };
         f(&mut w)
     }
